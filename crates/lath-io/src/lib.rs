@@ -1,0 +1,1 @@
+//! Problem files and output formats for lath.

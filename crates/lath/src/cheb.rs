@@ -1,0 +1,164 @@
+//! Chebyshev series on `[-1, 1]`: Lobatto points, values to coefficients, integration,
+//! evaluation (Clenshaw) and Clenshaw-Curtis weights.
+//!
+//! A series is a slice `a` with `f(t) = sum_k a[k] T_k(t)`.
+
+use std::f64::consts::PI;
+
+/// The `n >= 2` Chebyshev-Lobatto points `t_j = -cos(pi j / (n - 1))`, ascending.
+pub fn lobatto(n: usize) -> Vec<f64> {
+    assert!(n >= 2, "at least two Lobatto points");
+    (0..n)
+        .map(|j| {
+            // sin form is symmetric and exact at the middle
+            let x = -(PI * j as f64 / (n - 1) as f64).cos();
+            if 2 * j + 1 == n {
+                0.0
+            } else {
+                x
+            }
+        })
+        .collect()
+}
+
+/// The `n x n` matrix (row-major, coefficient `k` in row `k`) taking values at the `n`
+/// Lobatto points to the coefficients of the interpolating polynomial of degree `n - 1`.
+pub fn values_to_coeffs(n: usize) -> Vec<f64> {
+    let m = (n - 1) as f64;
+    let mut c = vec![0.0; n * n];
+    for k in 0..n {
+        for j in 0..n {
+            // t_j = cos(theta_j) with theta_j = pi (1 - j/(n-1)), T_k(t_j) = cos(k theta_j)
+            let theta = PI * (1.0 - j as f64 / m);
+            let mut v = (k as f64 * theta).cos() * 2.0 / m;
+            if j == 0 || j == n - 1 {
+                v *= 0.5;
+            }
+            if k == 0 || k == n - 1 {
+                v *= 0.5;
+            }
+            c[k * n + j] = v;
+        }
+    }
+    c
+}
+
+/// Coefficients of the indefinite integral `g(t) = integral_{-1}^t f`, one longer than `a`.
+pub fn integrate(a: &[f64]) -> Vec<f64> {
+    let n = a.len();
+    let get = |k: usize| if k < n { a[k] } else { 0.0 };
+    let mut b = vec![0.0; n + 1];
+    for k in 1..=n {
+        let prev = if k == 1 { 2.0 * get(0) } else { get(k - 1) };
+        b[k] = (prev - get(k + 1)) / (2.0 * k as f64);
+    }
+    // g(-1) = 0, with T_k(-1) = (-1)^k
+    b[0] = -b
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(k, v)| if k % 2 == 0 { *v } else { -*v })
+        .sum::<f64>();
+    b
+}
+
+/// Coefficients of the derivative `f'(t)`, one shorter than `a` (at least one).
+pub fn differentiate(a: &[f64]) -> Vec<f64> {
+    let n = a.len();
+    if n <= 1 {
+        return vec![0.0];
+    }
+    let mut d = vec![0.0; n + 1];
+    for k in (0..n - 1).rev() {
+        d[k] = d[k + 2] + 2.0 * (k + 1) as f64 * a[k + 1];
+    }
+    d[0] *= 0.5;
+    d.truncate(n - 1);
+    d
+}
+
+/// `f(t)` by Clenshaw's recurrence.
+pub fn eval(a: &[f64], t: f64) -> f64 {
+    let (mut b1, mut b2) = (0.0, 0.0);
+    for &ak in a.iter().skip(1).rev() {
+        let b0 = ak + 2.0 * t * b1 - b2;
+        b2 = b1;
+        b1 = b0;
+    }
+    a.first().copied().unwrap_or(0.0) + t * b1 - b2
+}
+
+/// Clenshaw-Curtis weights for the `n` Lobatto points on `[-1, 1]`: `sum w_j f(t_j)` integrates
+/// polynomials of degree `< n` exactly.
+pub fn clenshaw_curtis(n: usize) -> Vec<f64> {
+    let c = values_to_coeffs(n);
+    (0..n)
+        .map(|j| {
+            (0..n)
+                .step_by(2)
+                .map(|k| c[k * n + j] * 2.0 / (1.0 - (k * k) as f64))
+                .sum()
+        })
+        .collect()
+}
+
+/// The largest absolute value among the last `k` coefficients, relative to the largest
+/// coefficient (an estimate of the truncation error of the series).
+pub fn tail(a: &[f64], k: usize) -> f64 {
+    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let t = a
+        .iter()
+        .rev()
+        .take(k)
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    if scale > 0.0 {
+        t / scale
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn interp(f: impl Fn(f64) -> f64, n: usize) -> Vec<f64> {
+        let t = lobatto(n);
+        let c = values_to_coeffs(n);
+        (0..n)
+            .map(|k| (0..n).map(|j| c[k * n + j] * f(t[j])).sum())
+            .collect()
+    }
+
+    #[test]
+    fn interpolation_is_exact_for_polynomials_and_spectral_for_exp() {
+        let a = interp(|t| 3.0 * t * t * t - t + 0.5, 6);
+        assert!((a[0] - 0.5).abs() < 1e-15 && (a[3] - 0.75).abs() < 1e-15);
+        let a = interp(f64::exp, 20);
+        for t in [-1.0, -0.3, 0.7, 1.0] {
+            assert!((eval(&a, t) - t.exp()).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn integrate_and_differentiate_are_inverse() {
+        let a = interp(|t| (2.0 * t).sin(), 24);
+        let b = integrate(&a);
+        for t in [-1.0f64, -0.2, 0.5, 1.0] {
+            let exact = (1.0 - (2.0 * t).cos()) / 2.0 - (1.0 - 2.0f64.cos()) / 2.0;
+            assert!((eval(&b, t) - exact).abs() < 1e-14, "{t}");
+        }
+        let d = differentiate(&b);
+        for t in [-0.9, 0.1, 0.8] {
+            assert!((eval(&d, t) - (2.0 * t).sin()).abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn clenshaw_curtis_integrates() {
+        let t = lobatto(17);
+        let w = clenshaw_curtis(17);
+        let q: f64 = t.iter().zip(&w).map(|(t, w)| w * t.exp()).sum();
+        assert!((q - (1f64.exp() - (-1f64).exp())).abs() < 1e-14);
+    }
+}

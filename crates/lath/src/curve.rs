@@ -1,0 +1,45 @@
+//! The curve trait shared by every solver.
+
+use crate::problem::N_DERIV;
+
+/// The state of a plane curve at arc length `s`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlaneState {
+    /// Arc length.
+    pub s: f64,
+    /// Position `r(s)`.
+    pub point: [f64; 2],
+    /// Tangent angle `lambda(s)`, radians anticlockwise from +x (continuous, not wrapped).
+    pub angle: f64,
+    /// `curvature[j] = d^j kappa / ds^j` for `j <= 2n` (order `n`); later entries are 0.
+    pub curvature: [f64; N_DERIV],
+    /// The internal moment `M(s)` (SPEC §1 sign convention).
+    pub moment: f64,
+}
+
+impl PlaneState {
+    /// Unit tangent `(cos lambda, sin lambda)`.
+    pub fn tangent(&self) -> [f64; 2] {
+        [self.angle.cos(), self.angle.sin()]
+    }
+}
+
+/// A plane curve parametrised by arc length on `[0, length]`.
+pub trait PlaneCurve {
+    /// The arc length `L`.
+    fn length(&self) -> f64;
+    /// The state at arc length `s`, `0 <= s <= L` (clamped to that range).
+    fn eval(&self, s: f64) -> PlaneState;
+
+    /// `n` states uniform in arc length, both ends included (`n >= 2`; `n == 1` gives the start).
+    fn samples(&self, n: usize) -> Vec<PlaneState> {
+        let l = self.length();
+        match n {
+            0 => Vec::new(),
+            1 => vec![self.eval(0.0)],
+            _ => (0..n)
+                .map(|i| self.eval(l * i as f64 / (n - 1) as f64))
+                .collect(),
+        }
+    }
+}

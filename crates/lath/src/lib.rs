@@ -1,0 +1,44 @@
+//! lath: curves that minimise a higher-order strain energy.
+//!
+//! The deformed Euler spiral (DES) of Adriaenssens, Malek, Miki and Williams, "Generating smooth
+//! curves in 3 dimensions by minimizing higher order strain energy measures", *International
+//! Journal of Space Structures* 28 (2013) 119-126, minimises
+//!
+//! ```text
+//! U = beta/2 * integral (kappa'^2 + kappa^2 tau^2) ds
+//! ```
+//!
+//! over inextensible curves of given length with given end conditions. In the plane the energy
+//! is `beta/2 * integral kappa'^2 ds`; its relatives are the elastica (`kappa^2`), DES-alt
+//! (`kappa'^2 + kappa^4`) and order `n` (`(d^n kappa/ds^n)^2`), see [`Energy`].
+//!
+//! Conventions (binding): `F` and `M` are the force and moment that the part of the curve beyond
+//! `s` exerts on the part before it; tension is positive; with no distributed load `F` is constant
+//! and `M(s) = M(0) - (r(s) - r(0)) x F`. For order `n`, `M = (-1)^n beta d^(2n) kappa/ds^(2n)`.
+//!
+//! Two ways to compute a plane curve:
+//! - [`solve`]: the two-point boundary value problem ([`PlaneProblem`]) by Chebyshev spectral
+//!   collocation in integral form, the unknown force and moment found in the same Newton solve;
+//! - [`march`]: integration of the equilibrium equations from complete start data
+//!   ([`MarchProblem`]) with an explicit high-order Runge-Kutta method.
+//!
+//! Both return a [`Solution`] whose curve implements [`PlaneCurve`].
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod cheb;
+mod curve;
+mod energy;
+mod error;
+pub mod march;
+mod problem;
+pub mod solve;
+mod solution;
+
+pub use curve::{PlaneCurve, PlaneState};
+pub use energy::Energy;
+pub use error::Error;
+pub use march::march;
+pub use problem::{End, MarchProblem, PlaneProblem, MAX_ORDER, N_DERIV};
+pub use solution::{Report, Solution};
+pub use solve::solve;

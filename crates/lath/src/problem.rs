@@ -1,0 +1,409 @@
+//! Problem statements: what holds the ends of a plane curve.
+
+use crate::{Energy, Error};
+
+/// The highest energy order supported in the plane.
+pub const MAX_ORDER: usize = 4;
+/// Number of curvature derivatives a [`crate::PlaneState`] carries: `kappa^(j)`, `j <= 2 MAX_ORDER`.
+pub const N_DERIV: usize = 2 * MAX_ORDER + 1;
+
+/// What holds one end of a plane curve (SPEC §4).
+///
+/// Each end pairs a geometric quantity with its conjugate load; prescribe one of each pair, and
+/// an omitted geometric quantity takes the natural condition:
+///
+/// | geometric | conjugate (natural condition when free) |
+/// |---|---|
+/// | `point` | applied `force` (default 0) |
+/// | `angle` | applied `moment` (default 0) |
+/// | `curvature[j]` = `kappa^(j)`, `j < n` | `beta kappa^(2n-1-j)` up to sign: zero when free |
+///
+/// Applied loads are those the outside exerts on the curve: at the end `s = L` they equal the
+/// internal `F(L)`, `M(L)`; at the start `s = 0` they are `-F(0)`, `-M(0)`.
+///
+/// The paper's non-variational mix is allowed: a pair given twice (for DES, both `curvature[0]`
+/// and `curvature[1]`) releases the natural condition of the lowest free pair (the angle first).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct End {
+    /// Prescribed position.
+    pub point: Option<[f64; 2]>,
+    /// Applied force, where `point` is free.
+    pub force: Option<[f64; 2]>,
+    /// Prescribed tangent angle (radians, not wrapped: the turning between the ends counts).
+    pub angle: Option<f64>,
+    /// Applied moment, where `angle` is free.
+    pub moment: Option<f64>,
+    /// Prescribed curvature derivatives: `curvature[j] = d^j kappa / ds^j` (`j = 0` curvature,
+    /// `j = 1` curvature rate); up to `j = 2n - 1` for order `n`.
+    pub curvature: [Option<f64>; N_DERIV],
+}
+
+/// A plane two-point boundary value problem.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlaneProblem {
+    /// Arc length `L > 0`.
+    pub length: f64,
+    /// Bending stiffness `beta > 0`.
+    pub stiffness: f64,
+    /// Energy measure.
+    pub energy: Energy,
+    /// Conditions at `s = 0`.
+    pub start: End,
+    /// Conditions at `s = L`.
+    pub end: End,
+}
+
+/// Complete start data for integrating the equilibrium equations (paper eq. 31 and its
+/// order-`n` forms) from `s = 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MarchProblem {
+    /// Arc length `L > 0`.
+    pub length: f64,
+    /// Bending stiffness `beta > 0`.
+    pub stiffness: f64,
+    /// Energy measure.
+    pub energy: Energy,
+    /// Start point `r(0)`.
+    pub point: [f64; 2],
+    /// Start angle `lambda(0)`.
+    pub angle: f64,
+    /// `curvature[j] = kappa^(j)(0)` for `j < 2n` (order `n`); later entries are ignored.
+    pub curvature: [f64; N_DERIV],
+    /// The constant internal force `F`.
+    pub force: [f64; 2],
+    /// The internal moment at the start, `M(0)`.
+    pub moment: f64,
+}
+
+impl Default for PlaneProblem {
+    fn default() -> Self {
+        PlaneProblem {
+            length: 1.0,
+            stiffness: 1.0,
+            energy: Energy::DES,
+            start: End::default(),
+            end: End::default(),
+        }
+    }
+}
+
+/// One scalar or vector boundary condition in internal (dimensional) form.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Condition {
+    /// `r(end) = p`.
+    Point([f64; 2]),
+    /// The internal force `F = f`.
+    Force([f64; 2]),
+    /// `d^k lambda / ds^k (end) = v`, `k <= 2n`.
+    Deriv(usize, f64),
+    /// The internal moment `M(end) = m`.
+    Moment(f64),
+}
+
+/// The boundary conditions of a problem, resolved to exactly `n + 3` scalars per end, with the
+/// gauge choices made where the problem leaves rigid motions free.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Resolved {
+    pub start: Vec<Condition>,
+    pub end: Vec<Condition>,
+    /// Human-readable gauge choices.
+    pub notes: Vec<String>,
+}
+
+fn check_finite(key: &str, v: f64) -> Result<(), Error> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::input(key, format!("must be a finite number, got {v}")))
+    }
+}
+
+fn check_positive(key: &str, v: f64) -> Result<(), Error> {
+    check_finite(key, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::input(key, format!("must be positive, got {v}")))
+    }
+}
+
+fn check_energy(energy: Energy) -> Result<(), Error> {
+    if energy.order() > MAX_ORDER {
+        return Err(Error::input(
+            "order",
+            format!("at most {MAX_ORDER} is supported, got {}", energy.order()),
+        ));
+    }
+    Ok(())
+}
+
+impl End {
+    fn check(&self, name: &str, n: usize) -> Result<(), Error> {
+        if let Some(p) = self.point {
+            for (c, v) in ["x", "y"].iter().zip(p) {
+                check_finite(&format!("{name}.point.{c}"), v)?;
+            }
+        }
+        if let Some(f) = self.force {
+            for (c, v) in ["x", "y"].iter().zip(f) {
+                check_finite(&format!("{name}.force.{c}"), v)?;
+            }
+        }
+        if self.point.is_some() && self.force.is_some() {
+            return Err(Error::input(
+                format!("{name}.force"),
+                "an applied force needs a free end: remove `point` or `force`",
+            ));
+        }
+        if let Some(a) = self.angle {
+            check_finite(&format!("{name}.angle"), a)?;
+        }
+        if let Some(m) = self.moment {
+            check_finite(&format!("{name}.moment"), m)?;
+        }
+        if self.angle.is_some() && self.moment.is_some() {
+            return Err(Error::input(
+                format!("{name}.moment"),
+                "an applied moment needs a free angle: remove `angle` (or `tangent`) or `moment`",
+            ));
+        }
+        for (j, c) in self.curvature.iter().enumerate() {
+            let Some(v) = c else { continue };
+            let key = curvature_key(name, j);
+            check_finite(&key, *v)?;
+            if j > max_deriv(n) {
+                return Err(Error::input(
+                    key,
+                    format!(
+                        "order {n} takes curvature derivatives up to d^{}kappa/ds^{} only",
+                        max_deriv(n),
+                        max_deriv(n)
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The highest curvature derivative an end may prescribe at order `n`.
+fn max_deriv(n: usize) -> usize {
+    if n == 0 {
+        0
+    } else {
+        2 * n - 1
+    }
+}
+
+/// The problem-file key of `kappa^(j)` at an end.
+pub(crate) fn curvature_key(end: &str, j: usize) -> String {
+    match j {
+        0 => format!("{end}.curvature"),
+        1 => format!("{end}.curvature_rate"),
+        _ => format!("{end}.curvature_derivatives[{}]", j - 1),
+    }
+}
+
+impl PlaneProblem {
+    /// Checks the problem and resolves its end conditions (SPEC §4): exactly `n + 3` scalar
+    /// conditions per end, natural conditions where quantities are free, gauges fixed where
+    /// rigid motions are free.
+    pub(crate) fn resolve(&self) -> Result<Resolved, Error> {
+        check_positive("length", self.length)?;
+        check_positive("stiffness", self.stiffness)?;
+        check_energy(self.energy)?;
+        let n = self.energy.order();
+        self.start.check("start", n)?;
+        self.end.check("end", n)?;
+        if let (Some(a), Some(b)) = (self.start.point, self.end.point) {
+            let d = (b[0] - a[0]).hypot(b[1] - a[1]);
+            if d > self.length * (1.0 + 1e-12) {
+                return Err(Error::input(
+                    "end.point",
+                    format!(
+                        "the end points are {d} apart, farther than the length {}",
+                        self.length
+                    ),
+                ));
+            }
+        }
+        let beta = self.stiffness;
+        let mut notes = Vec::new();
+        let mut start = resolve_end(&self.start, "start", n, beta, -1.0)?;
+        let end = resolve_end(&self.end, "end", n, beta, 1.0)?;
+
+        // Translation gauge: neither end placed.
+        let placed = [self.start.point.is_some(), self.end.point.is_some()];
+        let zero = |f: [f64; 2]| f == [0.0, 0.0];
+        let mut force_zero = false;
+        if !placed[0] && !placed[1] {
+            let (Condition::Force(f0), Condition::Force(f1)) = (start[0], end[0]) else {
+                unreachable!("free ends resolve to force conditions first")
+            };
+            let scale = 1.0 + f0[0].abs() + f0[1].abs() + f1[0].abs() + f1[1].abs();
+            if (f0[0] - f1[0]).abs() > 1e-12 * scale || (f0[1] - f1[1]).abs() > 1e-12 * scale {
+                return Err(Error::input(
+                    "end.force",
+                    "with both ends free in position the applied forces must balance \
+                     (start.force = -end.force)",
+                ));
+            }
+            start[0] = Condition::Point([0.0, 0.0]);
+            notes.push("gauge: neither end is placed; the start is put at the origin".into());
+            force_zero = zero(f1);
+        } else if placed[0] != placed[1] {
+            let free = if placed[0] { &end } else { &start };
+            let Condition::Force(f) = free[0] else {
+                unreachable!()
+            };
+            force_zero = zero(f);
+        }
+
+        // Rotation gauge: no angle prescribed, the force vanishes and at most one end placed.
+        let angled = has_angle(&start) || has_angle(&end);
+        if force_zero && !angled && !(placed[0] && placed[1]) {
+            let m0 = moment_of(&start);
+            let m1 = moment_of(&end);
+            match (m0, m1) {
+                (Some((i0, a)), Some((_, b))) => {
+                    // F = 0 makes M constant: the two moment conditions must agree.
+                    if (a - b).abs() > 1e-12 * (1.0 + a.abs() + b.abs()) {
+                        return Err(Error::input(
+                            "end.moment",
+                            "with no force and no angle prescribed the applied moments must \
+                             balance (start.moment = -end.moment)",
+                        ));
+                    }
+                    start[i0] = Condition::Deriv(0, 0.0);
+                    notes.push(
+                        "gauge: no angle is prescribed and no force acts; the start angle is set to 0"
+                            .into(),
+                    );
+                }
+                _ => {
+                    return Err(Error::input(
+                        "start.angle",
+                        "the orientation is undetermined (no angle prescribed, no force, at most \
+                         one end placed) and no condition is redundant: prescribe an angle",
+                    ));
+                }
+            }
+        }
+        Ok(Resolved { start, end, notes })
+    }
+}
+
+fn has_angle(c: &[Condition]) -> bool {
+    c.iter().any(|c| matches!(c, Condition::Deriv(0, _)))
+}
+
+fn moment_of(c: &[Condition]) -> Option<(usize, f64)> {
+    c.iter().enumerate().find_map(|(i, c)| match c {
+        Condition::Moment(m) => Some((i, *m)),
+        _ => None,
+    })
+}
+
+/// Resolves one end. `side` is -1 at the start (applied load = -internal) and +1 at the end.
+fn resolve_end(
+    e: &End,
+    name: &str,
+    n: usize,
+    beta: f64,
+    side: f64,
+) -> Result<Vec<Condition>, Error> {
+    let mut out = Vec::with_capacity(n + 3);
+    out.push(match (e.point, e.force) {
+        (Some(p), _) => Condition::Point(p),
+        (None, f) => {
+            let f = f.unwrap_or([0.0, 0.0]);
+            Condition::Force([side * f[0], side * f[1]])
+        }
+    });
+    // The rotational chain: slot i <= 2n is d^i lambda/ds^i, slot 2n+1 is the moment; pairs
+    // (i, 2n+1-i) for i <= n. The elastica's curvature is its moment / beta.
+    let top = 2 * n + 1;
+    let mut slots: Vec<Option<Condition>> = vec![None; top + 1];
+    let mut keys: Vec<String> = vec![String::new(); top + 1];
+    let mut put = |slot: usize, c: Condition, key: String| -> Result<(), Error> {
+        if slots[slot].is_some() {
+            return Err(Error::input(
+                key,
+                format!("over-determined: {} and this give the same condition", keys[slot]),
+            ));
+        }
+        slots[slot] = Some(c);
+        keys[slot] = key;
+        Ok(())
+    };
+    if let Some(a) = e.angle {
+        put(0, Condition::Deriv(0, a), format!("{name}.angle"))?;
+    }
+    if let Some(m) = e.moment {
+        put(top, Condition::Moment(side * m), format!("{name}.moment"))?;
+    }
+    for (j, c) in e.curvature.iter().enumerate() {
+        if let Some(v) = c {
+            let key = curvature_key(name, j);
+            if n == 0 {
+                put(top, Condition::Moment(beta * v), key)?;
+            } else {
+                put(j + 1, Condition::Deriv(j + 1, *v), key)?;
+            }
+        }
+    }
+    let given = slots.iter().filter(|s| s.is_some()).count();
+    if given > n + 1 {
+        return Err(Error::input(
+            name,
+            format!(
+                "over-determined: {given} of angle, moment and curvature derivatives are given, \
+                 order {n} takes at most {} at each end (given: {})",
+                n + 1,
+                keys.iter().filter(|k| !k.is_empty()).cloned().collect::<Vec<_>>().join(", ")
+            ),
+        ));
+    }
+    let doubled = (0..=n)
+        .filter(|&i| slots[i].is_some() && slots[top - i].is_some())
+        .count();
+    let mut release = doubled;
+    for i in 0..=n {
+        if slots[i].is_some() || slots[top - i].is_some() {
+            continue;
+        }
+        if release > 0 {
+            release -= 1;
+            continue;
+        }
+        // Natural condition: the conjugate of the free quantity vanishes.
+        slots[top - i] = Some(if i == 0 {
+            Condition::Moment(0.0)
+        } else {
+            Condition::Deriv(top - i, 0.0)
+        });
+    }
+    out.extend(slots.into_iter().flatten());
+    debug_assert_eq!(out.len(), n + 3);
+    Ok(out)
+}
+
+impl MarchProblem {
+    /// Checks the start data.
+    pub fn check(&self) -> Result<(), Error> {
+        check_positive("length", self.length)?;
+        check_positive("stiffness", self.stiffness)?;
+        check_energy(self.energy)?;
+        let n = self.energy.order();
+        check_finite("start.point.x", self.point[0])?;
+        check_finite("start.point.y", self.point[1])?;
+        check_finite("start.angle", self.angle)?;
+        for j in 0..(2 * n).min(N_DERIV) {
+            check_finite(&curvature_key("start", j), self.curvature[j])?;
+        }
+        check_finite("load.force.x", self.force[0])?;
+        check_finite("load.force.y", self.force[1])?;
+        check_finite("load.moment", self.moment)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,47 @@
+//! Solver results.
+
+use crate::{Energy, PlaneCurve};
+
+/// How a solve went. Every solver fills one in; a [`Solution`] is only returned when
+/// `converged` is true and the curve meets its conditions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Report {
+    /// Whether the conditions are met to the requested tolerance.
+    pub converged: bool,
+    /// Newton iterations (boundary value solve) or integration steps (march).
+    pub iterations: usize,
+    /// Largest residual of the discrete equations at the end (dimensionless, relative to the
+    /// curve's length scale).
+    pub residual: f64,
+    /// Estimated position error relative to the length (discretisation or integration error).
+    pub error_estimate: f64,
+    /// Discretisation size: collocation nodes, or integration steps.
+    pub nodes: usize,
+    /// Choices the solver made where the problem leaves them open (gauge fixing), or how it
+    /// found the solution; empty when there is nothing to say.
+    pub notes: Vec<String>,
+}
+
+/// A computed curve with its loads and energy.
+#[derive(Clone, Debug)]
+pub struct Solution<C> {
+    /// The curve.
+    pub curve: C,
+    /// The energy measure.
+    pub energy_kind: Energy,
+    /// Bending stiffness `beta`.
+    pub stiffness: f64,
+    /// The constant internal force `F = (Fx, Fy)`.
+    pub force: [f64; 2],
+    /// The strain energy `beta/2 * integral(density) ds`.
+    pub energy: f64,
+    /// Diagnostics.
+    pub report: Report,
+}
+
+impl<C: PlaneCurve> Solution<C> {
+    /// The moment at the start, `M(0)`.
+    pub fn moment0(&self) -> f64 {
+        self.curve.eval(0.0).moment
+    }
+}
