@@ -1,1 +1,284 @@
-fn main() {}
+//! `lath`: curves of minimal higher-order strain energy from the command line.
+//!
+//! ```text
+//! lath solve FILE [--format json|csv|svg] [-o OUT] [--comb]   boundary value problem
+//! lath march FILE [--format json|csv|svg] [-o OUT] [--comb]   march from start data
+//! lath batch FILE.jsonl [-o OUT]                              one JSON problem per line
+//! ```
+//!
+//! Exit status: 0 success; 1 the computation failed (no curve is printed) or an output could
+//! not be written, or in a batch any line failed; 2 bad input, with one line
+//! `lath: <file>: <key>: <reason>` on standard error.
+#![forbid(unsafe_code)]
+
+use std::fmt;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::Context as _;
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use lath_io::{Method, Output, OutputFormat, ProblemInput};
+use rayon::prelude::*;
+
+#[derive(Parser)]
+#[command(
+    name = "lath",
+    version,
+    about = "Plane curves of minimal higher-order strain energy (the deformed Euler spiral)",
+    long_about = "Plane curves of minimal higher-order strain energy (the deformed Euler spiral \
+                  and its relatives).\n\nExit status: 0 success; 1 the computation or writing \
+                  failed (in a batch: any line failed); 2 bad input."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Solve a two-point boundary value problem (problem file with [start] and [end]).
+    Solve(RunArgs),
+    /// March the equilibrium equations from complete start data ([start] and [load]).
+    March(RunArgs),
+    /// Solve or march one JSON problem per line; one JSON result per line, in order.
+    Batch(BatchArgs),
+}
+
+#[derive(Args)]
+struct RunArgs {
+    /// The problem file: .toml or .json, or - for JSON on standard input.
+    file: PathBuf,
+    /// Output format [default: by the extension of -o, else json].
+    #[arg(long, value_enum)]
+    format: Option<Format>,
+    /// Write to this file (atomically; - for standard output); its extension (.json, .csv,
+    /// .svg) chooses the format unless --format is given.
+    #[arg(short, long, value_name = "OUT")]
+    output: Option<PathBuf>,
+    /// Draw a curvature comb (SVG only).
+    #[arg(long)]
+    comb: bool,
+}
+
+#[derive(Args)]
+struct BatchArgs {
+    /// JSON lines: one problem object per line (a line with `load` is a march problem), or -
+    /// for standard input. Blank lines are skipped but counted.
+    file: PathBuf,
+    /// Write to this file (atomically; - for standard output).
+    #[arg(short, long, value_name = "OUT")]
+    output: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum Format {
+    Json,
+    Csv,
+    Svg,
+}
+
+impl From<Format> for OutputFormat {
+    fn from(f: Format) -> Self {
+        match f {
+            Format::Json => OutputFormat::Json,
+            Format::Csv => OutputFormat::Csv,
+            Format::Svg => OutputFormat::Svg,
+        }
+    }
+}
+
+/// Bad input: exit status 2.
+#[derive(Debug)]
+struct BadInput(String);
+
+impl fmt::Display for BadInput {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BadInput {}
+
+/// Messages go on one line.
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+fn bad(file: &Path, what: impl fmt::Display) -> anyhow::Error {
+    anyhow::Error::new(BadInput(format!("{}: {what}", file.display())))
+}
+
+fn main() -> ExitCode {
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| info.payload().downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!(
+            "lath: internal error: {}{at} (this is a bug)",
+            one_line(&msg)
+        );
+    }));
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Solve(args) => run(&args, Method::Solve),
+        Command::March(args) => run(&args, Method::March),
+        Command::Batch(args) => batch(&args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("lath: {}", one_line(&format!("{e:#}")));
+            if e.downcast_ref::<BadInput>().is_some() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}
+
+/// A `lath-io` error while reading `file`: bad input unless it is not about the content.
+fn read_error(file: &Path, e: lath_io::Error) -> anyhow::Error {
+    match e {
+        lath_io::Error::Io { source, .. } => bad(file, format_args!("cannot read: {source}")),
+        other => bad(file, other),
+    }
+}
+
+/// A core error for `file`: input errors are bad input, the rest computational failures.
+fn core_error(file: &Path, method: Method, e: lath::Error) -> anyhow::Error {
+    match e {
+        lath::Error::Input { key, reason } => bad(file, format_args!("{key}: {reason}")),
+        other => anyhow::anyhow!("{}: {} failed: {other}", file.display(), method.name()),
+    }
+}
+
+fn output_format(args: &RunArgs) -> anyhow::Result<OutputFormat> {
+    let format = match (args.format, &args.output) {
+        (Some(f), _) => f.into(),
+        (None, Some(out)) if out.as_os_str() == "-" => OutputFormat::Json,
+        (None, Some(out)) => OutputFormat::from_path(out).ok_or_else(|| {
+            bad(
+                out,
+                "cannot tell the output format from the extension: name it *.json, *.csv or \
+                 *.svg, or give --format",
+            )
+        })?,
+        (None, None) => OutputFormat::Json,
+    };
+    if args.comb && format != OutputFormat::Svg {
+        return Err(anyhow::Error::new(BadInput(
+            "--comb: only SVG output has a curvature comb".into(),
+        )));
+    }
+    Ok(format)
+}
+
+fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
+    let format = output_format(args)?;
+    let file = &args.file;
+    let text = match method {
+        Method::Solve => {
+            let input = lath_io::read_solve(file).map_err(|e| read_error(file, e))?;
+            let sol = lath::solve(&input.problem, &input.params())
+                .map_err(|e| core_error(file, method, e))?;
+            lath_io::render(&sol, method, input.samples, format, args.comb)
+        }
+        Method::March => {
+            let input = lath_io::read_march(file).map_err(|e| read_error(file, e))?;
+            let sol = lath::march(&input.problem, &input.params())
+                .map_err(|e| core_error(file, method, e))?;
+            lath_io::render(&sol, method, input.samples, format, args.comb)
+        }
+    }
+    .with_context(|| format!("{}: cannot render the result", file.display()))?;
+    emit(args.output.as_deref(), text.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Writes to `out` atomically, or to standard output (no `out`, or `-`).
+fn emit(out: Option<&Path>, bytes: &[u8]) -> anyhow::Result<()> {
+    match out.filter(|p| p.as_os_str() != "-") {
+        Some(path) => {
+            lath_io::write_atomic(path, bytes).map_err(|e| anyhow::anyhow!("cannot write: {e}"))
+        }
+        None => lath_io::write_stdout(bytes).map_err(|e| anyhow::anyhow!("cannot write: {e}")),
+    }
+}
+
+/// One line of a batch: the compact JSON result, or the error message.
+fn batch_line(line: &str) -> Result<String, String> {
+    let compute = || -> Result<String, String> {
+        let input =
+            lath_io::parse_any(line, lath_io::InputFormat::Json).map_err(|e| e.to_string())?;
+        let failed = |method: Method, e: lath::Error| match e {
+            lath::Error::Input { key, reason } => format!("{key}: {reason}"),
+            other => format!("{} failed: {other}", method.name()),
+        };
+        let output = match input {
+            ProblemInput::Solve(i) => {
+                let sol =
+                    lath::solve(&i.problem, &i.params()).map_err(|e| failed(Method::Solve, e))?;
+                Output::new(&sol, Method::Solve, i.samples)
+            }
+            ProblemInput::March(i) => {
+                let sol =
+                    lath::march(&i.problem, &i.params()).map_err(|e| failed(Method::March, e))?;
+                Output::new(&sol, Method::March, i.samples)
+            }
+        };
+        if !output.is_finite() {
+            return Err("the result has non-finite numbers".into());
+        }
+        Ok(output.to_json_line())
+    };
+    catch_unwind(AssertUnwindSafe(compute))
+        .unwrap_or_else(|_| Err("internal error (this is a bug)".into()))
+}
+
+fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
+    let file = &args.file;
+    let text = lath_io::read_text(file).map_err(|e| read_error(file, e))?;
+    let lines: Vec<(usize, &str)> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(i, l)| (i + 1, l))
+        .collect();
+    let results: Vec<Result<String, String>> =
+        lines.par_iter().map(|(_, l)| batch_line(l)).collect();
+    let mut out = String::new();
+    let mut failed = 0;
+    for ((n, _), r) in lines.iter().zip(results) {
+        match r {
+            Ok(json) => out.push_str(&json),
+            Err(e) => {
+                failed += 1;
+                // `line` first, as documented (serde_json's maps would sort the keys).
+                let error =
+                    serde_json::to_string(&one_line(&e)).expect("a string always serialises");
+                out.push_str(&format!("{{\"line\":{n},\"error\":{error}}}"));
+            }
+        }
+        out.push('\n');
+    }
+    emit(args.output.as_deref(), out.as_bytes())?;
+    if failed > 0 {
+        eprintln!(
+            "lath: {}: {failed} of {} problems failed",
+            file.display(),
+            lines.len()
+        );
+        Ok(ExitCode::from(1))
+    } else {
+        Ok(ExitCode::SUCCESS)
+    }
+}

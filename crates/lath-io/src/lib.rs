@@ -1,1 +1,48 @@
-//! Problem files and output formats for lath.
+//! Problem files and output formats for [lath].
+//!
+//! - [`problem`]: TOML or JSON problem files into [`lath::PlaneProblem`] ([`read_solve`],
+//!   [`parse_solve`]) or [`lath::MarchProblem`] ([`read_march`], [`parse_march`]), with the
+//!   output `samples` and the `tolerance`; every input error names its dotted key.
+//! - [`output`]: a solution as data ([`Output`]), written as JSON (the contract for other
+//!   tools) or CSV.
+//! - [`svg`]: the curve drawn as fitted cubic Beziers, optionally with a curvature comb.
+//! - [`mod@write`]: choosing a format ([`OutputFormat`], [`render`]) and atomic file writes
+//!   ([`write_atomic`]).
+//!
+//! ```
+//! use lath_io::{parse_solve, InputFormat};
+//! let input = parse_solve(
+//!     "length = 1\n[start]\npoint = [0, 0]\nangle = 0\n[end]\npoint = [0.5, 0]\nangle = 0\n",
+//!     InputFormat::Toml,
+//! )
+//! .unwrap();
+//! assert_eq!(input.problem.end.point, Some([0.5, 0.0]));
+//! assert_eq!(input.samples, 101);
+//!
+//! let err = parse_solve("length = 1\n[start]\npoint = [0, 0, 1]\n", InputFormat::Toml);
+//! assert_eq!(
+//!     err.unwrap_err().to_string(),
+//!     "start.point: 3D problems are not supported yet: give [x, y]"
+//! );
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+mod error;
+pub mod output;
+pub mod problem;
+pub mod svg;
+pub mod write;
+
+pub use error::Error;
+pub use output::{Method, Output};
+pub use problem::{
+    nearest_branch, parse_any, parse_march, parse_solve, read_march, read_solve, read_text,
+    InputFormat, MarchInput, ProblemInput, SolveInput, DEFAULT_SAMPLES, DEFAULT_TOLERANCE,
+    MAX_SAMPLES,
+};
+pub use svg::{fit_curve, to_svg, FitCurve, SvgOptions};
+pub use write::{render, write_atomic, write_stdout, OutputFormat};
+
+#[cfg(test)]
+mod tests;

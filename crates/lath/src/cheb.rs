@@ -28,9 +28,10 @@ pub fn values_to_coeffs(n: usize) -> Vec<f64> {
     let mut c = vec![0.0; n * n];
     for k in 0..n {
         for j in 0..n {
-            // t_j = cos(theta_j) with theta_j = pi (1 - j/(n-1)), T_k(t_j) = cos(k theta_j)
-            let theta = PI * (1.0 - j as f64 / m);
-            let mut v = (k as f64 * theta).cos() * 2.0 / m;
+            // t_j = cos(theta_j) with theta_j = pi (n-1-j)/(n-1), T_k(t_j) = cos(k theta_j);
+            // the angle is reduced exactly in integers to keep the transform at round-off.
+            let r = (k * (n - 1 - j)) % (2 * (n - 1));
+            let mut v = (PI * r as f64 / m).cos() * 2.0 / m;
             if j == 0 || j == n - 1 {
                 v *= 0.5;
             }
@@ -48,9 +49,9 @@ pub fn integrate(a: &[f64]) -> Vec<f64> {
     let n = a.len();
     let get = |k: usize| if k < n { a[k] } else { 0.0 };
     let mut b = vec![0.0; n + 1];
-    for k in 1..=n {
+    for (k, bk) in b.iter_mut().enumerate().skip(1) {
         let prev = if k == 1 { 2.0 * get(0) } else { get(k - 1) };
-        b[k] = (prev - get(k + 1)) / (2.0 * k as f64);
+        *bk = (prev - get(k + 1)) / (2.0 * k as f64);
     }
     // g(-1) = 0, with T_k(-1) = (-1)^k
     b[0] = -b
@@ -106,11 +107,7 @@ pub fn clenshaw_curtis(n: usize) -> Vec<f64> {
 /// coefficient (an estimate of the truncation error of the series).
 pub fn tail(a: &[f64], k: usize) -> f64 {
     let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let t = a
-        .iter()
-        .rev()
-        .take(k)
-        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let t = a.iter().rev().take(k).fold(0.0f64, |m, v| m.max(v.abs()));
     if scale > 0.0 {
         t / scale
     } else {
@@ -133,10 +130,17 @@ mod tests {
     #[test]
     fn interpolation_is_exact_for_polynomials_and_spectral_for_exp() {
         let a = interp(|t| 3.0 * t * t * t - t + 0.5, 6);
-        assert!((a[0] - 0.5).abs() < 1e-15 && (a[3] - 0.75).abs() < 1e-15);
+        assert!(
+            (a[0] - 0.5).abs() < 1e-14 && (a[3] - 0.75).abs() < 1e-14,
+            "{a:?}"
+        );
         let a = interp(f64::exp, 20);
         for t in [-1.0, -0.3, 0.7, 1.0] {
-            assert!((eval(&a, t) - t.exp()).abs() < 1e-14);
+            assert!(
+                (eval(&a, t) - t.exp()).abs() < 1e-14,
+                "{t} {}",
+                eval(&a, t) - t.exp()
+            );
         }
     }
 

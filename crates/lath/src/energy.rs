@@ -74,7 +74,7 @@ impl Energy {
 
 /// `(-1)^n`.
 pub(crate) fn sign(n: usize) -> f64 {
-    if n % 2 == 0 {
+    if n.is_multiple_of(2) {
         1.0
     } else {
         -1.0

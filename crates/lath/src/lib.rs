@@ -30,10 +30,11 @@ pub mod cheb;
 mod curve;
 mod energy;
 mod error;
+mod grid;
 pub mod march;
 mod problem;
-pub mod solve;
 mod solution;
+pub mod solve;
 
 pub use curve::{PlaneCurve, PlaneState};
 pub use energy::Energy;

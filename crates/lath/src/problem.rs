@@ -114,7 +114,10 @@ fn check_finite(key: &str, v: f64) -> Result<(), Error> {
     if v.is_finite() {
         Ok(())
     } else {
-        Err(Error::input(key, format!("must be a finite number, got {v}")))
+        Err(Error::input(
+            key,
+            format!("must be a finite number, got {v}"),
+        ))
     }
 }
 
@@ -329,7 +332,10 @@ fn resolve_end(
         if slots[slot].is_some() {
             return Err(Error::input(
                 key,
-                format!("over-determined: {} and this give the same condition", keys[slot]),
+                format!(
+                    "over-determined: {} and this give the same condition",
+                    keys[slot]
+                ),
             ));
         }
         slots[slot] = Some(c);
@@ -360,7 +366,11 @@ fn resolve_end(
                 "over-determined: {given} of angle, moment and curvature derivatives are given, \
                  order {n} takes at most {} at each end (given: {})",
                 n + 1,
-                keys.iter().filter(|k| !k.is_empty()).cloned().collect::<Vec<_>>().join(", ")
+                keys.iter()
+                    .filter(|k| !k.is_empty())
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
         ));
     }
@@ -384,7 +394,7 @@ fn resolve_end(
         });
     }
     out.extend(slots.into_iter().flatten());
-    debug_assert_eq!(out.len(), n + 3);
+    debug_assert_eq!(out.len(), n + 2, "one vector and n + 1 scalar conditions");
     Ok(out)
 }
 

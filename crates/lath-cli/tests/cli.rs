@@ -1,0 +1,745 @@
+//! Integration tests: the `lath` binary on problem files.
+//!
+//! Tests marked "needs lath::march" or "needs lath::solve" exercise the core's integrator or
+//! boundary value solver; all others only need the core's input checks.
+
+use std::ffi::OsStr;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+use serde_json::Value;
+
+// ---------------------------------------------------------------------------------------------
+// Helpers.
+
+const R1_END: [f64; 2] = [0.5639404407930605, 0.6183675279793057];
+
+struct Run {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn run_with<I, S>(args: I, stdin: Option<&str>) -> Run
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_lath"));
+    cmd.args(args)
+        // A backtrace must not show even when asked for.
+        .env("RUST_BACKTRACE", "full")
+        .stdin(if stdin.is_some() {
+            Stdio::piped()
+        } else {
+            Stdio::null()
+        })
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let mut child = cmd.spawn().expect("the lath binary runs");
+    if let Some(input) = stdin {
+        child
+            .stdin
+            .take()
+            .unwrap()
+            .write_all(input.as_bytes())
+            .unwrap();
+    }
+    let out = child.wait_with_output().unwrap();
+    Run {
+        code: out
+            .status
+            .code()
+            .expect("lath exits, not killed by a signal"),
+        stdout: String::from_utf8(out.stdout).unwrap(),
+        stderr: String::from_utf8(out.stderr).unwrap(),
+    }
+}
+
+fn run<I, S>(args: I) -> Run
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<OsStr>,
+{
+    run_with(args, None)
+}
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name)
+}
+
+fn entries(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn json(text: &str) -> Value {
+    serde_json::from_str(text).unwrap_or_else(|e| panic!("not JSON ({e}): {text}"))
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+fn last_point(out: &Value) -> [f64; 2] {
+    let p = out["point"].as_array().unwrap().last().unwrap();
+    [f(&p[0]), f(&p[1])]
+}
+
+#[track_caller]
+fn assert_clean_stderr(r: &Run) {
+    assert!(
+        !r.stderr.contains("panicked") && !r.stderr.contains("backtrace"),
+        "{}",
+        r.stderr
+    );
+}
+
+/// Checks exit code 2, one line `lath: <file>: <prefix>...` on stderr and no curve on stdout.
+#[track_caller]
+fn assert_bad_input(r: &Run, file: &str, prefix: &str) {
+    assert_eq!(r.code, 2, "stderr: {}", r.stderr);
+    assert_eq!(r.stdout, "", "no curve on stdout");
+    assert_eq!(r.stderr.lines().count(), 1, "one line: {:?}", r.stderr);
+    let want = format!("lath: {file}: {prefix}");
+    assert!(
+        r.stderr.starts_with(&want),
+        "expected {want:?}, got {:?}",
+        r.stderr
+    );
+    assert_clean_stderr(r);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: exit 2, one line naming the key, nothing written.
+
+/// (subcommand, extension, file contents, what the message says after the file name).
+const BAD: &[(&str, &str, &str, &str)] = &[
+    // Non-finite numbers.
+    ("solve", "toml", "length = nan\n", "length: "),
+    ("solve", "toml", "length = inf\n", "length: "),
+    (
+        "solve",
+        "toml",
+        "length = 1\nstiffness = nan\n",
+        "stiffness: ",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[start]\npoint = [0, -inf]\n",
+        "start.point.y: ",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[end]\nangle = nan\n",
+        "end.angle: ",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[end]\ncurvature_rate = inf\n",
+        "end.curvature_rate: ",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[load]\nmoment = nan\n",
+        "load.moment: ",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\ncurvature = -inf\n",
+        "start.curvature: ",
+    ),
+    ("solve", "json", r#"{"length": 1e999}"#, "line 1, column "),
+    // Zero or negative length or stiffness (checked by lath itself).
+    ("solve", "toml", "length = 0\n", "length: "),
+    ("solve", "json", r#"{"length": -1}"#, "length: "),
+    ("march", "toml", "length = -2\n", "length: "),
+    (
+        "solve",
+        "toml",
+        "length = 1\nstiffness = 0\n",
+        "stiffness: ",
+    ),
+    (
+        "march",
+        "json",
+        r#"{"length": 1, "stiffness": -1}"#,
+        "stiffness: ",
+    ),
+    // End points farther apart than the length.
+    (
+        "solve",
+        "toml",
+        "length = 1\n[start]\npoint = [0, 0]\n[end]\npoint = [1.5, 0]\n",
+        "end.point: ",
+    ),
+    // Over-determined ends.
+    (
+        "solve",
+        "toml",
+        "length = 1\n[end]\nangle = 1\nmoment = 1\n",
+        "end.moment: ",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\norder = 1\n[start]\nangle = 0\ncurvature = 1\ncurvature_rate = 0\n\
+         moment = 1\n",
+        "start.moment: ",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[start]\npoint = [0, 0]\nangle = 0\ncurvature = 1\ncurvature_rate = 0\n",
+        "start: over-determined",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[start]\npoint = [0, 0]\nforce = [1, 0]\n",
+        "start.force: ",
+    ),
+    // 3-vectors and other wrong shapes.
+    (
+        "solve",
+        "toml",
+        "length = 1\n[start]\npoint = [0, 0, 0]\n",
+        "start.point: 3D problems are not supported yet",
+    ),
+    (
+        "march",
+        "json",
+        r#"{"length": 1, "load": {"force": [0, 0, 1]}}"#,
+        "load.force: 3D problems are not supported yet",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[end]\nforce = [1]\n",
+        "end.force: ",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[end]\ntangent = [0, 0]\n",
+        "end.tangent: ",
+    ),
+    ("solve", "toml", "length = \"one\"\n", "length: "),
+    // Malformed files.
+    (
+        "solve",
+        "toml",
+        "length = 1\n[start\npoint = [0, 0]\n",
+        "line 2, column ",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\nlength = 2\n",
+        "line 2, column ",
+    ),
+    (
+        "solve",
+        "json",
+        "{\"length\": 1,\n \"start\": {\"point\": [0, 0}}",
+        "line 2, column ",
+    ),
+    ("march", "json", "{\"length\": 1", "line 1, column "),
+    // Empty files.
+    ("solve", "toml", "", "length: "),
+    ("solve", "json", "", "length: "),
+    ("march", "toml", "\n\n", "length: "),
+    // Unknown keys.
+    (
+        "solve",
+        "toml",
+        "length = 1\n[start]\nfoo = 1\n",
+        "start.foo: ",
+    ),
+    ("solve", "json", r#"{"length": 1, "lenght": 1}"#, "lenght: "),
+    (
+        "march",
+        "toml",
+        "length = 1\n[load]\ntorque = 1\n",
+        "load.torque: ",
+    ),
+    // Tables of the other kind of problem.
+    (
+        "solve",
+        "toml",
+        "length = 1\n[load]\nmoment = 1\n",
+        "load: ",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[end]\npoint = [1, 0]\n",
+        "end: ",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\nmoment = 1\n",
+        "start.moment: ",
+    ),
+    // Settings.
+    ("solve", "toml", "length = 1\norder = 1.5\n", "order: "),
+    ("solve", "toml", "length = 1\norder = -1\n", "order: "),
+    (
+        "solve",
+        "toml",
+        "length = 1\norder = 1\nenergy = \"des\"\n",
+        "order: ",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\nenergy = \"spline\"\n",
+        "energy: ",
+    ),
+    ("solve", "toml", "length = 1\nsamples = 1\n", "samples: "),
+    (
+        "solve",
+        "toml",
+        "length = 1\ntolerance = 0\n",
+        "tolerance: ",
+    ),
+    // A file that is neither TOML nor JSON by name.
+    ("solve", "txt", "length = 1\n", "file: "),
+];
+
+#[test]
+fn bad_input_exits_2_naming_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    for (i, (cmd, ext, text, prefix)) in BAD.iter().enumerate() {
+        let file = dir.path().join(format!("bad{i}.{ext}"));
+        std::fs::write(&file, text).unwrap();
+        let name = file.display().to_string();
+
+        let r = run([*cmd, name.as_str()]);
+        assert_bad_input(&r, &name, prefix);
+
+        // With -o, in every format: nothing is left in the output directory.
+        let out_dir = tempfile::tempdir().unwrap();
+        for out_ext in ["json", "csv", "svg"] {
+            let out = out_dir.path().join(format!("out.{out_ext}"));
+            let r = run([
+                OsStr::new(cmd),
+                file.as_os_str(),
+                "-o".as_ref(),
+                out.as_os_str(),
+            ]);
+            assert_bad_input(&r, &name, prefix);
+        }
+        assert!(entries(out_dir.path()).is_empty(), "case {i}: {text:?}");
+    }
+}
+
+#[test]
+fn missing_or_unreadable_files_are_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("missing.toml");
+    let name = missing.display().to_string();
+    assert_bad_input(&run(["solve", name.as_str()]), &name, "cannot read: ");
+    let sub = dir.path().join("sub.json");
+    std::fs::create_dir(&sub).unwrap();
+    let name = sub.display().to_string();
+    assert_bad_input(&run(["march", name.as_str()]), &name, "cannot read: ");
+}
+
+#[test]
+fn standard_input_is_json() {
+    let r = run_with(
+        ["solve", "-"],
+        Some(r#"{"length": 1, "start": {"point": [1, 2, 3]}}"#),
+    );
+    assert_bad_input(&r, "-", "start.point: 3D");
+    let r = run_with(["march", "-"], Some("length = 1\n"));
+    assert_bad_input(&r, "-", "line 1, column ");
+}
+
+#[test]
+fn output_options_are_checked_before_solving() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.txt");
+    let problem = example("march-spiral.toml");
+    let r = run([
+        OsStr::new("march"),
+        problem.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert_bad_input(
+        &r,
+        &out.display().to_string(),
+        "cannot tell the output format",
+    );
+    assert!(entries(dir.path()).is_empty());
+
+    let r = run([OsStr::new("march"), problem.as_os_str(), "--comb".as_ref()]);
+    assert_eq!(r.code, 2);
+    assert_eq!(r.stdout, "");
+    assert!(r.stderr.starts_with("lath: --comb: "), "{}", r.stderr);
+
+    // clap's own usage errors also exit 2.
+    assert_eq!(run(["solve"]).code, 2);
+    assert_eq!(run(["solve", "x.toml", "--format", "png"]).code, 2);
+    assert_eq!(run(["--help"]).code, 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Batch.
+
+#[test]
+fn batch_reports_bad_lines_by_number_in_order() {
+    // Every line fails (in its own way), so this needs neither solver nor integrator.
+    let mut text = String::new();
+    let mut expected = Vec::new();
+    for n in 1..=40 {
+        if n % 7 == 0 {
+            text.push_str("   \n");
+        } else if n % 5 == 0 {
+            text.push_str("{\"length\": 1, \"start\": {\"point\": [0, 0, 0]}}\n");
+            expected.push((n, "start.point: 3D".to_string()));
+        } else if n % 11 == 0 {
+            text.push_str("{\"length\": 1,\n");
+            expected.push((n, "line 1, column ".to_string()));
+        } else {
+            text.push_str(&format!("{{\"length\": 1, \"bad_{n}\": 1}}\n"));
+            expected.push((n, format!("bad_{n}: unknown field")));
+        }
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("bad.jsonl");
+    std::fs::write(&file, &text).unwrap();
+
+    let check = |stdout: &str| {
+        let lines: Vec<&str> = stdout.lines().collect();
+        assert_eq!(lines.len(), expected.len());
+        for (line, (n, prefix)) in lines.iter().zip(&expected) {
+            assert!(line.starts_with("{\"line\":"), "{line}");
+            let v = json(line);
+            assert_eq!(v.as_object().unwrap().len(), 2, "{line}");
+            assert_eq!(v["line"], *n, "{line}");
+            let e = v["error"].as_str().unwrap();
+            assert!(e.starts_with(prefix.as_str()), "line {n}: {e}");
+        }
+    };
+    let r = run([OsStr::new("batch"), file.as_os_str()]);
+    assert_eq!(r.code, 1);
+    assert_clean_stderr(&r);
+    check(&r.stdout);
+
+    // The same from standard input, and atomically to -o.
+    let r = run_with(["batch", "-"], Some(&text));
+    assert_eq!(r.code, 1);
+    check(&r.stdout);
+    let out = dir.path().join("results.jsonl");
+    let r = run([
+        OsStr::new("batch"),
+        file.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert_eq!(r.code, 1);
+    assert_eq!(r.stdout, "");
+    check(&std::fs::read_to_string(&out).unwrap());
+    assert_eq!(entries(dir.path()), vec!["bad.jsonl", "results.jsonl"]);
+}
+
+#[test]
+fn batch_of_a_missing_file_is_bad_input() {
+    let r = run(["batch", "/nonexistent/problems.jsonl"]);
+    assert_bad_input(&r, "/nonexistent/problems.jsonl", "cannot read: ");
+}
+
+/// Needs lath::march.
+#[test]
+fn batch_of_good_lines_exits_0() {
+    let line = r#"{"length": 1.0, "samples": 3, "start": {"angle": 0.1, "curvature": 0.5, "curvature_rate": 3.0}, "load": {}}"#;
+    let text = format!("{line}\n\n{line}\n{line}\n");
+    let r = run_with(["batch", "-"], Some(&text));
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.stderr, "");
+    let lines: Vec<&str> = r.stdout.lines().collect();
+    assert_eq!(lines.len(), 3);
+    for l in lines {
+        let v = json(l);
+        assert_eq!(v["method"], "march");
+        assert_eq!(v["s"].as_array().unwrap().len(), 3);
+        let p = last_point(&v);
+        assert!((p[0] - R1_END[0]).abs() < 1e-9 && (p[1] - R1_END[1]).abs() < 1e-9);
+    }
+}
+
+/// Needs lath::solve and lath::march.
+#[test]
+fn batch_example_keeps_good_lines_around_a_bad_one() {
+    let r = run([OsStr::new("batch"), example("batch.jsonl").as_os_str()]);
+    assert_eq!(r.code, 1);
+    assert_clean_stderr(&r);
+    let lines: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(lines.len(), 5, "one result per non-blank line");
+    let methods: Vec<&str> = lines
+        .iter()
+        .map(|v| v["method"].as_str().unwrap_or("error"))
+        .collect();
+    assert_eq!(methods, ["solve", "march", "error", "solve", "march"]);
+    assert_eq!(lines[2]["line"], 4, "blank lines are counted");
+    assert!(lines[2]["error"]
+        .as_str()
+        .unwrap()
+        .starts_with("start.point: 3D"));
+    // The R1 solve and march.
+    for v in &lines[..2] {
+        assert!(f(&v["force"][0]).abs() < 1e-9 && f(&v["force"][1]).abs() < 1e-9);
+        assert!((f(&v["energy"]) - 4.5).abs() < 1e-9);
+        let p = last_point(v);
+        assert!((p[0] - R1_END[0]).abs() < 1e-9 && (p[1] - R1_END[1]).abs() < 1e-9);
+    }
+    assert_eq!(lines[3]["s"].as_array().unwrap().len(), 11);
+    assert_eq!(lines[4]["energy_kind"], "elastica");
+}
+
+// ---------------------------------------------------------------------------------------------
+// March (needs lath::march).
+
+/// Needs lath::march.
+#[test]
+fn march_spiral_json_reaches_the_r1_end() {
+    let r = run([
+        OsStr::new("march"),
+        example("march-spiral.toml").as_os_str(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.stderr, "");
+    let v = json(&r.stdout);
+    let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    let mut keys = keys;
+    keys.sort_unstable();
+    let mut want = vec![
+        "length",
+        "stiffness",
+        "energy_kind",
+        "method",
+        "converged",
+        "iterations",
+        "residual",
+        "error_estimate",
+        "nodes",
+        "notes",
+        "energy",
+        "force",
+        "moment0",
+        "s",
+        "point",
+        "tangent",
+        "angle",
+        "curvature",
+        "curvature_rate",
+        "moment",
+    ];
+    want.sort_unstable();
+    assert_eq!(keys, want);
+    assert_eq!(v["method"], "march");
+    assert_eq!(v["energy_kind"], "des");
+    assert_eq!(v["converged"], true);
+    assert_eq!(v["s"].as_array().unwrap().len(), 101);
+    let p = last_point(&v);
+    assert!((p[0] - R1_END[0]).abs() < 1e-9, "{p:?}");
+    assert!((p[1] - R1_END[1]).abs() < 1e-9, "{p:?}");
+    let angle = v["angle"].as_array().unwrap();
+    assert!((f(angle.last().unwrap()) - 2.1).abs() < 1e-9);
+    let kappa = v["curvature"].as_array().unwrap();
+    assert!((f(kappa.last().unwrap()) - 3.5).abs() < 1e-9);
+    assert!((f(&v["energy"]) - 4.5).abs() < 1e-8);
+}
+
+/// Needs lath::march.
+#[test]
+fn march_spiral_csv_reaches_the_r1_end() {
+    let r = run([
+        OsStr::new("march"),
+        example("march-spiral.toml").as_os_str(),
+        "--format".as_ref(),
+        "csv".as_ref(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut lines = r.stdout.lines();
+    assert_eq!(
+        lines.next(),
+        Some("s,x,y,angle,curvature,curvature_rate,moment")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 101);
+    assert!(rows.iter().all(|r| r.len() == 7));
+    let last = rows.last().unwrap();
+    assert_eq!(last[0], 1.0);
+    assert!((last[1] - R1_END[0]).abs() < 1e-9 && (last[2] - R1_END[1]).abs() < 1e-9);
+    assert_eq!(&rows[0][..4], &[0.0, 0.0, 0.0, 0.1]);
+}
+
+/// Needs lath::march.
+#[test]
+fn output_format_by_extension() {
+    let problem = example("march-spiral.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let write = |name: &str, extra: &[&str]| -> String {
+        let out = dir.path().join(name);
+        let mut args: Vec<&OsStr> = vec!["march".as_ref(), problem.as_os_str()];
+        args.extend(extra.iter().map(OsStr::new));
+        args.push("-o".as_ref());
+        args.push(out.as_os_str());
+        let r = run(args);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        assert_eq!(r.stdout, "", "-o writes nothing to stdout");
+        std::fs::read_to_string(&out).unwrap()
+    };
+    let j = write("out.json", &[]);
+    assert_eq!(json(&j)["method"], "march");
+    let c = write("out.csv", &[]);
+    assert!(c.starts_with("s,x,y,angle,curvature,curvature_rate,moment\n"));
+    let s = write("out.svg", &[]);
+    assert!(s.starts_with("<?xml") && s.contains("<svg") && s.trim_end().ends_with("</svg>"));
+    assert!(s.contains("id=\"curve\"") && !s.contains("id=\"comb\""));
+    let s = write("comb.svg", &["--comb"]);
+    assert!(s.contains("id=\"comb\""));
+    // -o - is standard output.
+    let r = run([
+        OsStr::new("march"),
+        problem.as_os_str(),
+        "-o".as_ref(),
+        "-".as_ref(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(json(&r.stdout)["method"], "march");
+    // --format wins over the extension.
+    let c = write("really-csv.json", &["--format", "csv"]);
+    assert!(c.starts_with("s,x,"));
+    // Overwriting is atomic and leaves no temporary files.
+    let j = write("out.json", &["--format", "json"]);
+    assert_eq!(json(&j)["method"], "march");
+    assert_eq!(
+        entries(dir.path()),
+        vec![
+            "comb.svg",
+            "out.csv",
+            "out.json",
+            "out.svg",
+            "really-csv.json"
+        ]
+    );
+}
+
+/// Needs lath::march.
+#[test]
+fn unwritable_output_exits_1_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("missing/out.json");
+    let r = run([
+        OsStr::new("march"),
+        example("march-spiral.toml").as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert_eq!(r.code, 1);
+    assert_eq!(r.stdout, "");
+    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    assert!(r.stderr.contains("cannot write"), "{}", r.stderr);
+    assert!(entries(dir.path()).is_empty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Solve (needs lath::solve).
+
+fn solve_example(name: &str) -> Value {
+    let r = run([OsStr::new("solve"), example(name).as_os_str()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.stderr, "");
+    let v = json(&r.stdout);
+    assert_eq!(v["method"], "solve");
+    assert_eq!(v["converged"], true);
+    v
+}
+
+/// Needs lath::solve.
+#[test]
+fn euler_spiral_has_no_force_no_moment_and_energy_4_5() {
+    let v = solve_example("euler-spiral.toml");
+    assert!(f(&v["force"][0]).abs() < 1e-9, "{}", v["force"]);
+    assert!(f(&v["force"][1]).abs() < 1e-9, "{}", v["force"]);
+    assert!(f(&v["moment0"]).abs() < 1e-9, "{}", v["moment0"]);
+    assert!((f(&v["energy"]) - 4.5).abs() < 1e-9, "{}", v["energy"]);
+    let p = last_point(&v);
+    assert!((p[0] - R1_END[0]).abs() < 1e-9 && (p[1] - R1_END[1]).abs() < 1e-9);
+    // kappa' = 3 along the clothoid, though the file does not prescribe it.
+    for k in v["curvature_rate"].as_array().unwrap() {
+        assert!((f(k) - 3.0).abs() < 1e-8, "{k}");
+    }
+}
+
+/// Needs lath::solve.
+#[test]
+fn buckled_example_is_the_r3_arch() {
+    let v = solve_example("buckled.toml");
+    // NUMERICS R3, d = 0.5, symmetric branch.
+    let p = -f(&v["force"][0]);
+    assert!((p - 5407.9201640).abs() < 1e-6 * 5407.92, "P = {p}");
+    assert!((f(&v["moment0"]).abs() - 1112.2703874).abs() < 1e-6 * 1112.27);
+    let mid = &v["point"][100]; // 201 samples
+    assert!((f(&mid[1]).abs() - 0.3459473241).abs() < 1e-8, "{mid}");
+}
+
+/// Needs lath::solve.
+#[test]
+fn transition_example_meets_the_design_conditions() {
+    let v = solve_example("transition.toml");
+    let angle = v["angle"].as_array().unwrap();
+    assert!(f(&angle[0]).abs() < 1e-9, "start heading {}", angle[0]);
+    let end = f(angle.last().unwrap());
+    assert!((end - 100.0 / 600.0).abs() < 1e-9, "end angle {end}");
+    let rate = v["curvature_rate"].as_array().unwrap();
+    assert!(f(&rate[0]).abs() < 1e-12 && f(rate.last().unwrap()).abs() < 1e-12);
+    let kappa = v["curvature"].as_array().unwrap();
+    assert!((f(kappa.last().unwrap()) - 1.0 / 300.0).abs() < 1e-12);
+}
+
+/// Needs lath::solve (that it reports an unattainable tolerance as a failure).
+#[test]
+fn numerical_failure_exits_1_and_prints_no_curve() {
+    let text = std::fs::read_to_string(example("euler-spiral.toml"))
+        .unwrap()
+        .replace("energy = \"des\"", "energy = \"des\"\ntolerance = 1e-300");
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("hopeless.toml");
+    std::fs::write(&file, text).unwrap();
+    let out = dir.path().join("out.svg");
+    for with_output in [false, true] {
+        let mut args: Vec<&OsStr> = vec!["solve".as_ref(), file.as_os_str()];
+        if with_output {
+            args.extend(["-o".as_ref(), out.as_os_str()]);
+        }
+        let r = run(args);
+        assert_eq!(r.code, 1, "{}", r.stderr);
+        assert_eq!(r.stdout, "");
+        assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+        let want = format!("lath: {}: solve failed: ", file.display());
+        assert!(r.stderr.starts_with(&want), "{}", r.stderr);
+        assert_clean_stderr(&r);
+    }
+    assert_eq!(entries(dir.path()), vec!["hopeless.toml"]);
+}

@@ -1,0 +1,169 @@
+//! The result of a solve or march as data: JSON (the contract for other tools) and CSV.
+
+use lath::{PlaneCurve, Solution};
+use serde::{Deserialize, Serialize};
+
+/// Which computation produced a result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// The boundary value solver, `lath::solve`.
+    Solve,
+    /// The marching integrator, `lath::march`.
+    March,
+}
+
+impl Method {
+    /// `"solve"` or `"march"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Solve => "solve",
+            Method::March => "march",
+        }
+    }
+}
+
+/// A computed curve as data, sampled uniformly in arc length (both ends included).
+///
+/// Serialised to JSON with exactly these keys, which other tools rely on. Non-finite numbers
+/// (which a converged solution does not have) are written as `null` and read back as NaN.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// Arc length `L`.
+    pub length: f64,
+    /// Bending stiffness `beta`.
+    pub stiffness: f64,
+    /// The energy measure (`lath::Energy::name`: `des`, `elastica`, `des-alt`, `order-n`).
+    pub energy_kind: String,
+    /// How the curve was computed.
+    pub method: Method,
+    /// Whether the solver met its conditions.
+    pub converged: bool,
+    /// Newton iterations or integration steps.
+    pub iterations: usize,
+    /// Largest residual of the discrete equations.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub residual: f64,
+    /// Estimated position error relative to the length.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub error_estimate: f64,
+    /// Collocation nodes or integration steps.
+    pub nodes: usize,
+    /// Choices the solver made (gauge fixing) or how it found the solution.
+    pub notes: Vec<String>,
+    /// The strain energy.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub energy: f64,
+    /// The constant internal force `[Fx, Fy]`.
+    pub force: [f64; 2],
+    /// The internal moment at the start, `M(0)`.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub moment0: f64,
+    /// Arc length of each sample.
+    pub s: Vec<f64>,
+    /// Position `[x, y]` of each sample.
+    pub point: Vec<[f64; 2]>,
+    /// Unit tangent `[tx, ty]` of each sample.
+    pub tangent: Vec<[f64; 2]>,
+    /// Tangent angle (radians, continuous) of each sample.
+    pub angle: Vec<f64>,
+    /// Signed curvature `kappa` of each sample.
+    pub curvature: Vec<f64>,
+    /// Curvature rate `kappa'` of each sample.
+    pub curvature_rate: Vec<f64>,
+    /// Internal moment `M(s)` of each sample.
+    pub moment: Vec<f64>,
+}
+
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+impl Output {
+    /// Samples `solution` at `samples` points uniform in arc length (`samples >= 2`; fewer
+    /// are taken as 2).
+    pub fn new<C: PlaneCurve>(solution: &Solution<C>, method: Method, samples: usize) -> Self {
+        let states = solution.curve.samples(samples.max(2));
+        let r = &solution.report;
+        Output {
+            length: solution.curve.length(),
+            stiffness: solution.stiffness,
+            energy_kind: solution.energy_kind.name(),
+            method,
+            converged: r.converged,
+            iterations: r.iterations,
+            residual: r.residual,
+            error_estimate: r.error_estimate,
+            nodes: r.nodes,
+            notes: r.notes.clone(),
+            energy: solution.energy,
+            force: solution.force,
+            moment0: solution.moment0(),
+            s: states.iter().map(|st| st.s).collect(),
+            point: states.iter().map(|st| st.point).collect(),
+            tangent: states.iter().map(|st| st.tangent()).collect(),
+            angle: states.iter().map(|st| st.angle).collect(),
+            curvature: states.iter().map(|st| st.curvature[0]).collect(),
+            curvature_rate: states.iter().map(|st| st.curvature[1]).collect(),
+            moment: states.iter().map(|st| st.moment).collect(),
+        }
+    }
+
+    /// Whether every number in the result is finite.
+    pub fn is_finite(&self) -> bool {
+        let scalars = [
+            self.length,
+            self.stiffness,
+            self.energy,
+            self.force[0],
+            self.force[1],
+            self.moment0,
+        ];
+        let vectors = self.point.iter().chain(&self.tangent).flatten();
+        let series = [
+            &self.s,
+            &self.angle,
+            &self.curvature,
+            &self.curvature_rate,
+            &self.moment,
+        ];
+        scalars.iter().chain(vectors).all(|v| v.is_finite())
+            && series.iter().all(|v| v.iter().all(|x| x.is_finite()))
+    }
+
+    /// Pretty-printed JSON with a final newline. Numbers are written in the shortest form that
+    /// reads back to the same `f64`.
+    pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).expect("an Output always serialises");
+        s.push('\n');
+        s
+    }
+
+    /// Compact JSON on one line, without a newline (one line of `lath batch`).
+    pub fn to_json_line(&self) -> String {
+        serde_json::to_string(self).expect("an Output always serialises")
+    }
+
+    /// CSV: the header `s,x,y,angle,curvature,curvature_rate,moment`, then one row per sample.
+    /// Numbers are written in the shortest form that reads back to the same `f64` (Rust's
+    /// `{:?}`: `0.1`, `1.0`, `1e-7`).
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from("s,x,y,angle,curvature,curvature_rate,moment\n");
+        for i in 0..self.s.len() {
+            let row = [
+                self.s[i],
+                self.point[i][0],
+                self.point[i][1],
+                self.angle[i],
+                self.curvature[i],
+                self.curvature_rate[i],
+                self.moment[i],
+            ];
+            let row: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
+            out.push_str(&row.join(","));
+            out.push('\n');
+        }
+        out
+    }
+}

@@ -1,0 +1,220 @@
+//! SVG drawing of a curve: cubic Beziers fitted to the curve, optionally a curvature comb.
+
+use kurbo::{
+    fit_to_bezpath, BezPath, CurveFitSample, ParamCurveFit, PathEl, Point, Rect, Shape, Vec2,
+};
+use lath::PlaneCurve;
+
+use crate::Error;
+
+/// Accuracy of the Bezier fit, relative to the curve's length.
+pub const FIT_ACCURACY: f64 = 1e-4;
+
+/// What to draw besides the curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SvgOptions {
+    /// Draw a curvature comb: at each of `comb_teeth` points uniform in arc length, a tooth
+    /// along the normal of length proportional to the curvature, on the convex side of the
+    /// curve (away from the centre of curvature), the tips joined by the comb's outline.
+    pub comb: bool,
+    /// Number of teeth of the comb (at least 2).
+    pub comb_teeth: usize,
+    /// Width in pixels of the larger side of the drawing.
+    pub size_px: f64,
+}
+
+impl Default for SvgOptions {
+    fn default() -> Self {
+        SvgOptions {
+            comb: false,
+            comb_teeth: 101,
+            size_px: 800.0,
+        }
+    }
+}
+
+/// A [`PlaneCurve`] as kurbo sees it: parameter `t` in `[0, 1]` is arc length `t L`.
+pub struct FitCurve<'a, C> {
+    curve: &'a C,
+    length: f64,
+}
+
+impl<'a, C: PlaneCurve> FitCurve<'a, C> {
+    /// Wraps `curve`.
+    pub fn new(curve: &'a C) -> Self {
+        FitCurve {
+            curve,
+            length: curve.length(),
+        }
+    }
+
+    fn point_tangent(&self, t: f64) -> (Point, Vec2) {
+        let st = self.curve.eval(t * self.length);
+        let [tx, ty] = st.tangent();
+        (Point::new(st.point[0], st.point[1]), Vec2::new(tx, ty))
+    }
+}
+
+impl<C: PlaneCurve> ParamCurveFit for FitCurve<'_, C> {
+    fn sample_pt_tangent(&self, t: f64, _sign: f64) -> CurveFitSample {
+        let (p, tangent) = self.point_tangent(t);
+        CurveFitSample { p, tangent }
+    }
+
+    fn sample_pt_deriv(&self, t: f64) -> (Point, Vec2) {
+        let (p, tangent) = self.point_tangent(t);
+        (p, tangent * self.length)
+    }
+
+    /// An arc-length parametrised curve of a smooth energy minimiser has no cusps.
+    fn break_cusp(&self, _range: std::ops::Range<f64>) -> Option<f64> {
+        None
+    }
+}
+
+/// Fits cubic Beziers to `curve` to within [`FIT_ACCURACY`] times its length (kurbo's
+/// `fit_to_bezpath`), in the curve's own (mathematical, y up) coordinates.
+///
+/// Fails, instead of fitting, if the curve has a non-finite length or point: the fit would
+/// not end.
+pub fn fit_curve<C: PlaneCurve>(curve: &C) -> Result<BezPath, Error> {
+    let length = curve.length();
+    if !(length.is_finite() && length > 0.0) {
+        return Err(Error::Output(format!(
+            "cannot draw a curve of length {length}"
+        )));
+    }
+    let finite = curve
+        .samples(257)
+        .iter()
+        .all(|st| st.point.iter().all(|v| v.is_finite()) && st.angle.is_finite());
+    if !finite {
+        return Err(Error::Output(
+            "cannot draw a curve with non-finite coordinates".into(),
+        ));
+    }
+    Ok(fit_to_bezpath(&FitCurve::new(curve), FIT_ACCURACY * length))
+}
+
+/// Writes numbers for SVG: plain decimals (no exponent), full precision, with round-off
+/// below `eps` (a tiny fraction of the drawing's size) written as 0.
+struct Num {
+    eps: f64,
+}
+
+impl Num {
+    fn num(&self, v: f64) -> String {
+        let v = if v.abs() < self.eps { 0.0 } else { v };
+        format!("{v}")
+    }
+
+    fn pt(&self, p: Point) -> String {
+        format!("{},{}", self.num(p.x), self.num(p.y))
+    }
+
+    /// SVG path data of `path` (moves, lines and cubics).
+    fn path(&self, path: &BezPath) -> String {
+        let mut d = Vec::new();
+        for el in path.elements() {
+            d.push(match *el {
+                PathEl::MoveTo(p) => format!("M{}", self.pt(p)),
+                PathEl::LineTo(p) => format!("L{}", self.pt(p)),
+                PathEl::QuadTo(p1, p2) => format!("Q{} {}", self.pt(p1), self.pt(p2)),
+                PathEl::CurveTo(p1, p2, p3) => {
+                    format!("C{} {} {}", self.pt(p1), self.pt(p2), self.pt(p3))
+                }
+                PathEl::ClosePath => "Z".to_string(),
+            });
+        }
+        d.join(" ")
+    }
+}
+
+/// Draws `curve` as SVG. The drawing is in the curve's coordinates with the y axis pointing
+/// up (a `scale(1,-1)` group), so it looks as the mathematics says; the view box has a margin
+/// of 5% of the larger side, and the stroke width is relative to that side.
+pub fn to_svg<C: PlaneCurve>(curve: &C, options: &SvgOptions) -> Result<String, Error> {
+    let path = fit_curve(curve)?;
+    let mut bbox = path.bounding_box();
+    let size0 = bbox.width().max(bbox.height());
+    let size0 = if size0 > 0.0 { size0 } else { curve.length() };
+
+    // The comb: teeth from the curve to the tips, and the outline through the tips.
+    let mut teeth = BezPath::new();
+    let mut outline = BezPath::new();
+    if options.comb {
+        let states = curve.samples(options.comb_teeth.max(2));
+        let kmax = states
+            .iter()
+            .map(|st| st.curvature[0].abs())
+            .fold(0.0, f64::max);
+        if kmax > 0.0 && kmax.is_finite() {
+            let scale = 0.2 * size0 / kmax;
+            for (i, st) in states.iter().enumerate() {
+                let p = Point::new(st.point[0], st.point[1]);
+                let [tx, ty] = st.tangent();
+                // The left normal points to the centre of curvature where kappa > 0.
+                let normal = Vec2::new(-ty, tx);
+                let tip = p - normal * (scale * st.curvature[0]);
+                bbox = bbox.union(Rect::from_points(tip, tip));
+                teeth.move_to(p);
+                teeth.line_to(tip);
+                if i == 0 {
+                    outline.move_to(tip);
+                } else {
+                    outline.line_to(tip);
+                }
+            }
+        }
+    }
+
+    let size = bbox.width().max(bbox.height());
+    let size = if size > 0.0 { size } else { size0 };
+    let margin = 0.05 * size;
+    let (vx, vy) = (bbox.x0 - margin, -bbox.y1 - margin);
+    let (vw, vh) = (bbox.width() + 2.0 * margin, bbox.height() + 2.0 * margin);
+    let big = vw.max(vh);
+    let (wpx, hpx) = (options.size_px * vw / big, options.size_px * vh / big);
+    let stroke = 0.004 * size;
+    let f = Num { eps: 1e-15 * size };
+
+    let mut svg = String::new();
+    svg.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    svg.push_str(&format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.1}\" height=\"{:.1}\" \
+         viewBox=\"{} {} {} {}\">\n",
+        wpx,
+        hpx,
+        f.num(vx),
+        f.num(vy),
+        f.num(vw),
+        f.num(vh)
+    ));
+    svg.push_str(&format!(
+        "  <title>lath curve, length {}</title>\n",
+        curve.length()
+    ));
+    svg.push_str(
+        "  <g transform=\"scale(1,-1)\" fill=\"none\" stroke-linecap=\"round\" \
+         stroke-linejoin=\"round\">\n",
+    );
+    if !teeth.elements().is_empty() {
+        svg.push_str(&format!(
+            "    <path id=\"comb-teeth\" d=\"{}\" stroke=\"#d05050\" stroke-width=\"{}\"/>\n",
+            f.path(&teeth),
+            f.num(0.4 * stroke)
+        ));
+        svg.push_str(&format!(
+            "    <path id=\"comb\" d=\"{}\" stroke=\"#d05050\" stroke-width=\"{}\"/>\n",
+            f.path(&outline),
+            f.num(0.6 * stroke)
+        ));
+    }
+    svg.push_str(&format!(
+        "    <path id=\"curve\" d=\"{}\" stroke=\"#202020\" stroke-width=\"{}\"/>\n",
+        f.path(&path),
+        f.num(stroke)
+    ));
+    svg.push_str("  </g>\n</svg>\n");
+    Ok(svg)
+}

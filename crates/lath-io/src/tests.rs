@@ -1,0 +1,889 @@
+//! Unit tests of parsing and the output formats.
+
+use std::f64::consts::{PI, TAU};
+use std::path::Path;
+
+use lath::{Energy, PlaneCurve, PlaneState, Report, Solution, N_DERIV};
+
+use crate::*;
+
+// ---------------------------------------------------------------------------------------------
+// Helpers.
+
+const R1_TOML: &str = r#"
+length = 1.0
+energy = "des"
+[start]
+point = [0.0, 0.0]
+angle = 0.1
+curvature = 0.5
+curvature_rate = 3.0
+[end]
+point = [0.5639404407930605, 0.6183675279793057]
+angle = 2.1
+curvature = 3.5
+curvature_rate = 3.0
+"#;
+
+const R1_JSON: &str = r#"{
+  "length": 1.0, "energy": "des",
+  "start": {"point": [0.0, 0.0], "angle": 0.1, "curvature": 0.5, "curvature_rate": 3.0},
+  "end": {"point": [0.5639404407930605, 0.6183675279793057], "angle": 2.1,
+          "curvature": 3.5, "curvature_rate": 3.0}
+}"#;
+
+fn toml_err(text: &str) -> Error {
+    parse_solve(text, InputFormat::Toml).expect_err(text)
+}
+
+fn json_err(text: &str) -> Error {
+    parse_solve(text, InputFormat::Json).expect_err(text)
+}
+
+fn march_err(text: &str) -> Error {
+    parse_march(text, InputFormat::Toml).expect_err(text)
+}
+
+#[track_caller]
+fn assert_key(e: &Error, key: &str) {
+    match e {
+        Error::Input { key: k, reason } => {
+            assert_eq!(k, key, "reason: {reason}");
+            assert!(!reason.is_empty());
+        }
+        other => panic!("expected an input error for `{key}`, got {other:?}"),
+    }
+}
+
+fn reason(e: &Error) -> &str {
+    match e {
+        Error::Input { reason, .. } => reason,
+        other => panic!("not an input error: {other:?}"),
+    }
+}
+
+/// The clothoid `lambda = a + k0 s + k1 s^2 / 2` from the origin (R1 with a = 0.1, k0 = 0.5,
+/// k1 = 3), positions by composite 8-point Gauss-Legendre quadrature.
+#[derive(Clone, Debug)]
+struct Clothoid {
+    a: f64,
+    k0: f64,
+    k1: f64,
+    length: f64,
+}
+
+const GL8: [(f64, f64); 8] = [
+    (-0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
+    (-0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
+    (-0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (-0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
+];
+
+impl Clothoid {
+    fn r1() -> Self {
+        Clothoid {
+            a: 0.1,
+            k0: 0.5,
+            k1: 3.0,
+            length: 1.0,
+        }
+    }
+    fn angle(&self, s: f64) -> f64 {
+        self.a + self.k0 * s + 0.5 * self.k1 * s * s
+    }
+}
+
+impl PlaneCurve for Clothoid {
+    fn length(&self) -> f64 {
+        self.length
+    }
+    fn eval(&self, s: f64) -> PlaneState {
+        let s = s.clamp(0.0, self.length);
+        let panels = 32;
+        let h = s / panels as f64;
+        let (mut x, mut y) = (0.0, 0.0);
+        for p in 0..panels {
+            let mid = (p as f64 + 0.5) * h;
+            for (xi, w) in GL8 {
+                let a = self.angle(mid + 0.5 * h * xi);
+                x += 0.5 * h * w * a.cos();
+                y += 0.5 * h * w * a.sin();
+            }
+        }
+        let mut curvature = [0.0; N_DERIV];
+        curvature[0] = self.k0 + self.k1 * s;
+        curvature[1] = self.k1;
+        PlaneState {
+            s,
+            point: [x, y],
+            angle: self.angle(s),
+            curvature,
+            moment: 0.0,
+        }
+    }
+}
+
+fn solution<C: PlaneCurve>(curve: C) -> Solution<C> {
+    Solution {
+        curve,
+        energy_kind: Energy::DES,
+        stiffness: 1.0,
+        force: [0.0, 0.0],
+        energy: 4.5,
+        report: Report {
+            converged: true,
+            iterations: 5,
+            residual: 1.25e-15,
+            error_estimate: 3e-14,
+            nodes: 24,
+            notes: vec!["a note".into()],
+        },
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Parsing: the good cases.
+
+#[test]
+fn r1_toml_maps_to_the_core_problem() {
+    let input = parse_solve(R1_TOML, InputFormat::Toml).unwrap();
+    let p = input.problem;
+    assert_eq!(p.length, 1.0);
+    assert_eq!(p.stiffness, 1.0);
+    assert_eq!(p.energy, Energy::DES);
+    assert_eq!(p.start.point, Some([0.0, 0.0]));
+    assert_eq!(p.start.angle, Some(0.1));
+    assert_eq!(p.start.curvature[0], Some(0.5));
+    assert_eq!(p.start.curvature[1], Some(3.0));
+    assert!(p.start.curvature[2..].iter().all(Option::is_none));
+    assert_eq!(p.start.force, None);
+    assert_eq!(p.start.moment, None);
+    assert_eq!(p.end.point, Some([0.5639404407930605, 0.6183675279793057]));
+    assert_eq!(p.end.angle, Some(2.1));
+    assert_eq!(p.end.curvature[0], Some(3.5));
+    assert_eq!(p.end.curvature[1], Some(3.0));
+    assert_eq!(input.samples, DEFAULT_SAMPLES);
+    assert_eq!(input.tolerance, DEFAULT_TOLERANCE);
+    assert_eq!(input.params().tolerance, 1e-10);
+}
+
+#[test]
+fn json_reads_the_same_schema() {
+    let t = parse_solve(R1_TOML, InputFormat::Toml).unwrap();
+    let j = parse_solve(R1_JSON, InputFormat::Json).unwrap();
+    assert_eq!(t, j);
+    // null is an absent value in JSON.
+    let j = parse_solve(r#"{"length": 2, "stiffness": null}"#, InputFormat::Json).unwrap();
+    assert_eq!(j.problem.stiffness, 1.0);
+}
+
+#[test]
+fn settings_and_energies() {
+    let p = |t: &str| parse_solve(t, InputFormat::Toml).unwrap();
+    let i = p("length = 2\nstiffness = 3\nsamples = 7\ntolerance = 1e-6\n");
+    assert_eq!(
+        (
+            i.problem.length,
+            i.problem.stiffness,
+            i.samples,
+            i.tolerance
+        ),
+        (2.0, 3.0, 7, 1e-6)
+    );
+    assert_eq!(
+        p("length = 1\nenergy = \"elastica\"").problem.energy,
+        Energy::ELASTICA
+    );
+    assert_eq!(
+        p("length = 1\nenergy = \"des-alt\"").problem.energy,
+        Energy::DesAlt
+    );
+    assert_eq!(
+        p("length = 1\nenergy = \"des\"").problem.energy,
+        Energy::DES
+    );
+    assert_eq!(
+        p("length = 1\nenergy = \"order-3\"").problem.energy,
+        Energy::Order(3)
+    );
+    assert_eq!(p("length = 1\norder = 0").problem.energy, Energy::ELASTICA);
+    assert_eq!(p("length = 1\norder = 1").problem.energy, Energy::DES);
+    assert_eq!(p("length = 1\norder = 2").problem.energy, Energy::Order(2));
+    assert_eq!(p("length = 1").problem.energy, Energy::DES);
+}
+
+#[test]
+fn curvature_derivatives_map_to_j_plus_one() {
+    let i = parse_solve(
+        "length = 1\norder = 3\n[start]\ncurvature = 1\ncurvature_derivatives = [2, 3, 4]\n\
+         [end]\ncurvature_rate = 5\ncurvature_derivatives = []\nforce = [1, 2]\nmoment = 0.5",
+        InputFormat::Toml,
+    )
+    .unwrap();
+    let c = i.problem.start.curvature;
+    assert_eq!(&c[..5], &[Some(1.0), Some(2.0), Some(3.0), Some(4.0), None]);
+    assert_eq!(i.problem.end.curvature[1], Some(5.0));
+    assert_eq!(i.problem.end.force, Some([1.0, 2.0]));
+    assert_eq!(i.problem.end.moment, Some(0.5));
+}
+
+#[test]
+fn march_problem_defaults_and_loads() {
+    let m = parse_march("length = 1", InputFormat::Toml).unwrap();
+    assert_eq!(m.problem.point, [0.0, 0.0]);
+    assert_eq!(m.problem.angle, 0.0);
+    assert_eq!(m.problem.curvature, [0.0; N_DERIV]);
+    assert_eq!(m.problem.force, [0.0, 0.0]);
+    assert_eq!(m.problem.moment, 0.0);
+    assert_eq!(m.params().tolerance, 1e-10);
+
+    let m = parse_march(
+        "length = 2\nstiffness = 4\n[start]\npoint = [1, 2]\nangle = 0.1\ncurvature = 0.5\n\
+         curvature_rate = 3\n[load]\nforce = [-1.5, 0.25]\nmoment = 0.75",
+        InputFormat::Toml,
+    )
+    .unwrap();
+    let p = m.problem;
+    assert_eq!((p.length, p.stiffness, p.energy), (2.0, 4.0, Energy::DES));
+    assert_eq!((p.point, p.angle), ([1.0, 2.0], 0.1));
+    assert_eq!(&p.curvature[..3], &[0.5, 3.0, 0.0]);
+    assert_eq!((p.force, p.moment), ([-1.5, 0.25], 0.75));
+
+    // Order 2 marches from kappa .. kappa'''.
+    let m = parse_march(
+        "length = 1\norder = 2\n[start]\ntangent = [0, 2]\ncurvature_derivatives = [1, 2, 3]",
+        InputFormat::Toml,
+    )
+    .unwrap();
+    assert_eq!(m.problem.angle, PI / 2.0);
+    assert_eq!(&m.problem.curvature[..5], &[0.0, 1.0, 2.0, 3.0, 0.0]);
+}
+
+#[test]
+fn parse_any_tells_march_by_load() {
+    let j = r#"{"length": 1, "load": {}}"#;
+    assert!(matches!(
+        parse_any(j, InputFormat::Json),
+        Ok(ProblemInput::March(_))
+    ));
+    let j = r#"{"length": 1, "end": {"point": [0.5, 0]}}"#;
+    assert!(matches!(
+        parse_any(j, InputFormat::Json),
+        Ok(ProblemInput::Solve(_))
+    ));
+    let j = r#"{"length": 1, "end": {}, "load": {}}"#;
+    assert_key(&parse_any(j, InputFormat::Json).unwrap_err(), "end");
+}
+
+#[test]
+fn input_format_by_extension() {
+    let f = |p: &str| InputFormat::from_path(Path::new(p));
+    assert_eq!(f("a/b.toml").unwrap(), InputFormat::Toml);
+    assert_eq!(f("b.TOML").unwrap(), InputFormat::Toml);
+    assert_eq!(f("b.json").unwrap(), InputFormat::Json);
+    assert_eq!(f("-").unwrap(), InputFormat::Json);
+    assert_key(&f("b.txt").unwrap_err(), "file");
+    assert_key(&f("b").unwrap_err(), "file");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Parsing: every error names its key.
+
+#[test]
+fn non_finite_numbers_name_their_key() {
+    assert_key(&toml_err("length = nan"), "length");
+    assert_key(&toml_err("length = inf"), "length");
+    assert_key(&toml_err("length = 1\nstiffness = -inf"), "stiffness");
+    assert_key(&toml_err("length = 1\ntolerance = nan"), "tolerance");
+    assert_key(
+        &toml_err("length = 1\n[start]\npoint = [0, nan]"),
+        "start.point.y",
+    );
+    assert_key(
+        &toml_err("length = 1\n[end]\npoint = [inf, 0]"),
+        "end.point.x",
+    );
+    assert_key(&toml_err("length = 1\n[start]\nangle = nan"), "start.angle");
+    assert_key(
+        &toml_err("length = 1\n[end]\ntangent = [nan, 1]"),
+        "end.tangent.x",
+    );
+    assert_key(
+        &toml_err("length = 1\n[end]\ncurvature = -inf"),
+        "end.curvature",
+    );
+    assert_key(
+        &toml_err("length = 1\n[end]\ncurvature_rate = nan"),
+        "end.curvature_rate",
+    );
+    assert_key(
+        &toml_err("length = 1\n[end]\ncurvature_derivatives = [1, nan]"),
+        "end.curvature_derivatives[1]",
+    );
+    assert_key(
+        &toml_err("length = 1\n[end]\nforce = [0, inf]"),
+        "end.force.y",
+    );
+    assert_key(&toml_err("length = 1\n[end]\nmoment = nan"), "end.moment");
+    assert_key(
+        &march_err("length = 1\n[load]\nmoment = nan"),
+        "load.moment",
+    );
+    assert_key(
+        &march_err("length = 1\n[load]\nforce = [nan, 0]"),
+        "load.force.x",
+    );
+    assert_key(
+        &march_err("length = 1\n[start]\npoint = [0, inf]"),
+        "start.point.y",
+    );
+    assert_key(&toml_err("length = 1\norder = nan"), "order");
+    assert_key(&toml_err("length = 1\nsamples = inf"), "samples");
+    assert!(reason(&toml_err("length = nan")).contains("finite"));
+}
+
+#[test]
+fn vectors_must_have_two_components() {
+    let e = toml_err("length = 1\n[start]\npoint = [0, 0, 0]");
+    assert_key(&e, "start.point");
+    assert!(reason(&e).contains("3D problems are not supported yet"));
+    let e = json_err(r#"{"length": 1, "end": {"tangent": [1, 0, 0]}}"#);
+    assert_key(&e, "end.tangent");
+    assert!(reason(&e).contains("3D"));
+    assert_key(&toml_err("length = 1\n[end]\nforce = [1]"), "end.force");
+    assert_key(&toml_err("length = 1\n[end]\npoint = []"), "end.point");
+    assert_key(
+        &toml_err("length = 1\n[end]\npoint = [1, 2, 3, 4]"),
+        "end.point",
+    );
+    assert_key(
+        &march_err("length = 1\n[load]\nforce = [1, 2, 3]"),
+        "load.force",
+    );
+    assert_key(&toml_err("length = 1\n[end]\npoint = 3"), "end.point");
+    assert_key(
+        &toml_err("length = 1\n[end]\npoint = [1, \"a\"]"),
+        "end.point[1]",
+    );
+}
+
+#[test]
+fn tangent_errors() {
+    assert_key(
+        &toml_err("length = 1\n[start]\ntangent = [0, 0]"),
+        "start.tangent",
+    );
+    assert_key(
+        &toml_err("length = 1\n[end]\ntangent = [0.0, -0.0]"),
+        "end.tangent",
+    );
+    let e = toml_err("length = 1\n[end]\nangle = 1\ntangent = [1, 0]");
+    assert_key(&e, "end.tangent");
+    assert!(reason(&e).contains("not both"));
+    assert_key(
+        &march_err("length = 1\n[start]\ntangent = [0, 0]"),
+        "start.tangent",
+    );
+}
+
+#[test]
+fn curvature_clashes_and_limits() {
+    let e = toml_err("length = 1\n[start]\ncurvature_rate = 1\ncurvature_derivatives = [1]");
+    assert_key(&e, "start.curvature_derivatives[0]");
+    assert!(reason(&e).contains("curvature_rate"));
+    assert_key(
+        &toml_err("length = 1\n[start]\ncurvature_derivatives = [1, 2, 3, 4, 5, 6, 7, 8, 9]"),
+        "start.curvature_derivatives",
+    );
+}
+
+#[test]
+fn settings_errors() {
+    assert_key(&toml_err("length = 1\nsamples = 1"), "samples");
+    assert_key(&toml_err("length = 1\nsamples = 0"), "samples");
+    assert_key(&toml_err("length = 1\nsamples = -5"), "samples");
+    assert_key(&toml_err("length = 1\nsamples = 2.5"), "samples");
+    assert_key(&toml_err("length = 1\nsamples = 1e12"), "samples");
+    assert_key(&toml_err("length = 1\nsamples = \"10\""), "samples");
+    assert_key(&toml_err("length = 1\ntolerance = 0"), "tolerance");
+    assert_key(&toml_err("length = 1\ntolerance = 1"), "tolerance");
+    assert_key(&toml_err("length = 1\ntolerance = -1e-3"), "tolerance");
+    assert_key(&toml_err("length = 1\norder = -1"), "order");
+    assert_key(&toml_err("length = 1\norder = 1.5"), "order");
+    assert_key(&toml_err("length = 1\norder = 99"), "order");
+    assert_key(&json_err(r#"{"length": 1, "order": 0.5}"#), "order");
+    assert_key(
+        &toml_err("length = 1\norder = 1\nenergy = \"des\""),
+        "order",
+    );
+    assert_key(&toml_err("length = 1\nenergy = \"spline\""), "energy");
+    assert_key(&toml_err("length = 1\nenergy = \"order-9\""), "energy");
+    assert_key(&toml_err("length = 1\nenergy = 1"), "energy");
+    assert_key(&toml_err("length = \"1\""), "length");
+    assert_key(&toml_err("stiffness = 1"), "length");
+}
+
+#[test]
+fn unknown_keys_are_named() {
+    let e = toml_err("length = 1\nlenght = 2");
+    assert_key(&e, "lenght");
+    assert!(reason(&e).contains("unknown field"));
+    assert_key(
+        &toml_err("length = 1\n[start]\npoints = [0, 0]"),
+        "start.points",
+    );
+    assert_key(&toml_err("length = 1\n[end]\nkappa = 1"), "end.kappa");
+    assert_key(&toml_err("length = 1\n[middle]\npoint = [0, 0]"), "middle");
+    assert_key(&march_err("length = 1\n[load]\ntorque = 1"), "load.torque");
+    assert_key(
+        &json_err(r#"{"length": 1, "start": {"angel": 1}}"#),
+        "start.angel",
+    );
+    assert_key(&json_err(r#"{"length": 1, "x": 1}"#), "x");
+}
+
+#[test]
+fn wrong_shapes_are_named() {
+    assert_key(&toml_err("length = 1\nstart = 3"), "start");
+    assert_key(&json_err(r#"{"length": 1, "start": [0, 0]}"#), "start");
+    assert_key(&json_err("[1, 1]"), "problem");
+    assert_key(&json_err("3"), "problem");
+    assert_key(&json_err(r#"{"length": 1, "length": 2}"#), "length");
+}
+
+#[test]
+fn empty_files() {
+    for format in [InputFormat::Toml, InputFormat::Json] {
+        for text in ["", "  \n\t\n", "\u{feff}"] {
+            let e = parse_solve(text, format).unwrap_err();
+            assert_key(&e, "length");
+            assert!(reason(&e).contains("empty"));
+        }
+    }
+    // An empty JSON object, or a TOML file of comments only, lacks `length`.
+    assert_key(&json_err("{}"), "length");
+    assert_key(&toml_err("# nothing\n"), "length");
+}
+
+#[test]
+fn malformed_files_give_line_and_column() {
+    match toml_err("length = 1\n[start]\npoint = [0, 0\n") {
+        Error::Syntax { line, message, .. } => {
+            assert_eq!(line, 3);
+            assert!(!message.is_empty());
+        }
+        e => panic!("{e:?}"),
+    }
+    match toml_err("length = 1\nlength = 2\n") {
+        Error::Syntax { line, column, .. } => assert_eq!((line, column), (2, 1)),
+        e => panic!("{e:?}"),
+    }
+    match json_err("{\n  \"length\": 1,\n  \"start\": {\"point\": [0, 0}\n}") {
+        Error::Syntax { line, column, .. } => assert_eq!((line, column), (3, 27)),
+        e => panic!("{e:?}"),
+    }
+    match json_err(r#"{"length": 1} trailing"#) {
+        Error::Syntax { line, .. } => assert_eq!(line, 1),
+        e => panic!("{e:?}"),
+    }
+    match json_err(r#"{"length": 1"#) {
+        Error::Syntax { line, .. } => assert_eq!(line, 1),
+        e => panic!("{e:?}"),
+    }
+    // JSON has no infinity: a huge number is a syntax error.
+    assert!(json_err(r#"{"length": 1e999}"#).is_input());
+    let e = toml_err("length = = 1");
+    assert!(e.is_input());
+    assert!(e.to_string().starts_with("line 1, column "), "{e}");
+}
+
+#[test]
+fn solve_and_march_tables_do_not_mix() {
+    let e = toml_err("length = 1\n[load]\nforce = [0, 0]");
+    assert_key(&e, "load");
+    assert_key(&march_err("length = 1\n[end]\npoint = [1, 0]"), "end");
+    assert_key(
+        &march_err("length = 1\n[start]\nforce = [1, 0]"),
+        "start.force",
+    );
+    assert_key(
+        &march_err("length = 1\n[start]\nmoment = 1"),
+        "start.moment",
+    );
+    // DES marches from kappa and kappa'; kappa'' is the moment's.
+    assert_key(
+        &march_err("length = 1\n[start]\ncurvature_derivatives = [1, 2]"),
+        "start.curvature_derivatives[1]",
+    );
+    // The elastica's curvature is its moment.
+    let e = march_err("length = 1\nenergy = \"elastica\"\n[start]\ncurvature = 1");
+    assert_key(&e, "start.curvature");
+    assert!(reason(&e).contains("load.moment"));
+    assert_key(
+        &march_err("length = 1\nenergy = \"elastica\"\n[start]\ncurvature_rate = 1"),
+        "start.curvature_rate",
+    );
+}
+
+#[test]
+fn core_checks_are_left_to_the_core() {
+    // Positivity and consistency are lath's to check; lath-io passes the values through.
+    let i = parse_solve("length = -1\nstiffness = 0", InputFormat::Toml).unwrap();
+    assert_eq!((i.problem.length, i.problem.stiffness), (-1.0, 0.0));
+    let i = parse_solve(
+        "length = 1\n[end]\nangle = 1\nmoment = 2",
+        InputFormat::Toml,
+    )
+    .unwrap();
+    assert_eq!(
+        (i.problem.end.angle, i.problem.end.moment),
+        (Some(1.0), Some(2.0))
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tangents.
+
+#[test]
+fn nearest_branch_picks_the_nearest_multiple() {
+    assert_eq!(nearest_branch(0.5, 0.0), 0.5);
+    assert!((nearest_branch(0.2, 6.0) - (0.2 + TAU)).abs() < 1e-15);
+    assert!((nearest_branch(-3.0, 3.0) - (-3.0 + TAU)).abs() < 1e-15);
+    assert!((nearest_branch(3.0, -20.0) - (3.0 - 4.0 * TAU)).abs() < 1e-13);
+}
+
+#[test]
+fn tangents_become_angles() {
+    let angle_of = |text: &str| {
+        let p = parse_solve(text, InputFormat::Toml).unwrap().problem;
+        (p.start.angle, p.end.angle)
+    };
+    // The start takes atan2 as it is.
+    let (a, _) = angle_of("length = 1\n[start]\ntangent = [-1, -1e-9]");
+    assert!((a.unwrap() + PI).abs() < 1e-8);
+    let (a, _) = angle_of("length = 1\n[start]\ntangent = [0, 3]");
+    assert_eq!(a, Some(PI / 2.0));
+
+    // The end: nearest the start angle.
+    let r1 = [2.1f64.cos(), 2.1f64.sin()];
+    let (_, b) = angle_of(&format!(
+        "length = 1\n[start]\nangle = 0.1\n[end]\ntangent = [{}, {}]",
+        r1[0], r1[1]
+    ));
+    assert!((b.unwrap() - 2.1).abs() < 1e-15);
+    let (_, b) = angle_of("length = 1\n[start]\nangle = 6.0\n[end]\ntangent = [1, 0.2]");
+    assert!((b.unwrap() - (0.2f64.atan() + TAU)).abs() < 1e-14);
+    // ... also when the start gives a tangent.
+    let (a, b) =
+        angle_of("length = 1\n[start]\ntangent = [-1, 0.01]\n[end]\ntangent = [-1, -0.01]");
+    assert!((a.unwrap() - (PI - 0.01f64.atan())).abs() < 1e-14);
+    assert!((b.unwrap() - (PI + 0.01f64.atan())).abs() < 1e-14);
+
+    // No start angle, both points: nearest the chord.
+    let (a, b) = angle_of(
+        "length = 2\n[start]\npoint = [0, 0]\n[end]\npoint = [-1, 0.01]\ntangent = [-1, -0.1]",
+    );
+    assert_eq!(a, None);
+    assert!((b.unwrap() - (PI + 0.1f64.atan())).abs() < 1e-14);
+
+    // Coincident points or one point only: atan2 as it is.
+    let (_, b) = angle_of(
+        "length = 2\n[start]\npoint = [1, 1]\n[end]\npoint = [1, 1]\ntangent = [-1, -0.1]",
+    );
+    assert!((b.unwrap() - (-PI + 0.1f64.atan())).abs() < 1e-14);
+    let (_, b) = angle_of("length = 2\n[end]\npoint = [-1, 0]\ntangent = [-1, -0.1]");
+    assert!((b.unwrap() - (-PI + 0.1f64.atan())).abs() < 1e-14);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Output.
+
+const JSON_KEYS: [&str; 20] = [
+    "length",
+    "stiffness",
+    "energy_kind",
+    "method",
+    "converged",
+    "iterations",
+    "residual",
+    "error_estimate",
+    "nodes",
+    "notes",
+    "energy",
+    "force",
+    "moment0",
+    "s",
+    "point",
+    "tangent",
+    "angle",
+    "curvature",
+    "curvature_rate",
+    "moment",
+];
+
+#[test]
+fn output_samples_the_curve() {
+    let sol = solution(Clothoid::r1());
+    let out = Output::new(&sol, Method::Solve, 11);
+    assert_eq!(out.s.len(), 11);
+    assert_eq!(out.s[0], 0.0);
+    assert_eq!(out.s[10], 1.0);
+    assert!((out.point[10][0] - 0.5639404407930605).abs() < 1e-14);
+    assert!((out.point[10][1] - 0.6183675279793057).abs() < 1e-14);
+    assert!((out.angle[10] - 2.1).abs() < 1e-15);
+    assert_eq!(out.curvature[10], 3.5);
+    assert_eq!(out.curvature_rate[3], 3.0);
+    assert_eq!(out.tangent[0], [0.1f64.cos(), 0.1f64.sin()]);
+    assert_eq!(out.energy_kind, "des");
+    assert_eq!(out.method, Method::Solve);
+    assert_eq!(out.moment0, 0.0);
+    assert!(out.is_finite());
+}
+
+#[test]
+fn json_round_trip_with_exact_keys() {
+    let sol = solution(Clothoid::r1());
+    let out = Output::new(&sol, Method::March, 21);
+    let text = out.to_json();
+    assert!(text.ends_with('\n'));
+    let back: Output = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, out, "full precision round trip");
+
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let obj = v.as_object().unwrap();
+    let mut keys: Vec<&str> = obj.keys().map(String::as_str).collect();
+    let mut want = JSON_KEYS.to_vec();
+    keys.sort_unstable();
+    want.sort_unstable();
+    assert_eq!(keys, want);
+    assert_eq!(obj["method"], "march");
+    assert_eq!(obj["energy_kind"], "des");
+    assert_eq!(obj["converged"], true);
+    assert_eq!(obj["notes"][0], "a note");
+    assert_eq!(obj["force"].as_array().unwrap().len(), 2);
+    assert_eq!(obj["point"][20].as_array().unwrap().len(), 2);
+    assert_eq!(obj["residual"].as_f64(), Some(1.25e-15));
+
+    let line = out.to_json_line();
+    assert!(!line.contains('\n'));
+    assert_eq!(serde_json::from_str::<Output>(&line).unwrap(), out);
+}
+
+#[test]
+fn json_writes_non_finite_as_null() {
+    let mut sol = solution(Clothoid::r1());
+    sol.report.residual = f64::NAN;
+    let out = Output::new(&sol, Method::Solve, 2);
+    let v: serde_json::Value = serde_json::from_str(&out.to_json()).unwrap();
+    assert!(v["residual"].is_null());
+    let back: Output = serde_json::from_str(&out.to_json()).unwrap();
+    assert!(back.residual.is_nan());
+}
+
+#[test]
+fn csv_round_trip() {
+    let sol = solution(Clothoid::r1());
+    let out = Output::new(&sol, Method::Solve, 17);
+    let text = out.to_csv();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some("s,x,y,angle,curvature,curvature_rate,moment")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 17);
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(
+            r,
+            &vec![
+                out.s[i],
+                out.point[i][0],
+                out.point[i][1],
+                out.angle[i],
+                out.curvature[i],
+                out.curvature_rate[i],
+                out.moment[i]
+            ]
+        );
+    }
+}
+
+fn svg_path<'a>(doc: &'a roxmltree::Document, id: &str) -> Option<&'a str> {
+    doc.descendants()
+        .find(|n| n.has_tag_name("path") && n.attribute("id") == Some(id))
+        .and_then(|n| n.attribute("d"))
+}
+
+#[test]
+fn svg_is_xml_and_its_path_follows_the_curve() {
+    let curve = Clothoid::r1();
+    let text = to_svg(&curve, &SvgOptions::default()).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("well-formed XML");
+    let root = doc.root_element();
+    assert!(root.has_tag_name("svg"));
+    assert!(root.attribute("viewBox").is_some());
+    assert!(svg_path(&doc, "comb").is_none());
+
+    let d = svg_path(&doc, "curve").unwrap();
+    let path = kurbo::BezPath::from_svg(d).unwrap();
+    let segs: Vec<kurbo::PathSeg> = path.segments().collect();
+    assert!(!segs.is_empty());
+    assert!(segs.iter().all(|s| matches!(s, kurbo::PathSeg::Cubic(_))));
+    let first = kurbo::ParamCurve::start(&segs[0]);
+    let last = kurbo::ParamCurve::end(segs.last().unwrap());
+    let (a, b) = (curve.eval(0.0).point, curve.eval(1.0).point);
+    assert!((first.x - a[0]).abs() < 1e-12 && (first.y - a[1]).abs() < 1e-12);
+    assert!((last.x - b[0]).abs() < 1e-12 && (last.y - b[1]).abs() < 1e-12);
+
+    // The Beziers stay within the fit accuracy of the curve.
+    let dense = curve.samples(4001);
+    for seg in &segs {
+        for k in 0..=8 {
+            let p = kurbo::ParamCurve::eval(seg, k as f64 / 8.0);
+            let d = dense
+                .iter()
+                .map(|st| (st.point[0] - p.x).hypot(st.point[1] - p.y))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d < 2e-4, "{d}");
+        }
+    }
+
+    // The view box holds the curve, the y axis flipped: svg y = -y.
+    let vb: Vec<f64> = root
+        .attribute("viewBox")
+        .unwrap()
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect();
+    for st in &dense {
+        let (x, y) = (st.point[0], -st.point[1]);
+        assert!(x > vb[0] && x < vb[0] + vb[2] && y > vb[1] && y < vb[1] + vb[3]);
+    }
+    assert!(text.contains("scale(1,-1)"));
+}
+
+#[test]
+fn svg_comb() {
+    let curve = Clothoid::r1();
+    let options = SvgOptions {
+        comb: true,
+        comb_teeth: 31,
+        ..SvgOptions::default()
+    };
+    let text = to_svg(&curve, &options).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let outline = kurbo::BezPath::from_svg(svg_path(&doc, "comb").unwrap()).unwrap();
+    assert_eq!(outline.elements().len(), 31);
+    let teeth = kurbo::BezPath::from_svg(svg_path(&doc, "comb-teeth").unwrap()).unwrap();
+    assert_eq!(teeth.elements().len(), 62);
+    // Positive curvature: the teeth point away from the centre of curvature (to the right of
+    // the tangent).
+    let st = curve.eval(0.0);
+    let [tx, ty] = st.tangent();
+    if let kurbo::PathEl::LineTo(tip) = teeth.elements()[1] {
+        let (dx, dy) = (tip.x - st.point[0], tip.y - st.point[1]);
+        assert!(tx * dy - ty * dx < 0.0);
+    } else {
+        panic!("teeth are line segments");
+    }
+    // A straight line has no comb to draw.
+    let line = Clothoid {
+        a: 0.3,
+        k0: 0.0,
+        k1: 0.0,
+        length: 2.0,
+    };
+    let text = to_svg(&line, &options).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    assert!(svg_path(&doc, "comb").is_none());
+    assert!(svg_path(&doc, "curve").is_some());
+}
+
+/// A curve whose points are NaN.
+struct Broken;
+impl PlaneCurve for Broken {
+    fn length(&self) -> f64 {
+        1.0
+    }
+    fn eval(&self, s: f64) -> PlaneState {
+        PlaneState {
+            s,
+            point: [f64::NAN, 0.0],
+            angle: f64::NAN,
+            curvature: [0.0; N_DERIV],
+            moment: 0.0,
+        }
+    }
+}
+
+#[test]
+fn non_finite_results_are_refused() {
+    assert!(matches!(fit_curve(&Broken), Err(Error::Output(_))));
+    for format in [OutputFormat::Json, OutputFormat::Csv, OutputFormat::Svg] {
+        let e = render(&solution(Broken), Method::March, 5, format, true).unwrap_err();
+        assert!(!e.is_input());
+    }
+}
+
+#[test]
+fn render_formats() {
+    let sol = solution(Clothoid::r1());
+    let json = render(&sol, Method::Solve, 5, OutputFormat::Json, false).unwrap();
+    assert_eq!(serde_json::from_str::<Output>(&json).unwrap().s.len(), 5);
+    let csv = render(&sol, Method::Solve, 5, OutputFormat::Csv, false).unwrap();
+    assert_eq!(csv.lines().count(), 6);
+    let svg = render(&sol, Method::Solve, 5, OutputFormat::Svg, true).unwrap();
+    assert!(roxmltree::Document::parse(&svg).is_ok());
+}
+
+#[test]
+fn output_format_names() {
+    let f = |p: &str| OutputFormat::from_path(Path::new(p));
+    assert_eq!(f("x.json"), Some(OutputFormat::Json));
+    assert_eq!(f("dir/x.CSV"), Some(OutputFormat::Csv));
+    assert_eq!(f("x.svg"), Some(OutputFormat::Svg));
+    assert_eq!(f("x.txt"), None);
+    assert_eq!(f("x"), None);
+    assert_eq!("SVG".parse::<OutputFormat>().unwrap(), OutputFormat::Svg);
+    assert_key(&"png".parse::<OutputFormat>().unwrap_err(), "format");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Atomic writes.
+
+fn entries(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn atomic_writes_leave_nothing_behind() {
+    let dir = tempfile::tempdir().unwrap();
+    let target = dir.path().join("out.json");
+    write_atomic(&target, b"first").unwrap();
+    write_atomic(&target, b"second").unwrap();
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "second");
+    assert_eq!(entries(dir.path()), vec!["out.json".to_string()]);
+
+    // Into a missing directory: an I/O error, nothing written.
+    let e = write_atomic(&dir.path().join("missing/out.json"), b"x").unwrap_err();
+    assert!(matches!(e, Error::Io { .. }) && !e.is_input());
+    // Over a directory: the rename fails and the temporary file is removed.
+    std::fs::create_dir(dir.path().join("sub")).unwrap();
+    assert!(write_atomic(&dir.path().join("sub"), b"x").is_err());
+    assert_eq!(
+        entries(dir.path()),
+        vec!["out.json".to_string(), "sub".to_string()]
+    );
+    assert!(entries(&dir.path().join("sub")).is_empty());
+}
