@@ -42,17 +42,47 @@ BRANCH = 1e-3  # position difference above which two solutions are different equ
 # Problems
 
 
-def generate(n, seed, tolerance, samples):
-    """Random moderate clamped problems: chord 0.3..0.8 L in a random direction phi, end angles
-    phi +- 0.8 rad, end curvatures in [-2, 2] / L."""
+def arc_half_turn(d):
+    """The half turning theta of a circular arc of length 1 and chord d: sin(theta)/theta = d."""
+    lo, hi = 1e-9, math.pi
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if math.sin(mid) / mid > d:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def generate(n, seed, tolerance, samples, family="arc"):
+    """Seeded random clamped DES problems, start at the origin, chord d in [0.3, 0.8] L in a
+    random direction phi.
+
+    family "arc" (moderate data): near the circular arc of length L through the two points,
+    turning sign s = +-1 at random: a0 = phi - s theta + U(-0.3, 0.3), a1 = phi + s theta +
+    U(-0.3, 0.3), kappa0, kappa1 = s (2 theta / L) U(0.5, 1.5) each, sin(theta)/theta = d/L.
+
+    family "buckled": end angles independent of the chord's arc, a0, a1 = phi + U(-0.8, 0.8),
+    kappa0, kappa1 = U(-2, 2) / L: S-shapes and loops under compression P L^4/beta ~ 2e3-6e3
+    (beyond the first buckling loads), like the arch of NUMERICS.md R3.
+    """
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(n):
         d = rng.uniform(0.3, 0.8) * L
         phi = rng.uniform(-math.pi, math.pi)
-        a0 = phi + rng.uniform(-0.8, 0.8)
-        a1 = phi + rng.uniform(-0.8, 0.8)
-        k0, k1 = rng.uniform(-2.0, 2.0, size=2) / L
+        if family == "arc":
+            sg = 1.0 if rng.uniform() < 0.5 else -1.0
+            th = arc_half_turn(d / L)
+            a0 = phi - sg * th + rng.uniform(-0.3, 0.3)
+            a1 = phi + sg * th + rng.uniform(-0.3, 0.3)
+            k0, k1 = sg * 2 * th / L * rng.uniform(0.5, 1.5, size=2)
+        elif family == "buckled":
+            a0 = phi + rng.uniform(-0.8, 0.8)
+            a1 = phi + rng.uniform(-0.8, 0.8)
+            k0, k1 = rng.uniform(-2.0, 2.0, size=2) / L
+        else:
+            raise ValueError(family)
         out.append(
             {
                 "length": L,
@@ -207,7 +237,7 @@ def shoot(p, kp0, m0, force):
 
 
 # ------------------------------------------------------------------------------------------
-# Workers for the parts that are not timed (run on a pool).
+# The shooting check runs on a pool (it is not timed).
 
 _ctx = {}
 
@@ -216,14 +246,9 @@ def _init(ctx):
     _ctx.update(ctx)
 
 
-def _ref(i):
-    return i, scipy_record(_ctx["problems"][i], _ctx["ref_tol"], _ctx["ref_nodes"],
-                           _ctx["samples"])
-
-
 def _shoot(job):
     i, kp0, m0, force = job
-    return i, shoot(_ctx["problems"][i], kp0, m0, force)
+    return shoot(_ctx["problems"][i], kp0, m0, force)
 
 
 # ------------------------------------------------------------------------------------------
@@ -310,12 +335,11 @@ def main():
     ap.add_argument("--seed", type=int, default=20130119)
     ap.add_argument("--tolerance", type=float, default=1e-10, help="lath's tolerance")
     ap.add_argument("--samples", type=int, default=101, help="output samples per curve")
-    ap.add_argument("--scipy-tol", type=float, nargs="+", default=[1e-8, 1e-10])
-    ap.add_argument("--scipy-max-nodes", type=int, default=100000)
-    ap.add_argument("--ref-tol", type=float, default=1e-12)
-    ap.add_argument("--ref-nodes", type=int, default=300000)
-    ap.add_argument("--ref-subset", type=int, default=100,
-                    help="reference solves on the first K problems")
+    ap.add_argument("--family", choices=["arc", "buckled"], default="arc")
+    ap.add_argument("--scipy-tol", type=float, nargs="+", default=[1e-6, 1e-8, 1e-10])
+    ap.add_argument("--scipy-max-nodes", type=int, default=50000)
+    ap.add_argument("--ref-tol", type=float, default=None,
+                    help="which solve_bvp run is the reference (default: the tightest)")
     ap.add_argument("--batch-repeat", type=int, default=5)
     ap.add_argument("--inproc-repeat", type=int, default=5)
     ap.add_argument("--workers", type=int, default=2, help="pool for the untimed parts")
@@ -326,7 +350,7 @@ def main():
     print(f"machine: {info['cpu']}, {info['nproc']} cores; Python {info['python']}, "
           f"numpy {info['numpy']}, scipy {info['scipy']}", flush=True)
 
-    problems = generate(a.n, a.seed, a.tolerance, a.samples)
+    problems = generate(a.n, a.seed, a.tolerance, a.samples, a.family)
     path = os.path.join(a.out, "problems.jsonl")
     with open(path, "w") as f:
         for p in problems:
@@ -364,120 +388,92 @@ def main():
         print(f"solve_bvp tol {tol:g}: {time.perf_counter() - t0:.1f} s total, solved {ok}, "
               f"median {fmt_t(med([r['time'] for r in recs]))}", flush=True)
 
-    # --- reference (untimed, on a pool)
-    k = min(a.ref_subset, len(problems))
-    ctx = {"problems": problems, "ref_tol": a.ref_tol, "ref_nodes": a.ref_nodes,
-           "samples": a.samples}
+    # --- shooting check (untimed, on a pool)
+    ctx = {"problems": problems}
+    jobs, keys = [], []
+    for i, o in enumerate(lath):
+        if "error" not in o:
+            keys.append(("lath", i))
+            jobs.append((i, o["curvature_rate"][0], o["moment0"], o["force"]))
+    for tol, recs in sp.items():
+        for i, rr in enumerate(recs):
+            if rr["ok"]:
+                keys.append((tol, i))
+                jobs.append((i, rr["start"][4], rr["moment0"], rr["force"]))
     t0 = time.perf_counter()
     with Pool(a.workers, initializer=_init, initargs=(ctx,)) as pool:
-        ref = dict(pool.map(_ref, range(k)))
-        print(f"reference solve_bvp tol {a.ref_tol:g} on {k}: "
-              f"{time.perf_counter() - t0:.1f} s, solved {sum(r['ok'] for r in ref.values())}",
-              flush=True)
-        # --- shooting check (untimed)
-        jobs = []
-        for i, o in enumerate(lath):
-            if "error" not in o:
-                jobs.append((("lath", i), o["curvature_rate"][0], o["moment0"], o["force"]))
-        for tol, recs in sp.items():
-            for i, rr in enumerate(recs):
-                if rr["ok"]:
-                    jobs.append(((tol, i), rr["start"][4], rr["moment0"], rr["force"]))
-        keys = [j[0] for j in jobs]
-        shot = pool.map(_shoot, [(key[1], kp, m0, f) for key, kp, m0, f in jobs], chunksize=16)
-        shots = {key: v for key, (_, v) in zip(keys, shot)}
+        shots = dict(zip(keys, pool.map(_shoot, jobs, chunksize=16)))
+    print(f"shooting check: {time.perf_counter() - t0:.1f} s", flush=True)
 
     # --- accuracy
-    def lath_ok(i):
-        return "error" not in lath[i]
+    n = len(problems)
+    ref_tol = min(sp) if a.ref_tol is None else a.ref_tol
+    solvers = {"lath": [None if "error" in o else
+                        {"points": o["point"], "moment0": o["moment0"], "force": o["force"],
+                         "energy": o["energy"], "end_residual": None}
+                        for o in lath]}
+    for i, o in enumerate(lath):
+        if "error" not in o:
+            x1, y1 = problems[i]["end"]["point"]
+            e = o["point"][-1]
+            solvers["lath"][i]["end_residual"] = math.hypot(e[0] - x1, e[1] - y1)
+    for tol, recs in sp.items():
+        solvers[f"solve_bvp tol {tol:g}"] = [r if r["ok"] else None for r in recs]
+    ref_name = f"solve_bvp tol {ref_tol:g}"
+
+    def compare(x, y):
+        """Position differences where both solved and found the same equilibrium; loads; the
+        problems where they found different ones, with which one has the lower energy."""
+        d, loads, other, lower_x, lower_y = [], [], [], 0, 0
+        for i in range(n):
+            u, v = solvers[x][i], solvers[y][i]
+            if u is None or v is None:
+                continue
+            diff = maxd(u["points"], v["points"])
+            if diff > BRANCH:
+                other.append(i + 1)
+                eu, ev = u["energy"], v["energy"]
+                if eu < ev - 1e-9 * (1 + abs(ev)):
+                    lower_x += 1
+                elif ev < eu - 1e-9 * (1 + abs(eu)):
+                    lower_y += 1
+                continue
+            d.append(diff)
+            scale = 1 + abs(v["moment0"]) + abs(v["force"][0]) + abs(v["force"][1])
+            loads.append((abs(u["moment0"] - v["moment0"]) + abs(u["force"][0] - v["force"][0])
+                          + abs(u["force"][1] - v["force"][1])) / scale)
+        return {"both": len(d) + len(other), "same": len(d), "other": len(other),
+                "other_lines": other, "other_lower_first": lower_x,
+                "other_lower_second": lower_y, "median": med(d), "p90": pct(d, 90),
+                "max": max(d) if d else float("nan"), "loads_median": med(loads),
+                "loads_max": max(loads) if loads else float("nan")}
 
     rows = {}
-
-    def stats(name, ok, points, energy, end_res, shoot_of, loads):
-        ref_err, ref_load, other_branch = [], [], 0
-        for i in range(k):
-            if not (ok(i) and ref[i]["ok"]):
-                continue
-            d = maxd(points(i), ref[i]["points"])
-            if d > BRANCH:
-                other_branch += 1
-                continue
-            ref_err.append(d)
-            m0, f = loads(i)
-            rm, rf = ref[i]["moment0"], ref[i]["force"]
-            scale = 1 + abs(rm) + abs(rf[0]) + abs(rf[1])
-            ref_load.append((abs(m0 - rm) + abs(f[0] - rf[0]) + abs(f[1] - rf[1])) / scale)
-        solved = [i for i in range(len(problems)) if ok(i)]
+    for name, sol in solvers.items():
+        solved = [i for i in range(n) if sol[i] is not None]
+        key = "lath" if name == "lath" else float(name.split()[-1])
+        res = [sol[i]["end_residual"] for i in solved]
+        sh = [shots[(key, i)] for i in solved]
         rows[name] = {
             "solved": len(solved),
-            "ref_compared": len(ref_err),
-            "ref_other_branch": other_branch,
-            "ref_err_median": med(ref_err),
-            "ref_err_max": max(ref_err) if ref_err else float("nan"),
-            "ref_load_median": med(ref_load),
-            "end_res_median": med([end_res(i) for i in solved]),
-            "end_res_max": max((end_res(i) for i in solved), default=float("nan")),
-            "shoot_median": med([shoot_of(i) for i in solved]),
-            "shoot_p90": pct([shoot_of(i) for i in solved], 90),
-        }
-
-    def lath_end_res(i):
-        x1, y1 = problems[i]["end"]["point"]
-        e = lath[i]["point"][-1]
-        return math.hypot(e[0] - x1, e[1] - y1)
-
-    stats("lath", lath_ok, lambda i: lath[i]["point"], None, lath_end_res,
-          lambda i: shots[("lath", i)], lambda i: (lath[i]["moment0"], lath[i]["force"]))
-    for tol, recs in sp.items():
-        stats(f"solve_bvp tol {tol:g}", lambda i, r=recs: r[i]["ok"],
-              lambda i, r=recs: r[i]["points"], None, lambda i, r=recs: r[i]["end_residual"],
-              lambda i, t=tol: shots[(t, i)],
-              lambda i, r=recs: (r[i]["moment0"], r[i]["force"]))
-    ref_ok = sum(r["ok"] for r in ref.values())
-
-    # disagreement lath vs each scipy run, and branches
-    agree = {}
-    for tol, recs in sp.items():
-        d, lower_lath, lower_sp, both = [], 0, 0, 0
-        mism = []
-        for i in range(len(problems)):
-            if not (lath_ok(i) and recs[i]["ok"]):
-                continue
-            both += 1
-            x = maxd(lath[i]["point"], recs[i]["points"])
-            if x > BRANCH:
-                el, es = lath[i]["energy"], recs[i]["energy"]
-                if el < es - 1e-9 * (1 + abs(es)):
-                    lower_lath += 1
-                elif es < el - 1e-9 * (1 + abs(el)):
-                    lower_sp += 1
-                mism.append(i + 1)
-                continue
-            d.append(x)
-        agree[tol] = {
-            "both_solved": both, "same_branch": len(d), "other_branch": both - len(d),
-            "other_branch_lath_lower_energy": lower_lath,
-            "other_branch_scipy_lower_energy": lower_sp,
-            "other_branch_lines": mism[:50],
-            "diff_median": med(d), "diff_p90": pct(d, 90),
-            "diff_max": max(d) if d else float("nan"),
+            "vs_ref": compare(name, ref_name) if name != ref_name else None,
+            "vs_lath": compare(name, "lath") if name != "lath" else None,
+            "end_res_median": med(res), "end_res_max": max(res, default=float("nan")),
+            "shoot_median": med(sh), "shoot_p90": pct(sh, 90),
+            "shoot_max": max(sh, default=float("nan")),
         }
 
     # --- timing
-    n = len(problems)
     batch_per = statistics.median(walls) / n
     batch1_per = statistics.median(walls1) / n
     lath_inproc = inproc["median_us"] * 1e-6
-    timing = {
-        "lath batch (default threads, whole process / N)": batch_per,
-        "lath batch (RAYON_NUM_THREADS=1, whole process / N)": batch1_per,
-        "lath::solve in-process (median)": lath_inproc,
-    }
     sp_med = {tol: med([r["time"] for r in recs]) for tol, recs in sp.items()}
+    sp_mean = {tol: statistics.fmean([r["time"] for r in recs]) for tol, recs in sp.items()}
     sp_nodes = {tol: med([r["nodes"] for r in recs if r["ok"]]) for tol, recs in sp.items()}
     sp_status = {tol: {str(s): sum(r["status"] == s for r in recs) for s in range(4)}
                  for tol, recs in sp.items()}
     lath_nodes = med([o["nodes"] for o in lath if "error" not in o])
+    lath_iters = med([o["iterations"] for o in lath if "error" not in o])
     failures = [(i + 1, o["error"]) for i, o in enumerate(lath) if "error" in o]
 
     # --- report
@@ -485,54 +481,63 @@ def main():
     w = lines.append
     w(f"Machine: {info['cpu']}, {info['nproc']} logical CPUs; {info['platform']}")
     w(f"Python {info['python']}, numpy {info['numpy']}, scipy {info['scipy']}")
-    w(f"Problems: {n} random clamped plane DES problems (seed {a.seed}), lath tolerance "
-      f"{a.tolerance:g}, {a.samples} output samples; reference solve_bvp tol {a.ref_tol:g} on "
-      f"the first {k} ({ref_ok} solved)")
+    w(f"Problems: {n} random clamped plane DES problems, family `{a.family}`, seed {a.seed}; "
+      f"lath tolerance {a.tolerance:g}; {a.samples} output samples per curve")
     w("")
-    w("| solver | solved | median time per problem | lath speed-up (batch, default threads) "
-      "| (batch, 1 thread) | (in-process) | median nodes |")
-    w("|---|---|---|---|---|---|---|")
-    w(f"| lath batch, default threads (whole process / {n}) | {rows['lath']['solved']} | "
-      f"{fmt_t(batch_per)} | | | | {lath_nodes:g} |")
-    w(f"| lath batch, RAYON_NUM_THREADS=1 (whole process / {n}) | {rows['lath']['solved']} | "
-      f"{fmt_t(batch1_per)} | | | | |")
-    w(f"| lath::solve in-process (median of per-problem medians) | {inproc['solved']} | "
-      f"{fmt_t(lath_inproc)} (mean {fmt_t(inproc['mean_us'] * 1e-6)}, p90 "
-      f"{fmt_t(inproc['p90_us'] * 1e-6)}, max {fmt_t(inproc['max_us'] * 1e-6)}) | | | | |")
+    w("| solver | solved | median time per problem | mean | speed-up of lath batch "
+      "(default threads) | lath batch (1 thread) | lath in-process | median nodes |")
+    w("|---|---|---|---|---|---|---|---|")
+    w(f"| `lath batch`, default threads (whole process / {n}) | {rows['lath']['solved']} | "
+      f"{fmt_t(batch_per)} | | | | | {lath_nodes:g} |")
+    w(f"| `lath batch`, RAYON_NUM_THREADS=1 (whole process / {n}) | {rows['lath']['solved']} "
+      f"| {fmt_t(batch1_per)} | | | | | |")
+    w(f"| `lath::solve` in-process (median of per-problem medians) | {inproc['solved']} | "
+      f"{fmt_t(lath_inproc)} | {fmt_t(inproc['mean_us'] * 1e-6)} (p90 "
+      f"{fmt_t(inproc['p90_us'] * 1e-6)}, max {fmt_t(inproc['max_us'] * 1e-6)}) | | | | "
+      f"(median {lath_iters:g} Newton iterations) |")
     for tol in sp:
         name = f"solve_bvp tol {tol:g}"
         w(f"| {name} (in-process, per call) | {rows[name]['solved']} | {fmt_t(sp_med[tol])} | "
-          f"{sp_med[tol] / batch_per:.0f}x | {sp_med[tol] / batch1_per:.0f}x | "
-          f"{sp_med[tol] / lath_inproc:.0f}x | {sp_nodes[tol]:g} |")
+          f"{fmt_t(sp_mean[tol])} | {sp_med[tol] / batch_per:.0f}x | "
+          f"{sp_med[tol] / batch1_per:.0f}x | {sp_med[tol] / lath_inproc:.0f}x | "
+          f"{sp_nodes[tol]:g} |")
     w("")
-    w(f"Accuracy (positions relative to L; 'vs reference' on the first {k} problems, same "
-      f"equilibrium only, max over the {a.samples} samples of |r - r_ref|; 'shooting': the "
-      "solver's start data and loads integrated by DOP853 at rtol 1e-13, |r(L) - end.point|):")
+    w(f"Accuracy: position differences relative to L, max over the {a.samples} samples of "
+      f"|r - r_other|, over the problems both solved with the same equilibrium (differences "
+      f"> {BRANCH:g} count as another equilibrium); reference = {ref_name} (the tightest "
+      "solve_bvp run). Loads: (|dM0| + |dFx| + |dFy|) / (1 + |M0| + |Fx| + |Fy|). Shooting "
+      "(independent of both solvers): the solver's start data kappa'(0), M0, F integrated by "
+      "DOP853 at rtol = atol = 1e-13, |r(L) - end.point| (includes the amplification of start "
+      "errors along the curve).")
     w("")
-    w("| solver | vs reference: median | max | compared | other equilibrium | loads vs ref "
-      "(median, relative) | own end residual: median | max | shooting: median | p90 |")
-    w("|---|---|---|---|---|---|---|---|---|---|")
+    w("| solver | vs reference: median | p90 | max | loads median | compared / other equilibrium "
+      "| vs lath: median | max | own end residual median / max | shooting median | p90 | max |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name, r in rows.items():
-        w(f"| {name} | {fmt_e(r['ref_err_median'])} | {fmt_e(r['ref_err_max'])} | "
-          f"{r['ref_compared']} | {r['ref_other_branch']} | {fmt_e(r['ref_load_median'])} | "
-          f"{fmt_e(r['end_res_median'])} | {fmt_e(r['end_res_max'])} | "
-          f"{fmt_e(r['shoot_median'])} | {fmt_e(r['shoot_p90'])} |")
+        v, l_ = r["vs_ref"], r["vs_lath"]
+        ref_cols = ("(is the reference) | | | | " if v is None else
+                    f"{fmt_e(v['median'])} | {fmt_e(v['p90'])} | {fmt_e(v['max'])} | "
+                    f"{fmt_e(v['loads_median'])} | {v['same']} / {v['other']} | ")
+        lath_cols = ("| | " if l_ is None else f"{fmt_e(l_['median'])} | {fmt_e(l_['max'])} | ")
+        w(f"| {name} | {ref_cols}{lath_cols}"
+          f"{fmt_e(r['end_res_median'])} / {fmt_e(r['end_res_max'])} | "
+          f"{fmt_e(r['shoot_median'])} | {fmt_e(r['shoot_p90'])} | {fmt_e(r['shoot_max'])} |")
     w("")
-    w("Disagreement lath vs solve_bvp (max over samples of |r_lath - r_scipy|, problems both "
-      "solved):")
+    for name, r in rows.items():
+        l_ = r["vs_lath"]
+        if l_ and l_["other"]:
+            w(f"- {name} vs lath: {l_['other']} problems with a different equilibrium "
+              f"(lower energy: {name} {l_['other_lower_first']}, lath "
+              f"{l_['other_lower_second']}); lines {l_['other_lines'][:40]}")
     w("")
-    w("| solve_bvp tol | both solved | same equilibrium | median | p90 | max | other "
-      "equilibrium (lath lower energy / scipy lower) |")
-    w("|---|---|---|---|---|---|---|")
-    for tol, g in agree.items():
-        w(f"| {tol:g} | {g['both_solved']} | {g['same_branch']} | {fmt_e(g['diff_median'])} | "
-          f"{fmt_e(g['diff_p90'])} | {fmt_e(g['diff_max'])} | {g['other_branch']} "
-          f"({g['other_branch_lath_lower_energy']} / {g['other_branch_scipy_lower_energy']}) |")
+    w("solve_bvp status counts (0 ok, 1 max nodes, 2 singular Jacobian, 3 bc_tol not met): " +
+      "; ".join(f"tol {t:g}: {s}" for t, s in sp_status.items()) +
+      f" (max_nodes {a.scipy_max_nodes})")
     w("")
-    w("solve_bvp status counts (0 ok, 1 max nodes, 2 singular, 3 bc_tol): " +
-      "; ".join(f"tol {t:g}: {s}" for t, s in sp_status.items()))
-    w(f"lath batch wall clock (s), default threads: {', '.join(f'{x:.4f}' for x in walls)}; "
-      f"1 thread: {', '.join(f'{x:.4f}' for x in walls1)}")
+    w(f"`lath batch` wall clock (s), {a.batch_repeat} runs, default threads: "
+      f"{', '.join(f'{x:.4f}' for x in walls)}; RAYON_NUM_THREADS=1: "
+      f"{', '.join(f'{x:.4f}' for x in walls1)}")
+    w("")
     w(f"lath failures: {len(failures)}")
     for line, err in failures:
         w(f"- line {line}: {err}")
@@ -543,13 +548,15 @@ def main():
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write(report + "\n")
     with open(os.path.join(a.out, "summary.json"), "w") as f:
-        json.dump({"machine": info, "args": vars(a), "timing_s": timing,
-                   "scipy_median_s": {str(t): v for t, v in sp_med.items()},
-                   "scipy_status": {str(t): v for t, v in sp_status.items()},
+        json.dump({"machine": info, "args": vars(a),
+                   "lath_batch_per_problem_s": batch_per,
+                   "lath_batch_1thread_per_problem_s": batch1_per,
                    "lath_inprocess": inproc, "batch_walls_s": walls,
-                   "batch_walls_1thread_s": walls1, "accuracy": rows,
-                   "agreement": {str(t): v for t, v in agree.items()},
-                   "lath_failures": failures}, f, indent=1, default=float)
+                   "batch_walls_1thread_s": walls1,
+                   "scipy_median_s": {str(t): v for t, v in sp_med.items()},
+                   "scipy_mean_s": {str(t): v for t, v in sp_mean.items()},
+                   "scipy_status": {str(t): v for t, v in sp_status.items()},
+                   "accuracy": rows, "lath_failures": failures}, f, indent=1, default=float)
 
 
 if __name__ == "__main__":

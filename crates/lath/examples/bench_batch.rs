@@ -127,8 +127,8 @@ impl Parser<'_> {
                 if self.i >= self.s.len() {
                     return self.err("unterminated string");
                 }
-                let t = String::from_utf8(self.s[start..self.i].to_vec())
-                    .map_err(|e| e.to_string())?;
+                let t =
+                    String::from_utf8(self.s[start..self.i].to_vec()).map_err(|e| e.to_string())?;
                 self.i += 1;
                 Ok(Json::Str(t))
             }
@@ -145,7 +145,10 @@ impl Parser<'_> {
                 }
                 let start = self.i;
                 while self.i < self.s.len()
-                    && matches!(self.s[self.i], b'0'..=b'9' | b'-' | b'+' | b'.' | b'e' | b'E')
+                    && matches!(
+                        self.s[self.i],
+                        b'0'..=b'9' | b'-' | b'+' | b'.' | b'e' | b'E'
+                    )
                 {
                     self.i += 1;
                 }

@@ -32,6 +32,7 @@ use crate::problem::Condition;
 use crate::{cheb, Energy, Error, PlaneCurve, PlaneProblem, PlaneState, Report, Solution};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
+use std::rc::Rc;
 
 /// Parameters of [`solve`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -340,28 +341,56 @@ fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
+/// Row weights that make every residual relative to the size of its own terms: collocation
+/// rows by `1 / (1 + |u| + |f|)`, a derivative or moment condition by one over one plus the
+/// size of that quantity at both ends, a force condition by `1 / (1 + |f|)`; positions are
+/// already relative to the length.
+fn row_scales(sys: &System, z: &[f64]) -> Vec<f64> {
+    let lay = sys.layout();
+    let n = lay.n;
+    let f = z[lay.fx()].abs() + z[lay.fy()].abs();
+    let st = sys.state(z);
+    let mut w = vec![1.0 / (1.0 + max_abs(&z[..n]) + f); n];
+    w.extend(sys.conds.iter().map(|c| match c.kind {
+        Kind::X | Kind::Y => 1.0,
+        Kind::Fx | Kind::Fy => 1.0 / (1.0 + f),
+        Kind::Deriv(k) => 1.0 / (1.0 + st.start[k].abs().max(st.end[k].abs())),
+        Kind::Moment => {
+            let m = sys.energy.moment(&st.start).abs();
+            1.0 / (1.0 + m.max(sys.energy.moment(&st.end).abs()))
+        }
+    }));
+    w
+}
+
+/// The largest residual, weighted by [`row_scales`].
+fn scaled_residual(sys: &System, z: &[f64]) -> f64 {
+    let w = row_scales(sys, z);
+    sys.eval(z, None)
+        .iter()
+        .zip(&w)
+        .fold(0.0f64, |m, (v, w)| m.max((v * w).abs()))
+}
+
 /// Damped Newton on `sys` from `z`, with backtracking on the residual norm.
 ///
-/// Collocation rows are divided by `1 + |u| + |f|` (at the current iterate) so that they weigh
-/// like the boundary rows; convergence is a full Newton step at round-off size, or a residual
-/// that no step can reduce further while already at round-off.
+/// Rows are weighted by [`row_scales`] (at the current iterate); convergence is a full Newton
+/// step at round-off size, or a residual that no step can reduce further while already at
+/// round-off.
 fn newton(sys: &System, mut z: Vec<f64>, max_iter: usize) -> Result<Newton, (usize, f64)> {
     let lay = sys.layout();
     let nz = lay.len();
-    let n = sys.grid.n;
-    let row_scale =
-        |z: &[f64]| 1.0 / (1.0 + max_abs(&z[..n]) + z[lay.fx()].abs() + z[lay.fy()].abs());
-    let scaled = |mut r: Vec<f64>, f: f64| {
-        for v in &mut r[..n] {
-            *v *= f;
+    let scaled = |mut r: Vec<f64>, w: &[f64]| {
+        for (v, w) in r.iter_mut().zip(w) {
+            *v *= w;
         }
         r
     };
     let mut jac = Vec::new();
     let mut iterations = 0;
     loop {
-        let f = row_scale(&z);
-        let r = scaled(sys.eval(&z, Some(&mut jac)), f);
+        let w = row_scales(sys, &z);
+        let r = scaled(sys.eval(&z, Some(&mut jac)), &w);
         let rn = norm(&r);
         let rmax = max_abs(&r);
         if !rn.is_finite() {
@@ -371,9 +400,9 @@ fn newton(sys: &System, mut z: Vec<f64>, max_iter: usize) -> Result<Newton, (usi
             return Err((iterations, rmax));
         }
         iterations += 1;
-        for i in 0..n {
+        for (i, wi) in w.iter().enumerate() {
             for v in &mut jac[i * nz..(i + 1) * nz] {
-                *v *= f;
+                *v *= wi;
             }
         }
         let a = Mat::<f64>::from_fn(nz, nz, |i, j| jac[i * nz + j]);
@@ -389,7 +418,7 @@ fn newton(sys: &System, mut z: Vec<f64>, max_iter: usize) -> Result<Newton, (usi
             for (zi, d) in z.iter_mut().zip(&dz) {
                 *zi += d;
             }
-            let residual = max_abs(&scaled(sys.eval(&z, None), row_scale(&z)));
+            let residual = scaled_residual(sys, &z);
             return Ok(Newton {
                 z,
                 iterations,
@@ -399,15 +428,28 @@ fn newton(sys: &System, mut z: Vec<f64>, max_iter: usize) -> Result<Newton, (usi
         let mut alpha = 1.0;
         loop {
             let zt: Vec<f64> = z.iter().zip(&dz).map(|(a, b)| a + alpha * b).collect();
-            let rt = norm(&scaled(sys.eval(&zt, None), f));
+            let rv = scaled(sys.eval(&zt, None), &w);
+            let rt = norm(&rv);
             if rt.is_finite() && rt <= (1.0 - 0.25 * alpha) * rn {
                 z = zt;
+                // a full step to round-off: quadratic convergence makes another step pointless
+                let rmax = max_abs(&rv);
+                if alpha == 1.0 && rmax < 1e-13 {
+                    return Ok(Newton {
+                        z,
+                        iterations,
+                        residual: rmax,
+                    });
+                }
                 break;
             }
             alpha *= 0.5;
             if alpha < 1.0 / 512.0 {
                 // no descent: converged if already at round-off, else stuck
-                return if rmax < 1e-10 {
+                // the floor: Taylor constants (moments at the start) far above the angle
+                // cancel against the integrals, as in boundary layers under high tension
+                let floor = 1e-10 + 1e-15 * max_abs(&z[lay.n..lay.n + lay.m]);
+                return if rmax < floor {
                     Ok(Newton {
                         z,
                         iterations,
@@ -455,6 +497,15 @@ fn second_variation(sys: &System, z: &[f64], want_modes: bool) -> Option<(bool, 
     let nf = fine.weights.len();
     let (fx, fy) = (z[lay.fx()], z[lay.fy()]);
     let lam = fine.values(0, z);
+    let margin = 1e-8 * (1.0 + fx.abs() + fy.abs());
+    // Bending terms are positive semi-definite: with tension (or no force) everywhere the
+    // smallest eigenvalue is at least min(F.T).
+    let min_ft = lam
+        .iter()
+        .fold(f64::INFINITY, |m, l| m.min(fx * l.cos() + fy * l.sin()));
+    if !want_modes && min_ft > -margin {
+        return Some((true, Vec::new()));
+    }
     let mut weight: Vec<(usize, Vec<f64>)> = vec![(
         0,
         (0..nf)
@@ -511,7 +562,6 @@ fn second_variation(sys: &System, z: &[f64], want_modes: bool) -> Option<(bool, 
     }
     let hr = zb.transpose() * &h * &zb;
     let mr = zb.transpose() * &fine.mass * &zb;
-    let margin = 1e-8 * (1.0 + fx.abs() + fy.abs());
     let stable = (&hr + &mr * faer::Scale(margin))
         .llt(faer::Side::Lower)
         .is_ok();
@@ -521,16 +571,16 @@ fn second_variation(sys: &System, z: &[f64], want_modes: bool) -> Option<(bool, 
     // modes: eigenvectors of M^(-1/2) H M^(-1/2)
     let me = mr.self_adjoint_eigen(faer::Side::Lower).ok()?;
     let d = me.S().column_vector();
-    let mut w = Mat::<f64>::zeros(q, q);
-    for j in 0..q {
-        let dj = d[j];
-        if dj <= 0.0 {
-            return None;
-        }
-        for i in 0..q {
-            w[(i, j)] = me.U()[(i, j)] / dj.sqrt();
-        }
+    let dmax = (0..q).fold(0.0f64, |a, j| a.max(d[j]));
+    // directions of (numerically) zero mass are not perturbations of the curve
+    let keep: Vec<usize> = (0..q).filter(|&j| d[j] > 1e-13 * dmax).collect();
+    if keep.is_empty() {
+        return None;
     }
+    let w = Mat::<f64>::from_fn(q, keep.len(), |i, c| {
+        me.U()[(i, keep[c])] / d[keep[c]].sqrt()
+    });
+    let q = keep.len();
     let s = w.transpose() * &hr * &w;
     let se = s.self_adjoint_eigen(faer::Side::Lower).ok()?;
     let vals = se.S().column_vector();
@@ -775,46 +825,34 @@ fn ser_nodes(grid: &Grid, a: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// Solves a plane boundary value problem ([`PlaneProblem`]) to `params.tolerance`.
-///
-/// Returns the curve of least potential energy among the stable equilibria found near the
-/// natural start (see the module docs), or [`Error::Numerical`] when no equilibrium meeting the
-/// conditions was found; never a curve that misses its conditions.
-pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCurve>, Error> {
-    let resolved = problem.resolve()?;
-    if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
-        return Err(Error::input(
-            "tolerance",
-            format!("must lie in (0, 1), got {}", params.tolerance),
-        ));
-    }
-    let energy = problem.energy;
+/// The whole search on one grid: the force-free companion, a direct Newton solve, continuation,
+/// the stability check and restarts along the unstable or softest modes; the stable curve of
+/// least potential energy, with notes on how it was found.
+fn attempt(
+    grid: &Rc<Grid>,
+    energy: Energy,
+    target: &[Cond],
+    max_it: usize,
+    max_nodes: usize,
+    count: &mut Counter,
+) -> Option<(Rc<Grid>, Vec<f64>, Vec<String>)> {
+    let n0 = grid.n;
+    let m = grid.m;
     let order = energy.order();
-    let m = 2 * order + 2;
-    let target = scale_conditions(problem, &resolved);
-    let mut notes = resolved.notes.clone();
-    let fail = |reason: String, it: usize, res: f64| Error::Numerical {
-        reason,
-        iterations: it,
-        residual: res,
-    };
-    let n0 = params.min_nodes.clamp(8, params.max_nodes.max(8));
-    let grid = Grid::get(n0, m);
     let lay = Layout { n: n0, m };
     let sys = System {
-        grid: &grid,
+        grid,
         energy,
-        conds: target.clone(),
+        conds: target.to_vec(),
     };
-    let mut count = Counter::default();
-    let max_it = params.max_iterations;
+    let mut notes = Vec::new();
 
     // 1. the force-free companion (linear for order n; DES-alt starts from DES)
-    let relaxed = relaxed_conditions(&target);
+    let relaxed = relaxed_conditions(target);
     let zero = vec![0.0; lay.len()];
     let z_relaxed = {
         let rsys = |e| System {
-            grid: &grid,
+            grid,
             energy: e,
             conds: relaxed.clone(),
         };
@@ -833,32 +871,48 @@ pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCur
     // 2. direct, then continuation in the condition values
     let q0 = sys.quantities(&z_relaxed);
     let mut candidates: Vec<Vec<f64>> = Vec::new();
+    // A jump to a large force can land on a far branch: follow the path as well.
+    let far = target
+        .iter()
+        .zip(&q0)
+        .any(|(c, q)| matches!(c.kind, Kind::Fx | Kind::Fy) && (c.value - q).abs() > 1e3)
+        || pulled_taut(target, &q0);
     if let Some(z) = count.take(newton(&sys, z_relaxed.clone(), max_it)) {
         candidates.push(z);
-    } else if let Some(z) = continuation(&sys, &q0, z_relaxed.clone(), 0.0, max_it, &mut count) {
-        candidates.push(z);
-        notes.push("found by continuation from the force-free curve".into());
+    }
+    if candidates.is_empty() || far {
+        if let Some((g, z)) =
+            continuation(&sys, &q0, z_relaxed.clone(), 0.0, max_it, max_nodes, count)
+        {
+            notes.push("found by continuation from the force-free curve".into());
+            if g.n != grid.n && candidates.is_empty() {
+                return Some((g, z, notes));
+            }
+            // keep the path's curve first: it is compared by potential below
+            candidates.insert(0, regrid(&g, grid, &z));
+        }
     }
 
     // 3. stability; restarts along unstable or soft modes of the second variation
-    let variational = is_variational(&target, order);
+    let variational = is_variational(target, order);
     let stable = |z: &[f64], modes: bool| second_variation(&sys, z, modes);
     // (base, its homotopy parameter, modes)
     let mut seeds: Vec<(Vec<f64>, f64, Vec<Vec<f64>>)> = Vec::new();
     let mut first_stable = None;
-    if variational {
-        match candidates.first() {
-            Some(z) => {
-                let sv = stable(z, false);
-                first_stable = sv.as_ref().map(|s| s.0);
-                if let Some((false, modes)) = sv {
-                    seeds.push((z.clone(), 1.0, modes));
-                }
+    match candidates.first() {
+        Some(z) if variational => {
+            let sv = stable(z, false);
+            first_stable = sv.as_ref().map(|s| s.0);
+            if let Some((false, modes)) = sv {
+                seeds.push((z.clone(), 1.0, modes));
             }
-            None => {
-                if let Some((_, modes)) = stable(&z_relaxed, true) {
-                    seeds.push((z_relaxed.clone(), 0.0, modes));
-                }
+        }
+        Some(_) => {}
+        // nothing converged: restart along the softest modes (for a non-variational mix they
+        // are only directions to search in)
+        None => {
+            if let Some((_, modes)) = stable(&z_relaxed, true) {
+                seeds.push((z_relaxed.clone(), 0.0, modes));
             }
         }
     }
@@ -886,14 +940,15 @@ pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCur
                             / (px * px + py * py).max(1e-300))
                         .clamp(1e-6, 1.0);
                         let mut s = System {
-                            grid: &grid,
+                            grid,
                             energy,
-                            conds: target.clone(),
+                            conds: target.to_vec(),
                         };
                         homotopy(&mut s.conds, &q0, t_s);
                         count
                             .take(newton(&s, zs, max_it))
-                            .and_then(|z| continuation(&sys, &q0, z, t_s, max_it, &mut count))
+                            .and_then(|z| continuation(&sys, &q0, z, t_s, max_it, max_nodes, count))
+                            .map(|(g, z)| regrid(&g, grid, &z))
                     }
                     _ => [0.05, 0.2, 0.5, 1.0, 1.5].iter().find_map(|&a| {
                         count.take(newton(&sys, along(a), max_it)).filter(|z| {
@@ -914,27 +969,31 @@ pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCur
         }
     }
     if candidates.is_empty() {
-        return Err(fail(
-            "no equilibrium meets the end conditions (Newton, continuation and restarts along the buckling modes all failed)".into(),
-            count.iterations,
-            count.best_residual,
-        ));
+        return None;
     }
-    let mut ranked: Vec<Candidate> = candidates
-        .into_iter()
-        .enumerate()
-        .map(|(i, z)| Candidate {
-            potential: potential(&sys, &z),
-            stable: if i == 0 && first_stable.is_some() {
-                first_stable
-            } else if variational {
-                stable(&z, false).map(|s| s.0)
-            } else {
-                None
-            },
-            z,
-        })
-        .collect();
+    let mut ranked: Vec<Candidate> = if candidates.len() == 1 {
+        vec![Candidate {
+            potential: 0.0,
+            stable: first_stable,
+            z: candidates.swap_remove(0),
+        }]
+    } else {
+        candidates
+            .into_iter()
+            .enumerate()
+            .map(|(i, z)| Candidate {
+                potential: potential(&sys, &z),
+                stable: if i == 0 && first_stable.is_some() {
+                    first_stable
+                } else if variational {
+                    stable(&z, false).map(|s| s.0)
+                } else {
+                    None
+                },
+                z,
+            })
+            .collect()
+    };
     let any_stable = ranked.iter().any(|c| c.stable == Some(true));
     ranked.retain(|c| !any_stable || c.stable == Some(true));
     ranked.sort_by(|a, b| a.potential.total_cmp(&b.potential));
@@ -942,15 +1001,68 @@ pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCur
     if variational && !any_stable {
         notes.push("the equilibrium found is not a minimum of the energy (its second variation is indefinite)".into());
     }
+    Some((grid.clone(), best.z, notes))
+}
 
-    // 4. refine the grid until the Chebyshev tail meets the tolerance
-    let mut g = grid.clone();
-    let mut z = best.z;
+/// Solves a plane boundary value problem ([`PlaneProblem`]) to `params.tolerance`.
+///
+/// Returns the curve of least potential energy among the stable equilibria found near the
+/// natural start (see the module docs), or [`Error::Numerical`] when no equilibrium meeting the
+/// conditions was found; never a curve that misses its conditions.
+pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCurve>, Error> {
+    let resolved = problem.resolve()?;
+    if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
+        return Err(Error::input(
+            "tolerance",
+            format!("must lie in (0, 1), got {}", params.tolerance),
+        ));
+    }
+    let energy = problem.energy;
+    let order = energy.order();
+    let m = 2 * order + 2;
+    let target = scale_conditions(problem, &resolved);
+    let mut notes = resolved.notes.clone();
+    let fail = |reason: String, it: usize, res: f64| Error::Numerical {
+        reason,
+        iterations: it,
+        residual: res,
+    };
+    let n0 = params.min_nodes.clamp(8, params.max_nodes.max(8));
+    let mut count = Counter::default();
+    let max_it = params.max_iterations;
+    let no_equilibrium = |count: &Counter| {
+        fail(
+            "no equilibrium meets the end conditions (Newton, continuation and restarts along \
+             the buckling modes all failed on every grid up to the node limit)"
+                .into(),
+            count.iterations,
+            count.best_residual,
+        )
+    };
+    // the search on grids of growing size until it succeeds (boundary layers need more nodes)
+    let mut n = n0;
+    let (mut g, mut z) = loop {
+        let g = Grid::get(n, m);
+        if let Some((g, z, found)) =
+            attempt(&g, energy, &target, max_it, params.max_nodes, &mut count)
+        {
+            notes.extend(found);
+            break (g, z);
+        }
+        if n >= params.max_nodes {
+            return Err(no_equilibrium(&count));
+        }
+        n = (2 * n).min(params.max_nodes);
+    };
+
+    // refine the grid until the Chebyshev tail meets the tolerance
+    let sys = System {
+        grid: &g,
+        energy,
+        conds: target.clone(),
+    };
+    let mut residual = scaled_residual(&sys, &z);
     let mut est = tail_estimate(&g, &z);
-    let mut residual = sys
-        .eval(&z, None)
-        .iter()
-        .fold(0.0f64, |a, v| a.max(v.abs()));
     while est > 0.1 * params.tolerance {
         let nn = ((g.n as f64 * 1.5).ceil() as usize).min(params.max_nodes);
         if nn <= g.n {
@@ -969,23 +1081,26 @@ pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCur
             energy,
             conds: target.clone(),
         };
-        let z2 = regrid(&g, &g2, &z);
-        match newton(&s2, z2, params.max_iterations) {
-            Ok(nw) => {
-                count.iterations += nw.iterations;
-                residual = nw.residual;
-                z = nw.z;
-                g = g2;
-                est = tail_estimate(&g, &z);
-            }
-            Err((it, res)) => {
-                return Err(fail(
-                    format!("Newton failed on refining to {nn} nodes"),
-                    count.iterations + it,
-                    res,
-                ))
-            }
-        }
+        // from the coarse curve, else (an unresolved coarse curve) the whole search again
+        let found = count
+            .take(newton(&s2, regrid(&g, &g2, &z), max_it))
+            .map(|z| (g2.clone(), z))
+            .or_else(|| {
+                attempt(&g2, energy, &target, max_it, params.max_nodes, &mut count)
+                    .map(|(g, z, _)| (g, z))
+            });
+        let Some((g2, z2)) = found else {
+            return Err(no_equilibrium(&count));
+        };
+        let s2 = System {
+            grid: &g2,
+            energy,
+            conds: target.clone(),
+        };
+        residual = scaled_residual(&s2, &z2);
+        est = tail_estimate(&g2, &z2);
+        z = z2;
+        g = g2;
     }
     let sys = System {
         grid: &g,
@@ -1035,11 +1150,75 @@ impl Counter {
     }
 }
 
-/// Sets the condition values to `q0 + t (target - q0)`.
+/// Sets the condition values along the path from `q0` (`t = 0`) to the targets (`t = 1`):
+/// linear in `t`, except
+/// - large force changes, which grow geometrically, `((1 + |d|)^t - 1) / |d|`, so that the
+///   continuation steps are relative steps in the tension;
+/// - an end point pulled towards the taut limit (the chord approaching the length), whose gap
+///   `1 - |chord|` shrinks geometrically while the chord direction turns linearly: the tension
+///   grows like a power of the inverse gap.
 fn homotopy(conds: &mut [Cond], q0: &[f64], t: f64) {
+    let find = |kind: Kind, at_end: bool| {
+        conds
+            .iter()
+            .position(|c| c.kind == kind && c.at_end == at_end)
+    };
+    let pull = match (
+        find(Kind::X, false),
+        find(Kind::Y, false),
+        find(Kind::X, true),
+        find(Kind::Y, true),
+    ) {
+        (Some(sx), Some(sy), Some(ex), Some(ey)) => {
+            let (x0, y0) = (conds[sx].value, conds[sy].value);
+            let c0 = (q0[ex] - x0, q0[ey] - y0);
+            let c1 = (conds[ex].value - x0, conds[ey].value - y0);
+            let (g0, g1) = (1.0 - c0.0.hypot(c0.1), 1.0 - c1.0.hypot(c1.1));
+            (g1 < g0 && g1 > 0.0).then(|| {
+                let g = g0.powf(1.0 - t) * g1.powf(t);
+                let (a0, a1) = (c0.1.atan2(c0.0), c1.1.atan2(c1.0));
+                let mut da = a1 - a0;
+                da -= std::f64::consts::TAU * (da / std::f64::consts::TAU).round();
+                let a = a0 + t * da;
+                (ex, ey, x0 + (1.0 - g) * a.cos(), y0 + (1.0 - g) * a.sin())
+            })
+        }
+        _ => None,
+    };
     for (c, q) in conds.iter_mut().zip(q0) {
-        c.value = q + t * (c.value - q);
+        let d = c.value - q;
+        let w = match c.kind {
+            Kind::Fx | Kind::Fy if d.abs() > 1.0 => ((1.0 + d.abs()).powf(t) - 1.0) / d.abs(),
+            _ => t,
+        };
+        c.value = q + w * d;
     }
+    if let Some((ex, ey, x, y)) = pull {
+        conds[ex].value = x;
+        conds[ey].value = y;
+    }
+}
+
+/// Whether the end point is pulled to within a tenth of the force-free curve's gap to the taut
+/// limit (`1 - |chord|`): the tension then grows steeply along the path.
+fn pulled_taut(target: &[Cond], q0: &[f64]) -> bool {
+    let find = |kind: Kind, at_end: bool| {
+        target
+            .iter()
+            .position(|c| c.kind == kind && c.at_end == at_end)
+    };
+    let (Some(sx), Some(sy), Some(ex), Some(ey)) = (
+        find(Kind::X, false),
+        find(Kind::Y, false),
+        find(Kind::X, true),
+        find(Kind::Y, true),
+    ) else {
+        return false;
+    };
+    let (x0, y0) = (target[sx].value, target[sy].value);
+    let g0 = 1.0 - (q0[ex] - x0).hypot(q0[ey] - y0);
+    let g1 = 1.0 - (target[ex].value - x0).hypot(target[ey].value - y0);
+    g1 < 0.1 * g0
 }
 
 /// The rows of the end position conditions when the start is placed too.
@@ -1056,31 +1235,36 @@ fn position_rows(sys: &System) -> Option<(usize, usize)> {
     start_placed.then_some((ix, iy))
 }
 
-/// Natural-parameter continuation of `sys` from `t0` (where `z` meets the conditions
-/// `q0 + t0 (target - q0)`) to `t = 1`, with secant prediction and step halving.
+/// Natural-parameter continuation of `sys` from `t0` (where `z` meets the conditions at
+/// [`homotopy`] parameter `t0`) to `t = 1`, with secant prediction and step halving. The grid
+/// grows (up to `max_nodes`) where the path develops features it cannot resolve (boundary
+/// layers under tension); the grid reached is returned with the curve.
 fn continuation(
     sys: &System,
     q0: &[f64],
     mut z: Vec<f64>,
     t0: f64,
     max_it: usize,
+    max_nodes: usize,
     count: &mut Counter,
-) -> Option<Vec<f64>> {
+) -> Option<(Rc<Grid>, Vec<f64>)> {
+    let mut grid = Grid::get(sys.grid.n, sys.grid.m);
     let mut t = t0;
     let mut dt = (0.25f64).min(1.0 - t0).max(1e-3);
     let mut prev: Option<(Vec<f64>, f64)> = None;
     let mut failures = 0;
     while t < 1.0 {
-        if dt < 1.0 / 1024.0 || failures > 12 {
+        if dt < 1.0 / 4096.0 || failures > 24 {
             return None;
         }
         let t1 = (t + dt).min(1.0);
-        let mut s = System {
-            grid: sys.grid,
+        let mut conds = sys.conds.clone();
+        homotopy(&mut conds, q0, t1);
+        let s = System {
+            grid: &grid,
             energy: sys.energy,
-            conds: sys.conds.clone(),
+            conds: conds.clone(),
         };
-        homotopy(&mut s.conds, q0, t1);
         let guess = match &prev {
             Some((zp, h)) => z
                 .iter()
@@ -1089,19 +1273,60 @@ fn continuation(
                 .collect(),
             None => z.clone(),
         };
-        match count.take(newton(&s, guess, max_it.min(25))) {
-            Some(zn) => {
-                prev = Some((std::mem::replace(&mut z, zn), t1 - t));
-                t = t1;
-                dt *= 1.5;
-            }
-            None => {
-                dt *= 0.5;
-                failures += 1;
+        let found = count.take(newton(&s, guess, max_it.min(25)));
+        drop(s);
+        let Some(mut zn) = found else {
+            dt *= 0.5;
+            failures += 1;
+            continue;
+        };
+        // keep the path resolved
+        let mut resolved = true;
+        while tail_estimate(&grid, &zn) > 1e-9 && grid.n < max_nodes {
+            let finer = Grid::get(((grid.n * 3).div_ceil(2)).min(max_nodes), grid.m);
+            let s2 = System {
+                grid: &finer,
+                energy: sys.energy,
+                conds: conds.clone(),
+            };
+            let zc = regrid(&grid, &finer, &zn);
+            // the refined curve must be the coarse one, resolved: not a jump to another branch
+            let close = |zf: &Vec<f64>| {
+                let (a, b) = (s2.state(zf), s2.state(&zc));
+                max_abs(
+                    &a.d[0]
+                        .iter()
+                        .zip(&b.d[0])
+                        .map(|(x, y)| x - y)
+                        .collect::<Vec<_>>(),
+                ) < 1e-2
+            };
+            match count
+                .take(newton(&s2, zc.clone(), max_it.min(25)))
+                .filter(close)
+            {
+                Some(zf) => {
+                    z = regrid(&grid, &finer, &z);
+                    prev = prev.map(|(zp, h)| (regrid(&grid, &finer, &zp), h));
+                    zn = zf;
+                    grid = finer;
+                }
+                None => {
+                    resolved = false;
+                    break;
+                }
             }
         }
+        if !resolved {
+            dt *= 0.5;
+            failures += 1;
+            continue;
+        }
+        prev = Some((std::mem::replace(&mut z, zn), t1 - t));
+        t = t1;
+        dt = (1.5 * dt).min(0.125);
     }
-    Some(z)
+    Some((grid, z))
 }
 
 /// A curve given by Chebyshev series of its tangent angle (and derivatives) and position.
