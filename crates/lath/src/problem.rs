@@ -229,6 +229,17 @@ impl PlaneProblem {
                     ),
                 ));
             }
+            if d >= self.length * (1.0 - 1e-12) {
+                return Err(Error::input(
+                    "end.point",
+                    format!(
+                        "the end points are the length {} apart: only a taut straight segment \
+                         fits, under an undetermined tension; shorten the chord or lengthen the \
+                         curve",
+                        self.length
+                    ),
+                ));
+            }
         }
         let beta = self.stiffness;
         let mut notes = Vec::new();

@@ -1,0 +1,196 @@
+//! The plane boundary value solver: Chebyshev spectral collocation in integral form.
+//!
+//! Lengths are scaled by `L` (`s = L sigma`), moments by `beta / L^(2n+1)` and forces by
+//! `beta / L^(2n+2)`. Differentiating the equilibrium `M' = Fx sin(lambda) - Fy cos(lambda)`
+//! (from `M(s) = M(0) - (r(s) - r(0)) x F`) with `M = (-1)^n beta lambda^(2n+1)` removes the
+//! position from the field equation:
+//!
+//! ```text
+//! (-1)^n Lambda^(2n+2) = fx sin(Lambda) - fy cos(Lambda)          (order n)
+//! -Lambda'''' + 6 Lambda'^2 Lambda'' = fx sin(Lambda) - fy cos(Lambda)   (DES-alt)
+//! ```
+//!
+//! The unknown is the highest derivative `u = Lambda^(m)`, `m = 2n + 2`, at `N`
+//! Chebyshev-Lobatto nodes; `Lambda` and its lower derivatives are spectral integrals of `u`
+//! plus `m` Taylor constants `c_k = Lambda^(k)(0)` (so `M(0)` is among them), and the end
+//! position is the Clenshaw-Curtis quadrature of `(cos, sin) Lambda`. With the force `(fx, fy)`
+//! and the start point, the `N + m + 4` unknowns meet `N` collocation equations and the
+//! `n + 3` conditions at each end, solved by damped Newton with a dense LU. Integrating rather
+//! than differentiating keeps the linear systems well conditioned (NUMERICS.md: a fourth
+//! derivative collocation matrix stalls near 1e-8).
+//!
+//! Globalisation: a direct Newton solve from the force-free curve that meets the angle and
+//! curvature conditions; if that fails, continuation from it to the actual end conditions; if
+//! the result is not a minimum of the energy (or nothing converged, as at the straight
+//! bifurcation point of a pushed column), restarts along the unstable or softest modes of the
+//! second variation, keeping the converged stable curve of least potential energy. The node
+//! count is raised until the Chebyshev tail of the angle is below the tolerance.
+
+mod curve;
+mod newton;
+mod search;
+mod system;
+mod variation;
+
+pub use curve::ChebCurve;
+
+use crate::grid::Grid;
+use crate::{Error, PlaneProblem, Report, Solution};
+use newton::{newton, scaled_residual};
+use search::{attempt, regrid, tail_estimate, Counter};
+use system::{scale_conditions, System};
+use variation::strain_energy;
+
+/// The largest absolute value.
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// Parameters of [`solve`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Target position accuracy relative to the length (default `1e-10`).
+    pub tolerance: f64,
+    /// Collocation nodes to start with (default 24).
+    pub min_nodes: usize,
+    /// Most collocation nodes to use (default 400).
+    pub max_nodes: usize,
+    /// Most Newton iterations per Newton solve (default 40).
+    pub max_iterations: usize,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            tolerance: 1e-10,
+            min_nodes: 24,
+            max_nodes: 400,
+            max_iterations: 40,
+        }
+    }
+}
+
+/// Solves a plane boundary value problem ([`PlaneProblem`]) to `params.tolerance`.
+///
+/// Returns the curve of least potential energy among the stable equilibria found near the
+/// natural start (see the module docs), or [`Error::Numerical`] when no equilibrium meeting the
+/// conditions was found; never a curve that misses its conditions.
+pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCurve>, Error> {
+    let resolved = problem.resolve()?;
+    if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
+        return Err(Error::input(
+            "tolerance",
+            format!("must lie in (0, 1), got {}", params.tolerance),
+        ));
+    }
+    let energy = problem.energy;
+    let order = energy.order();
+    let m = 2 * order + 2;
+    let target = scale_conditions(problem, &resolved);
+    let mut notes = resolved.notes.clone();
+    let fail = |reason: String, it: usize, res: f64| Error::Numerical {
+        reason,
+        iterations: it,
+        residual: res,
+    };
+    let n0 = params.min_nodes.clamp(8, params.max_nodes.max(8));
+    let mut count = Counter::default();
+    let max_it = params.max_iterations;
+    let no_equilibrium = |count: &Counter| {
+        fail(
+            "no equilibrium meets the end conditions (Newton, continuation and restarts along \
+             the buckling modes all failed on every grid up to the node limit)"
+                .into(),
+            count.iterations,
+            count.best_residual,
+        )
+    };
+    // the search on grids of growing size until it succeeds (boundary layers need more nodes)
+    let mut n = n0;
+    let (mut g, mut z) = loop {
+        let g = Grid::get(n, m);
+        if let Some((g, z, found)) =
+            attempt(&g, energy, &target, max_it, params.max_nodes, &mut count)
+        {
+            notes.extend(found);
+            break (g, z);
+        }
+        if n >= params.max_nodes {
+            return Err(no_equilibrium(&count));
+        }
+        n = (2 * n).min(params.max_nodes);
+    };
+
+    // refine the grid until the Chebyshev tail meets the tolerance
+    let sys = System {
+        grid: &g,
+        energy,
+        conds: target.clone(),
+    };
+    let mut residual = scaled_residual(&sys, &z);
+    let mut est = tail_estimate(&g, &z);
+    while est > 0.1 * params.tolerance {
+        let nn = ((g.n as f64 * 1.5).ceil() as usize).min(params.max_nodes);
+        if nn <= g.n {
+            return Err(fail(
+                format!(
+                    "the curve needs more than {} collocation nodes for tolerance {:e} (estimated error {:.1e})",
+                    params.max_nodes, params.tolerance, est
+                ),
+                count.iterations,
+                est,
+            ));
+        }
+        let g2 = Grid::get(nn, m);
+        let s2 = System {
+            grid: &g2,
+            energy,
+            conds: target.clone(),
+        };
+        // from the coarse curve, else (an unresolved coarse curve) the whole search again
+        let found = count
+            .take(newton(&s2, regrid(&g, &g2, &z), max_it))
+            .map(|z| (g2.clone(), z))
+            .or_else(|| {
+                attempt(&g2, energy, &target, max_it, params.max_nodes, &mut count)
+                    .map(|(g, z, _)| (g, z))
+            });
+        let Some((g2, z2)) = found else {
+            return Err(no_equilibrium(&count));
+        };
+        let s2 = System {
+            grid: &g2,
+            energy,
+            conds: target.clone(),
+        };
+        residual = scaled_residual(&s2, &z2);
+        est = tail_estimate(&g2, &z2);
+        z = z2;
+        g = g2;
+    }
+    let sys = System {
+        grid: &g,
+        energy,
+        conds: target.clone(),
+    };
+    let curve = ChebCurve::new(problem, &g, &z);
+    let l = problem.length;
+    let beta = problem.stiffness;
+    let fscale = beta / l.powi(m as i32);
+    let lay = sys.layout();
+    Ok(Solution {
+        energy_kind: energy,
+        stiffness: beta,
+        force: [z[lay.fx()] * fscale, z[lay.fy()] * fscale],
+        energy: strain_energy(&g, energy, &z) * beta / l.powi(2 * order as i32 + 1),
+        report: Report {
+            converged: true,
+            iterations: count.iterations,
+            residual,
+            error_estimate: est,
+            nodes: g.n,
+            notes,
+        },
+        curve,
+    })
+}
