@@ -1,20 +1,21 @@
 """lath against scipy.integrate.solve_bvp on the same random plane DES problems.
 
-Called by bench/compare.sh (which builds lath and the virtual environment); see bench/README.md.
+Called by bench/compare.sh, which builds lath and the virtual environment.
 
 1. Generates N seeded random clamped plane DES problems (lath's JSON problem format, one per
-   line) into OUT/problems.jsonl.
-2. Times `lath batch OUT/problems.jsonl` as a whole process (wall clock, best of nothing: the
-   median of --batch-repeat runs), with the default thread pool and with RAYON_NUM_THREADS=1,
-   and keeps its output.
-3. Times `lath::solve` in-process with the bench_batch example (median of its repeats).
-4. Solves every problem with solve_bvp (analytic Jacobians, polynomial initial guess, no use of
-   lath's answer) at each --scipy-tol, timing each call in-process, and a subset at
-   --ref-tol as the reference.
-5. Measures accuracy: against the reference (max over the output samples of the position
-   difference), each solver's own end-point residual |r(L) - end.point|, an independent
-   shooting check (each solver's start data and loads integrated with DOP853 at rtol 1e-13:
-   |r(L) - end.point|), and the lath / solve_bvp disagreement.
+   line; see generate()) into OUT/problems.jsonl.
+2. Times `lath batch OUT/problems.jsonl` as a whole process (wall clock, median of
+   --batch-repeat runs), with the default thread pool and with RAYON_NUM_THREADS=1, and keeps
+   its output (the two outputs must be identical).
+3. Times `lath::solve` in-process with the bench_batch example (per problem the median of its
+   repeats; the median over the problems).
+4. Solves every problem with solve_bvp (analytic Jacobians, a cubic Hermite angle as the
+   initial guess, no use of lath's answer) at each --scipy-tol, timing each call in-process,
+   one after another.
+5. Accuracy: each solver against the reference (the tightest solve_bvp run) and against lath
+   (max over the output samples of the position difference), each solver's own end-point
+   residual |r(L) - end.point|, and an independent shooting check (each solver's start data
+   and loads integrated with DOP853 at rtol 1e-13: |r(L) - end.point|).
 6. Prints a markdown table and writes OUT/summary.json and OUT/report.md.
 """
 
@@ -23,6 +24,7 @@ import json
 import math
 import os
 import platform
+import resource
 import statistics
 import subprocess
 import sys
@@ -189,10 +191,12 @@ def scipy_solve(p, tol, max_nodes, n_init=21):
 
 
 def scipy_record(p, tol, max_nodes, samples):
+    c = time.process_time()
     t = time.perf_counter()
     res = scipy_solve(p, tol, max_nodes)
     dt = time.perf_counter() - t
-    rec = {"time": dt, "status": int(res.status), "ok": bool(res.success),
+    dc = time.process_time() - c
+    rec = {"time": dt, "cpu": dc, "status": int(res.status), "ok": bool(res.success),
            "nodes": int(res.x.size)}
     if res.success:
         length = p["length"]
@@ -306,21 +310,32 @@ def machine():
     }
 
 
+def load():
+    """The 1-minute load average (other processes competing for the 2 cores)."""
+    try:
+        return os.getloadavg()[0]
+    except OSError:
+        return float("nan")
+
+
 def run_batch(lath, path, repeat, threads):
     env = dict(os.environ)
     if threads is not None:
         env["RAYON_NUM_THREADS"] = str(threads)
-    walls = []
+    walls, cpus = [], []
     out = None
     for _ in range(repeat):
+        c = resource.getrusage(resource.RUSAGE_CHILDREN)
         t = time.perf_counter()
         r = subprocess.run([lath, "batch", path], env=env, stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, text=True)
         walls.append(time.perf_counter() - t)
+        c2 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(c2.ru_utime - c.ru_utime + c2.ru_stime - c.ru_stime)
         if r.returncode not in (0, 1):
             sys.exit(f"lath batch exited with {r.returncode}: {r.stderr}")
         out = r.stdout
-    return walls, out
+    return walls, cpus, out
 
 
 # ------------------------------------------------------------------------------------------
@@ -357,14 +372,16 @@ def main():
             f.write(json.dumps(p, separators=(",", ":")) + "\n")
     print(f"wrote {len(problems)} problems to {path} (seed {a.seed})", flush=True)
 
+    loads = {"start": load()}
     # --- lath, whole process
-    walls, out = run_batch(a.lath, path, a.batch_repeat, None)
-    walls1, out1 = run_batch(a.lath, path, a.batch_repeat, 1)
+    walls, cpus, out = run_batch(a.lath, path, a.batch_repeat, None)
+    walls1, cpus1, out1 = run_batch(a.lath, path, a.batch_repeat, 1)
     with open(os.path.join(a.out, "lath_batch.jsonl"), "w") as f:
         f.write(out)
     lath = [json.loads(line) for line in out.splitlines()]
     assert len(lath) == len(problems), "lath batch: one output line per problem"
     assert out1 == out, "lath batch output depends on the thread count"
+    loads["after lath batch"] = load()
     print(f"lath batch: {[f'{w:.3f}' for w in walls]} s (default threads), "
           f"{[f'{w:.3f}' for w in walls1]} s (1 thread)", flush=True)
 
@@ -373,6 +390,7 @@ def main():
     r = subprocess.run([a.example, path, "--repeat", str(a.inproc_repeat), "--times", times_path],
                        stdout=subprocess.PIPE, text=True, check=True)
     inproc = json.loads(r.stdout)
+    loads["after lath in-process"] = load()
     print(f"lath in-process: median {inproc['median_us']:.1f} us, "
           f"mean {inproc['mean_us']:.1f} us, solved {inproc['solved']}", flush=True)
 
@@ -384,6 +402,7 @@ def main():
         for p in problems:
             recs.append(scipy_record(p, tol, a.scipy_max_nodes, a.samples))
         sp[tol] = recs
+        loads[f"after solve_bvp tol {tol:g}"] = load()
         ok = sum(r["ok"] for r in recs)
         print(f"solve_bvp tol {tol:g}: {time.perf_counter() - t0:.1f} s total, solved {ok}, "
               f"median {fmt_t(med([r['time'] for r in recs]))}", flush=True)
@@ -469,6 +488,9 @@ def main():
     lath_inproc = inproc["median_us"] * 1e-6
     sp_med = {tol: med([r["time"] for r in recs]) for tol, recs in sp.items()}
     sp_mean = {tol: statistics.fmean([r["time"] for r in recs]) for tol, recs in sp.items()}
+    sp_cpu = {tol: med([r["cpu"] for r in recs]) for tol, recs in sp.items()}
+    batch_cpu = statistics.median(cpus) / n
+    batch1_cpu = statistics.median(cpus1) / n
     sp_nodes = {tol: med([r["nodes"] for r in recs if r["ok"]]) for tol, recs in sp.items()}
     sp_status = {tol: {str(s): sum(r["status"] == s for r in recs) for s in range(4)}
                  for tol, recs in sp.items()}
@@ -538,6 +560,15 @@ def main():
       f"{', '.join(f'{x:.4f}' for x in walls)}; RAYON_NUM_THREADS=1: "
       f"{', '.join(f'{x:.4f}' for x in walls1)}")
     w("")
+    w("CPU time (user + system; less sensitive to competing load than wall clock), per "
+      f"problem: `lath batch` default threads {fmt_t(batch_cpu)} (all threads), 1 thread "
+      f"{fmt_t(batch1_cpu)}; " + "; ".join(
+          f"solve_bvp tol {t:g} median {fmt_t(v)} ({v / batch1_cpu:.0f}x lath batch 1 thread)"
+          for t, v in sp_cpu.items()))
+    w("")
+    w("1-minute load average (2 cores; other processes compete): " +
+      ", ".join(f"{k} {v:.2f}" for k, v in loads.items()))
+    w("")
     w(f"lath failures: {len(failures)}")
     for line, err in failures:
         w(f"- line {line}: {err}")
@@ -553,10 +584,12 @@ def main():
                    "lath_batch_1thread_per_problem_s": batch1_per,
                    "lath_inprocess": inproc, "batch_walls_s": walls,
                    "batch_walls_1thread_s": walls1,
+                   "batch_cpu_s": cpus, "batch_cpu_1thread_s": cpus1,
+                   "scipy_cpu_median_s": {str(t): v for t, v in sp_cpu.items()},
                    "scipy_median_s": {str(t): v for t, v in sp_med.items()},
                    "scipy_mean_s": {str(t): v for t, v in sp_mean.items()},
                    "scipy_status": {str(t): v for t, v in sp_status.items()},
-                   "accuracy": rows, "lath_failures": failures}, f, indent=1, default=float)
+                   "accuracy": rows, "load_average": loads, "lath_failures": failures}, f, indent=1, default=float)
 
 
 if __name__ == "__main__":

@@ -5,8 +5,10 @@
 //!
 //! Cases (L = 1, beta = 1):
 //! - `solve/r1`: NUMERICS.md R1, the Euler spiral between its own end data (DES, clamped).
-//! - `solve/random`: line 2 of `bench/compare.sh`'s problem set (seed 20130119), a random
-//!   moderate clamped DES problem (chord 0.61 L).
+//! - `solve/random`: line 1 of `bench/compare.sh`'s `arc` problem set (seed 20130119), a random
+//!   moderate clamped DES problem (chord 0.34 L, turning -4.4 rad).
+//! - `solve/random_buckled`: line 2 of its `buckled` set, a clamped S-curve under compression
+//!   beyond the first buckling loads (chord 0.61 L, |F| L^4 / beta = 4.4e3).
 //! - `solve/arch`: R3, the buckled arch, clamped with angle 0 and curvature 0 at both ends,
 //!   end at (0.5, 0) (P L^4 / beta = 5408).
 //! - `solve/tension`: clamped, angle 0.2 and curvature 0 at both ends, end at (0.999, 0):
@@ -19,7 +21,7 @@
 use std::hint::black_box;
 use std::time::Duration;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
 use lath::march;
 use lath::{solve, End, Energy, MarchProblem, PlaneProblem, N_DERIV};
 
@@ -47,6 +49,14 @@ fn des(start: End, end: End) -> PlaneProblem {
 fn cases() -> Vec<(&'static str, PlaneProblem)> {
     let r1 = des(clamped([0.0, 0.0], 0.1, 0.5), clamped(R1_END, 2.1, 3.5));
     let random = des(
+        clamped([0.0, 0.0], 5.087490013630288, -3.828628154763298),
+        clamped(
+            [-0.32788413304865843, 0.10236731169347967],
+            0.6927546005601308,
+            -5.070390503080666,
+        ),
+    );
+    let random_buckled = des(
         clamped([0.0, 0.0], -1.6330341146587963, -0.37398918101662293),
         clamped(
             [-0.4106629660129189, -0.4538144088919078],
@@ -90,6 +100,7 @@ fn cases() -> Vec<(&'static str, PlaneProblem)> {
     vec![
         ("r1", r1),
         ("random", random),
+        ("random_buckled", random_buckled),
         ("arch", arch),
         ("tension", tension),
         ("tension_extreme", tension_extreme),
@@ -101,6 +112,8 @@ fn cases() -> Vec<(&'static str, PlaneProblem)> {
 fn bench_solve(c: &mut Criterion) {
     let params = solve::Params::default();
     let mut g = c.benchmark_group("solve");
+    // Some cases take tens of milliseconds: the same iteration count in every sample.
+    g.sampling_mode(SamplingMode::Flat);
     for (name, p) in cases() {
         if let Err(e) = solve(&p, &params) {
             panic!("solve/{name} fails, nothing to time: {e}");

@@ -9,7 +9,7 @@
 //! then `R` more times (default 5); a problem's time is the median of its `R` solves. Prints one
 //! JSON object with the summary (median, mean, percentiles over the problems, and the failures
 //! with their line numbers and errors). `--times OUT` writes one line per problem:
-//! `line ok seconds`.
+//! `line ok seconds nodes iterations`.
 //!
 //! The problems are read with a small JSON parser of its own rather than `lath-io`: `lath-io`
 //! depends on `lath`, and a dev-dependency back onto it would make every `cargo test -p lath`
@@ -303,12 +303,12 @@ fn main() {
     let repeat = repeat.max(1);
 
     // Warm-up pass: records success and the error message.
-    let mut outcome: Vec<Result<usize, String>> = Vec::with_capacity(problems.len());
+    let mut outcome: Vec<Result<(usize, usize), String>> = Vec::with_capacity(problems.len());
     let t_warm = Instant::now();
     for (_, p, params) in &problems {
         outcome.push(
             solve(p, params)
-                .map(|s| s.report.nodes)
+                .map(|s| (s.report.nodes, s.report.iterations))
                 .map_err(|e| e.to_string()),
         );
     }
@@ -348,7 +348,11 @@ fn main() {
     if let Some(out) = times_out {
         let mut s = String::new();
         for (((line, _, _), o), t) in problems.iter().zip(&outcome).zip(&per) {
-            s.push_str(&format!("{line} {} {t:e}\n", o.is_ok() as u8));
+            let (nodes, iterations) = o.as_ref().copied().unwrap_or((0, 0));
+            s.push_str(&format!(
+                "{line} {} {t:e} {nodes} {iterations}\n",
+                o.is_ok() as u8
+            ));
         }
         std::fs::write(out, s).expect("write --times");
     }

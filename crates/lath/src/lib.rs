@@ -35,6 +35,7 @@ pub mod march;
 mod problem;
 mod solution;
 pub mod solve;
+pub mod space;
 
 pub use curve::{PlaneCurve, PlaneState};
 pub use energy::Energy;

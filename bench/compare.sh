@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# lath against scipy's solve_bvp on the same seeded random plane DES problems.
+#
+#   bench/compare.sh [--quick] [extra arguments for compare.py]
+#
+# Creates (once) a virtual environment in bench/.venv with numpy and scipy from PyPI, builds
+# `lath` (lath-cli) and the bench_batch example in release mode, then runs bench/compare.py on
+# two problem families: `arc` (moderate data near the circular arc through the end points; the
+# headline figures) and `buckled` (end angles independent of the arc: loops and S-shapes under
+# compression beyond the first buckling loads). Results go to bench/out/<family>/ (report.md,
+# summary.json, problems.jsonl, lath_batch.jsonl). See bench/RESULTS.md for the last run.
+#
+# --quick: 100 arc and 50 buckled problems, fewer repeats (a smoke test, a few minutes).
+# Environment: PYTHON (default python3) creates the venv; N (default 1000) problems in the
+# arc family, NB (default 300) in the buckled family.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(dirname "$here")"
+venv="$here/.venv"
+out="$here/out"
+n="${N:-1000}"
+nb="${NB:-300}"
+extra=()
+quick=0
+for arg in "$@"; do
+    if [[ "$arg" == "--quick" ]]; then quick=1; else extra+=("$arg"); fi
+done
+if (( quick )); then
+    n=100
+    nb=50
+    extra=(--batch-repeat 2 --inproc-repeat 2 "${extra[@]+"${extra[@]}"}")
+fi
+
+# --- virtual environment (idempotent: reused when it imports numpy and scipy)
+if ! "$venv/bin/python" -c 'import numpy, scipy' >/dev/null 2>&1; then
+    if [[ -e "$venv" ]] && ! "$venv/bin/python" -c '' >/dev/null 2>&1; then
+        echo "compare.sh: $venv is broken; recreating it" >&2
+        rm -rf "$venv"
+    fi
+    if [[ ! -x "$venv/bin/python" ]]; then
+        "${PYTHON:-python3}" -m venv "$venv"
+    fi
+    "$venv/bin/python" -m pip install --quiet --disable-pip-version-check numpy scipy
+fi
+
+# --- build (release) the command-line tool and the in-process timer
+(
+    cd "$root"
+    cargo build --release --quiet -p lath-cli
+    cargo build --release --quiet -p lath --example bench_batch
+)
+lath="$root/target/release/lath"
+example="$root/target/release/examples/bench_batch"
+
+# --- record what was measured
+mkdir -p "$out"
+{
+    echo "date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
+    echo "nproc: $(nproc)"
+    echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')"
+    echo "kernel: $(uname -sr)"
+    echo "rustc: $(rustc --version)"
+    echo "git HEAD: $(git -C "$root" rev-parse HEAD 2>/dev/null || echo none)"
+    # The sources are edited in the working tree: fingerprint what was built.
+    echo "sources sha256 (crates/*/src, Cargo.lock): $(cd "$root" && \
+        find crates/lath/src crates/lath-io/src crates/lath-cli/src Cargo.lock -type f \
+        -print0 | sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16)"
+    echo "lath --version: $("$lath" --version)"
+} | tee "$out/machine.txt"
+
+# --- run
+for family in arc buckled; do
+    echo
+    if [[ "$family" == buckled ]]; then
+        # solve_bvp at tol 1e-10 runs out of 50000 nodes (seconds per problem) on most of these.
+        args=(--family buckled -n "$nb" --scipy-tol 1e-6 1e-8 --scipy-max-nodes 20000)
+    else
+        args=(--family arc -n "$n")
+    fi
+    echo "=== family $family (${args[*]}) ==="
+    "$venv/bin/python" "$here/compare.py" --lath "$lath" --example "$example" \
+        --out "$out/$family" "${args[@]}" "${extra[@]+"${extra[@]}"}"
+done
