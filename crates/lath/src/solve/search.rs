@@ -96,8 +96,9 @@ pub(super) fn tail_estimate(grid: &Grid, z: &[f64]) -> f64 {
     let t_lam = lam[n.saturating_sub(4)..]
         .iter()
         .fold(0.0f64, |m, v| m.max(v.abs()));
-    let cs: Vec<f64> = ser_nodes(grid, &ser[0]).iter().map(|l| l.cos()).collect();
-    let sn: Vec<f64> = ser_nodes(grid, &ser[0]).iter().map(|l| l.sin()).collect();
+    let nodes = ser_nodes(grid, lam);
+    let cs: Vec<f64> = nodes.iter().map(|l| l.cos()).collect();
+    let sn: Vec<f64> = nodes.iter().map(|l| l.sin()).collect();
     let tc = grid.coeffs(&cs);
     let ts = grid.coeffs(&sn);
     let t_pos = tc[n - 3..]
@@ -107,6 +108,7 @@ pub(super) fn tail_estimate(grid: &Grid, z: &[f64]) -> f64 {
     t_lam.max(t_pos / n as f64)
 }
 
+/// A series' values at the grid's nodes.
 pub(super) fn ser_nodes(grid: &Grid, a: &[f64]) -> Vec<f64> {
     grid.sigma
         .iter()
@@ -205,92 +207,117 @@ pub(super) fn attempt(
             }
         }
     }
-    let end_pos = position_rows(&sys);
     for (base, t_base, modes) in &seeds {
-        let base_lam = sys.state(base).d[0].clone();
-        for mode in modes {
-            let mut dz = vec![0.0; lay.len()];
-            dz[..n0 + m].copy_from_slice(mode);
-            let scale = max_abs(&sys.state(&dz).d[0]).max(1e-300);
-            for v in &mut dz {
-                *v /= scale;
-            }
-            for sgn in [1.0, -1.0] {
-                let along = |a: f64| -> Vec<f64> {
-                    base.iter().zip(&dz).map(|(b, d)| b + sgn * a * d).collect()
-                };
-                let found = match (end_pos, *t_base == 0.0) {
-                    (Some((ix, iy)), true) => {
-                        // a small buckle, placed where the path of the end point passes it
-                        let zs = along(0.1);
-                        let qs = sys.quantities(&zs);
-                        let (px, py) = (sys.conds[ix].value - q0[ix], sys.conds[iy].value - q0[iy]);
-                        let t_s = (((qs[ix] - q0[ix]) * px + (qs[iy] - q0[iy]) * py)
-                            / (px * px + py * py).max(1e-300))
-                        .clamp(1e-6, 1.0);
-                        let mut s = System {
-                            grid,
-                            energy,
-                            conds: target.to_vec(),
-                        };
-                        homotopy(&mut s.conds, &q0, t_s);
-                        count
-                            .take(newton(&s, zs, max_it))
-                            .and_then(|z| continuation(&sys, &q0, z, t_s, max_it, max_nodes, count))
-                            .map(|(g, z)| regrid(&g, grid, &z))
-                    }
-                    _ => [0.05, 0.2, 0.5, 1.0, 1.5].iter().find_map(|&a| {
-                        count.take(newton(&sys, along(a), max_it)).filter(|z| {
-                            let d = sys.state(z).d[0].clone();
-                            max_abs(
-                                &d.iter()
-                                    .zip(&base_lam)
-                                    .map(|(a, b)| a - b)
-                                    .collect::<Vec<_>>(),
-                            ) > 1e-6
-                        })
-                    }),
-                };
-                if let Some(z) = found {
-                    candidates.push(z);
-                }
-            }
-        }
+        candidates.extend(restarts(
+            &sys, base, *t_base, modes, &q0, max_it, max_nodes, count,
+        ));
     }
     if candidates.is_empty() {
         return None;
     }
-    let mut ranked: Vec<Candidate> = if candidates.len() == 1 {
-        vec![Candidate {
-            potential: 0.0,
-            stable: first_stable,
-            z: candidates.swap_remove(0),
-        }]
-    } else {
-        candidates
-            .into_iter()
-            .enumerate()
-            .map(|(i, z)| Candidate {
-                potential: potential(&sys, &z),
-                stable: if i == 0 && first_stable.is_some() {
-                    first_stable
-                } else if variational {
-                    stable(&z, false).map(|s| s.0)
-                } else {
-                    None
-                },
-                z,
-            })
-            .collect()
-    };
+    let (best, stable) = choose(&sys, candidates, first_stable, variational);
+    if variational && !stable {
+        notes.push(
+            "the equilibrium found is not a minimum of the energy (its second variation is \
+             indefinite)"
+                .into(),
+        );
+    }
+    Some((grid.clone(), best, notes))
+}
+
+/// Restarts from `base` (an unstable equilibrium at `t = 1`, or the force-free curve at `t = 0`)
+/// along each mode, both ways: from the force-free curve a small buckle placed where the end
+/// point's path passes it, then continuation; from an equilibrium a ladder of amplitudes.
+#[allow(clippy::too_many_arguments)]
+fn restarts(
+    sys: &System,
+    base: &[f64],
+    t_base: f64,
+    modes: &[Vec<f64>],
+    q0: &[f64],
+    max_it: usize,
+    max_nodes: usize,
+    count: &mut Counter,
+) -> Vec<Vec<f64>> {
+    let lay = sys.layout();
+    let end_pos = position_rows(sys);
+    let base_lam = sys.state(base).d[0].clone();
+    let mut found = Vec::new();
+    for mode in modes {
+        let mut dz = vec![0.0; lay.len()];
+        dz[..lay.n + lay.m].copy_from_slice(mode);
+        let scale = max_abs(&sys.state(&dz).d[0]).max(1e-300);
+        for v in &mut dz {
+            *v /= scale;
+        }
+        for sgn in [1.0, -1.0] {
+            let along = |a: f64| -> Vec<f64> {
+                base.iter().zip(&dz).map(|(b, d)| b + sgn * a * d).collect()
+            };
+            let z = match (end_pos, t_base == 0.0) {
+                (Some((ix, iy)), true) => {
+                    let zs = along(0.1);
+                    let qs = sys.quantities(&zs);
+                    let (px, py) = (sys.conds[ix].value - q0[ix], sys.conds[iy].value - q0[iy]);
+                    let t_s = (((qs[ix] - q0[ix]) * px + (qs[iy] - q0[iy]) * py)
+                        / (px * px + py * py).max(1e-300))
+                    .clamp(1e-6, 1.0);
+                    let mut conds = sys.conds.clone();
+                    homotopy(&mut conds, q0, t_s);
+                    let s = System {
+                        grid: sys.grid,
+                        energy: sys.energy,
+                        conds,
+                    };
+                    count
+                        .take(newton(&s, zs, max_it))
+                        .and_then(|z| continuation(sys, q0, z, t_s, max_it, max_nodes, count))
+                        .map(|(g, z)| regrid(&g, sys.grid, &z))
+                }
+                _ => [0.05, 0.2, 0.5, 1.0, 1.5].iter().find_map(|&a| {
+                    count.take(newton(sys, along(a), max_it)).filter(|z| {
+                        let d = &sys.state(z).d[0];
+                        d.iter().zip(&base_lam).any(|(a, b)| (a - b).abs() > 1e-6)
+                    })
+                }),
+            };
+            found.extend(z);
+        }
+    }
+    found
+}
+
+/// The candidate to keep: the stable one (if any is) of least potential energy; with whether it
+/// is stable. `first_stable` is the already known stability of the first candidate.
+fn choose(
+    sys: &System,
+    mut candidates: Vec<Vec<f64>>,
+    first_stable: Option<bool>,
+    variational: bool,
+) -> (Vec<f64>, bool) {
+    if candidates.len() == 1 {
+        return (candidates.swap_remove(0), first_stable != Some(false));
+    }
+    let mut ranked: Vec<Candidate> = candidates
+        .into_iter()
+        .enumerate()
+        .map(|(i, z)| Candidate {
+            potential: potential(sys, &z),
+            stable: if i == 0 && first_stable.is_some() {
+                first_stable
+            } else if variational {
+                second_variation(sys, &z, false).map(|s| s.0)
+            } else {
+                None
+            },
+            z,
+        })
+        .collect();
     let any_stable = ranked.iter().any(|c| c.stable == Some(true));
     ranked.retain(|c| !any_stable || c.stable == Some(true));
     ranked.sort_by(|a, b| a.potential.total_cmp(&b.potential));
-    let best = ranked.swap_remove(0);
-    if variational && !any_stable {
-        notes.push("the equilibrium found is not a minimum of the energy (its second variation is indefinite)".into());
-    }
-    Some((grid.clone(), best.z, notes))
+    (ranked.swap_remove(0).z, any_stable)
 }
 
 /// Newton iterations and the best residual over all attempts.
