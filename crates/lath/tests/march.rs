@@ -305,15 +305,17 @@ proptest! {
                 );
             }
         }
-        // The energy against a quadrature of the density (Simpson on many samples).
-        let samples = c.samples(401);
+        // The energy against a quadrature of the density (Simpson on many samples: 401 are too
+        // few for curvatures that grow like kappa^3 under DES-alt, whose Simpson error reached
+        // 4e-8 relative on one case).
+        let samples = c.samples(4001);
         let density = |st: &lath::PlaneState| match energy {
             Energy::Order(n) => st.curvature[n].powi(2),
             Energy::DesAlt => st.curvature[1].powi(2) + st.curvature[0].powi(4),
         };
-        let h = length / 400.0;
-        let mut integral = density(&samples[0]) + density(&samples[400]);
-        for (i, st) in samples.iter().enumerate().take(400).skip(1) {
+        let h = length / 4000.0;
+        let mut integral = density(&samples[0]) + density(&samples[4000]);
+        for (i, st) in samples.iter().enumerate().take(4000).skip(1) {
             integral += if i % 2 == 1 { 4.0 } else { 2.0 } * density(st);
         }
         let want = 0.5 * beta * integral * h / 3.0;
