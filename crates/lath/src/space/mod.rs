@@ -7,6 +7,10 @@
 
 pub use glam::DVec3;
 
+pub mod march;
+
+pub use march::{invariants, march, SpaceMarchCurve, SpaceMarchProblem};
+
 /// The state of a spatial curve at arc length `s`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpaceState {
@@ -123,4 +127,31 @@ pub struct SpaceProblem {
     pub end: SpaceEnd,
     /// The constant torque `mu` about the tangent carried by the natural frame (SPEC §3).
     pub torque: f64,
+}
+
+/// A computed spatial curve with its loads and energy.
+#[derive(Clone, Debug)]
+pub struct SpaceSolution<C> {
+    /// The curve.
+    pub curve: C,
+    /// The energy measure.
+    pub energy_kind: crate::Energy,
+    /// Bending stiffness `beta`.
+    pub stiffness: f64,
+    /// The constant internal force `F`.
+    pub force: DVec3,
+    /// The torque `mu` about the tangent carried by the natural frame: the conserved
+    /// `C = M.T - beta (k1 k2' - k2 k1')` for DES (SPEC §3; other orders in [`mod@march`]).
+    pub torque: f64,
+    /// The strain energy `beta/2 * integral(density) ds`.
+    pub energy: f64,
+    /// Diagnostics.
+    pub report: crate::Report,
+}
+
+impl<C: SpaceCurve> SpaceSolution<C> {
+    /// The moment at the start, `M(0)`.
+    pub fn moment0(&self) -> DVec3 {
+        self.curve.eval(0.0).moment
+    }
 }

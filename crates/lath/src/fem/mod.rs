@@ -1,0 +1,475 @@
+//! The paper's finite element method (its Fig. 7): B-spline elements on the curve, in 3D.
+//!
+//! # Discretisation
+//!
+//! The unknown is a clamped uniform B-spline `r(u) = sum_i B_i(u) P_i`, `u in [0, 1]`, of degree
+//! `p` in `3..=5` (3 is the paper's four-noded cubic element) with `E` spans, so `E + p` control
+//! points. The arc length is not the parameter. Everything is scaled to `L = beta = 1`
+//! internally (lengths by `L`, forces by `beta / L^(2n+2)`, moments and the torque by
+//! `beta / L^(2n+1)`, energies by `beta / L^(2n+1)`, `n` the energy order).
+//!
+//! **Energy.** `U = beta/2 * integral density ds` with `ds = |r'| du` and the density
+//! (DES `|X|^2 = |T''|^2 - (T''.T)^2`, DES-alt `|T''|^2`, elastica `|T'|^2`) from the general
+//! formulas for `T = r'/|r'|` and its arc-length derivatives in terms of `r', r'', r'''` (valid
+//! for any parametrisation), integrated by `p + 3` Gauss-Legendre points per span. The
+//! discrete energy is therefore the exact energy of the discrete curve.
+//!
+//! **Inextensibility.** `|r'| = 1` (in scaled units, i.e. `s = L u`) is imposed by Lagrange
+//! multipliers in mixed (weak) form: the tension-like multiplier field
+//! `lambda(u) = sum_j lambda_j psi_j(u)` lives in the degree `p - 1` B-spline space on the same
+//! knots (`E + p - 1` unknowns) and the constraints are
+//! `c_j = E * integral psi_j (|r'|^2 - 1) du = 0`, evaluated with the same Gauss points (exact:
+//! the integrand is a polynomial of degree `3p - 3` per span). This is the Gauss-point
+//! multiplier method with the multiplier space chosen to match the one tangential degree of
+//! freedom per basis function: collocating `|r'| = 1` at every Gauss point would give about
+//! `p + 3` constraints per span against 3 unknowns (locking), a single point per span leaves
+//! zero-energy reparametrisation modes. No penalty is involved, so the stretch error is a pure
+//! discretisation error; [`FemSolution::max_stretch_error`] reports `max | |r'|/L - 1 |` over
+//! 32 points per span.
+//!
+//! **Torque.** The constant torque `mu` about the tangent (SPEC §3) is statically equivalent to
+//! the distributed load `p = mu T x T''` per unit arc length (eq. 28; derived: with
+//! `M = M_b + mu T`, `M' + T x F = 0` and `(mu T)' = mu T' = T x (-mu T x T')`, the force
+//! `F~ = F - mu T x T'` balances the bending moment `M_b` alone and `F~' = -mu T x T''`). Its
+//! virtual work `integral p . dr ds` enters the residual (it is not conservative, so the Newton
+//! matrix is not symmetric). `F` of the torque picture, the constant internal force, is
+//! `F~ + mu T x K`.
+//!
+//! **End conditions** (see `ends`): position, tangent and curvature vector as constraints with
+//! multipliers (the reactions), free quantities with their natural conditions and applied
+//! loads ([`SpaceEnd::force`](crate::space::SpaceEnd), `moment`), and the paper's Fig. 7 mix
+//! (tangent free, `K = 0` and `X = 0`, the end moment a reaction). At least one end must be
+//! placed (the translation is otherwise free); the orientation must be fixed by the conditions
+//! (else the Newton matrix is singular and [`Error::Numerical`] results).
+//!
+//! **Solution.** Newton on the KKT system (exact Jacobian by hyper-dual numbers, dense LU with
+//! partial pivoting from faer, rows scaled by their largest entry, step halving on the
+//! row-scaled residual norm) from a least-squares fit of an initial guess: by default the cubic
+//! Hermite curve through the end points with the given tangents (the chord direction where
+//! free), plus a bump `A (1 - cos 2 pi u)/2` (`A sin(pi u)` where both tangents are free) in the
+//! direction `perpendicular(chord)` (`y` for a chord along `x`) sized to make the length `L`.
+//! Other starts: [`solve_with_guess`].
+//!
+//! **Accuracy** (measured on the R1 Euler spiral, `examples/fem_convergence.rs`, as NUMERICS.md
+//! predicts): cubic elements give position and energy errors `O(h^2)`, `kappa'` only `O(h)`
+//! (piecewise constant third derivative), stretch `O(h^3)`; quintic elements give position and
+//! energy `O(h^6)` down to a round-off floor near `1e-13` in position (reached near 64 spans),
+//! `kappa'` `O(h^3)`, stretch `O(h^5)`. The Newton matrix has a condition number growing like
+//! `h^-6`, so the floor rises with the element count.
+
+mod bspline;
+mod curve;
+mod dual;
+mod ends;
+mod geometry;
+mod system;
+
+pub use curve::FemCurve;
+
+use crate::space::{DVec3, SpaceProblem};
+use crate::{Energy, Error, Report};
+use bspline::{gauss_legendre, Basis};
+use ends::Scales;
+use faer::linalg::solvers::Solve;
+use faer::Mat;
+use system::{newton, System};
+
+/// Parameters of [`solve`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// B-spline degree, 3 (the paper's cubic element), 4 or 5.
+    pub degree: usize,
+    /// Number of spans (elements), at least 1.
+    pub elements: usize,
+    /// Newton tolerance on the row-scaled residual (each KKT row divided by its largest
+    /// Jacobian entry).
+    pub tolerance: f64,
+    /// Most Newton iterations.
+    pub max_iterations: usize,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            degree: 3,
+            elements: 32,
+            tolerance: 1e-12,
+            max_iterations: 50,
+        }
+    }
+}
+
+/// A finite element solution.
+#[derive(Clone, Debug)]
+pub struct FemSolution {
+    /// The curve.
+    pub curve: FemCurve,
+    /// The strain energy `beta/2 * integral density ds` of the discrete curve.
+    pub energy: f64,
+    /// The constant internal force `F` of the torque picture (SPEC §1), from the multipliers of
+    /// the position constraint at the end (`F(L)` = the reaction there plus `mu T x K`), or at
+    /// the start (`F(0) = -reaction + mu T x K`) if only the start is placed.
+    pub force: DVec3,
+    /// The worst `| |r'(u)|/L - 1 |` over 32 points per span.
+    pub max_stretch_error: f64,
+    /// Diagnostics: `nodes` is the number of control points, `error_estimate` is NaN (no
+    /// a-posteriori estimate; compare two element counts).
+    pub report: Report,
+}
+
+/// Solves `problem` from the default initial guess (see the module docs).
+pub fn solve(problem: &SpaceProblem, params: &Params) -> Result<FemSolution, Error> {
+    check(problem, params)?;
+    let guess = default_guess(problem);
+    solve_with_guess(problem, params, &guess)
+}
+
+fn check(problem: &SpaceProblem, params: &Params) -> Result<(), Error> {
+    let pos = |k: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(Error::input(
+                k,
+                format!("must be positive and finite, got {v}"),
+            ))
+        }
+    };
+    pos("length", problem.length)?;
+    pos("stiffness", problem.stiffness)?;
+    if !problem.torque.is_finite() {
+        return Err(Error::input("torque", "must be finite"));
+    }
+    if !matches!(problem.energy, Energy::Order(0 | 1) | Energy::DesAlt) {
+        return Err(Error::input(
+            "energy",
+            "the finite element solver takes the elastica, DES and DES-alt only",
+        ));
+    }
+    if !(3..=5).contains(&params.degree) {
+        return Err(Error::input(
+            "degree",
+            format!("must be 3, 4 or 5, got {}", params.degree),
+        ));
+    }
+    if params.elements < 1 {
+        return Err(Error::input("elements", "must be at least 1"));
+    }
+    if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
+        return Err(Error::input(
+            "tolerance",
+            format!("must lie in (0, 1), got {}", params.tolerance),
+        ));
+    }
+    if problem.start.point.is_none() && problem.end.point.is_none() {
+        return Err(Error::input(
+            "start.point",
+            "the finite element solver needs at least one end placed",
+        ));
+    }
+    if let (Some(a), Some(b)) = (problem.start.point, problem.end.point) {
+        if a.is_finite() && b.is_finite() && a.distance(b) >= problem.length * (1.0 - 1e-12) {
+            return Err(Error::input(
+                "end.point",
+                "the end points are at least the length apart",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The default initial guess `r(u)` (see the module docs).
+fn default_guess(problem: &SpaceProblem) -> impl Fn(f64) -> DVec3 {
+    let l = problem.length;
+    let (s, e) = (&problem.start, &problem.end);
+    let unit = |t: Option<DVec3>| t.map(|t| t.normalize());
+    let (p0, p1, t0, t1, free) = match (s.point, e.point) {
+        (Some(p0), Some(p1)) => {
+            let d = (p1 - p0).normalize_or(DVec3::X);
+            (
+                p0,
+                p1,
+                unit(s.tangent).unwrap_or(d),
+                unit(e.tangent).unwrap_or(d),
+                s.tangent.is_none() && e.tangent.is_none(),
+            )
+        }
+        (Some(p0), None) => {
+            let t = unit(s.tangent).unwrap_or(DVec3::X);
+            (p0, p0 + t * l, t, t, false)
+        }
+        (None, p1) => {
+            let p1 = p1.unwrap_or(DVec3::ZERO);
+            let t = unit(e.tangent).unwrap_or(DVec3::X);
+            (p1 - t * l, p1, t, t, false)
+        }
+    };
+    let c = p0.distance(p1);
+    let hermite = move |u: f64, alpha: f64| {
+        let (u2, u3) = (u * u, u * u * u);
+        p0 * (2.0 * u3 - 3.0 * u2 + 1.0)
+            + t0 * (alpha * c * (u3 - 2.0 * u2 + u))
+            + p1 * (3.0 * u2 - 2.0 * u3)
+            + t1 * (alpha * c * (u3 - u2))
+    };
+    let n1 = ends::perpendiculars((p1 - p0).normalize_or(DVec3::X))[0];
+    let bump = move |u: f64| {
+        if free {
+            (std::f64::consts::PI * u).sin()
+        } else {
+            0.5 * (1.0 - (2.0 * std::f64::consts::PI * u).cos())
+        }
+    };
+    let curve_len = |alpha: f64, amp: f64| {
+        let m = 256;
+        (0..m)
+            .map(|i| {
+                let (a, b) = (i as f64 / m as f64, (i + 1) as f64 / m as f64);
+                (hermite(b, alpha) + n1 * (amp * bump(b)))
+                    .distance(hermite(a, alpha) + n1 * (amp * bump(a)))
+            })
+            .sum::<f64>()
+    };
+    // bisection for the increasing function `len` on [lo, hi] to reach `l`
+    let bisect = |len: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64| {
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if len(mid) < l {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    // first the tangent magnitudes (alpha c), then a bump for what is still missing
+    let (mut alpha, mut amp) = (1.0, 0.0);
+    if curve_len(1.0, 0.0) < l && curve_len(3.0, 0.0) >= l {
+        alpha = bisect(&|a| curve_len(a, 0.0), 1.0, 3.0);
+    } else if curve_len(1.0, 0.0) < l {
+        amp = bisect(&|a| curve_len(1.0, a), 0.0, l);
+    }
+    let hermite = move |u: f64| hermite(u, alpha);
+    move |u: f64| hermite(u) + n1 * (amp * bump(u))
+}
+
+/// Least-squares fit of `guess` (in dimensional units) by the spline basis, scaled by `1/L`.
+fn fit(basis: &Basis, guess: &dyn Fn(f64) -> DVec3, l: f64) -> Vec<f64> {
+    let n = basis.count();
+    let ne = basis.elements;
+    let (gx, _) = gauss_legendre(basis.degree + 2);
+    let mut ata = vec![0.0; n * n];
+    let mut atb = vec![[0.0; 3]; n];
+    let mut add = |e: usize, u: f64, wt: f64| {
+        let b = &basis.ders(e, u, 0)[0];
+        let g = guess(u) / l;
+        for (i, bi) in b.iter().enumerate() {
+            for (j, bj) in b.iter().enumerate() {
+                ata[(e + i) * n + e + j] += wt * bi * bj;
+            }
+            for d in 0..3 {
+                atb[e + i][d] += wt * bi * g[d];
+            }
+        }
+    };
+    for e in 0..ne {
+        for x in &gx {
+            add(e, (e as f64 + x) / ne as f64, 1.0);
+        }
+    }
+    add(0, 0.0, 1e3);
+    add(ne - 1, 1.0, 1e3);
+    let a = Mat::<f64>::from_fn(n, n, |i, j| ata[i * n + j]);
+    let b = Mat::<f64>::from_fn(n, 3, |i, d| atb[i][d]);
+    let x = a.partial_piv_lu().solve(&b);
+    (0..3 * n).map(|k| x[(k / 3, k % 3)]).collect()
+}
+
+/// Solves `problem` from the initial guess `guess(u)`, a curve (positions in the problem's
+/// units) parametrised by `u in [0, 1]`, ideally with `|dr/du|` near `L`; it is fitted to the
+/// spline space by least squares. Useful for continuation: pass the previous solution's
+/// [`FemCurve::point_at`].
+pub fn solve_with_guess(
+    problem: &SpaceProblem,
+    params: &Params,
+    guess: &dyn Fn(f64) -> DVec3,
+) -> Result<FemSolution, Error> {
+    check(problem, params)?;
+    let l = problem.length;
+    let beta = problem.stiffness;
+    let order = problem.energy.order() as i32;
+    let sc = Scales {
+        length: l,
+        force: beta / l.powi(2 * order + 2),
+        moment: beta / l.powi(2 * order + 1),
+    };
+    let basis = Basis::new(params.degree, params.elements);
+    let ctrl = fit(&basis, guess, l);
+    if ctrl.iter().any(|v| !v.is_finite()) {
+        return Err(Error::input("guess", "the initial guess is not finite"));
+    }
+    let n = basis.count();
+    let pt = |i: usize| DVec3::new(ctrl[3 * i], ctrl[3 * i + 1], ctrl[3 * i + 2]);
+    let t_ref = [
+        (pt(1) - pt(0)).normalize_or(DVec3::X),
+        (pt(n - 1) - pt(n - 2)).normalize_or(DVec3::X),
+    ];
+    let ends = [
+        ends::resolve(&problem.start, "start", 0.0, sc, t_ref[0])?,
+        ends::resolve(&problem.end, "end", 1.0, sc, t_ref[1])?,
+    ];
+    let sys = System::new(
+        basis.clone(),
+        problem.energy,
+        problem.torque / sc.moment,
+        ends,
+    );
+    let mut x = vec![0.0; sys.size()];
+    x[..3 * n].copy_from_slice(&ctrl);
+    let out = newton(&sys, &mut x, params.tolerance, params.max_iterations);
+    if !out.converged {
+        return Err(Error::Numerical {
+            reason: format!(
+                "finite element Newton did not converge (degree {}, {} elements)",
+                params.degree, params.elements
+            ),
+            iterations: out.iterations,
+            residual: out.residual,
+        });
+    }
+    let mu = problem.torque / sc.moment;
+    let force = if sys.ends[1].placed {
+        let o = sys.end_offset(1);
+        DVec3::new(x[o], x[o + 1], x[o + 2]) + sys.end_t_cross_k(&x, 1) * mu
+    } else {
+        let o = sys.end_offset(0);
+        -DVec3::new(x[o], x[o + 1], x[o + 2]) + sys.end_t_cross_k(&x, 0) * mu
+    } * sc.force;
+    let max_stretch_error = sys.stretch_error(&x, 32);
+    let pts: Vec<DVec3> = (0..n).map(|i| System::point(&x, i) * l).collect();
+    let curve = FemCurve::new(basis, pts, l, beta, problem.energy, problem.torque);
+    let report = Report {
+        converged: true,
+        iterations: out.iterations,
+        residual: out.residual,
+        error_estimate: f64::NAN,
+        nodes: n,
+        notes: vec![format!(
+            "finite elements: degree {} B-spline, {} spans, {} Gauss points per span",
+            params.degree,
+            params.elements,
+            params.degree + 3
+        )],
+    };
+    Ok(FemSolution {
+        curve,
+        energy: out.energy * beta / l.powi(2 * order + 1),
+        force,
+        max_stretch_error,
+        report,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::space::SpaceEnd;
+
+    pub(crate) fn r1_exact(u: f64) -> DVec3 {
+        let (x, w) = gauss_legendre(20);
+        let mut p = DVec3::ZERO;
+        let m = 32;
+        for i in 0..m {
+            let (a, b) = (u * i as f64 / m as f64, u * (i + 1) as f64 / m as f64);
+            for (x, w) in x.iter().zip(&w) {
+                let t = a + (b - a) * x;
+                let l = 0.1 + 0.5 * t + 1.5 * t * t;
+                p += DVec3::new(l.cos(), l.sin(), 0.0) * (w * (b - a));
+            }
+        }
+        p
+    }
+
+    pub(crate) fn r1() -> SpaceProblem {
+        let lam = |s: f64| 0.1 + 0.5 * s + 1.5 * s * s;
+        let kap = |s: f64| 0.5 + 3.0 * s;
+        let end = |s: f64| {
+            let (sn, cs) = lam(s).sin_cos();
+            SpaceEnd {
+                point: Some(r1_exact(s)),
+                tangent: Some(DVec3::new(cs, sn, 0.0)),
+                curvature: Some(DVec3::new(-sn, cs, 0.0) * kap(s)),
+                ..Default::default()
+            }
+        };
+        SpaceProblem {
+            length: 1.0,
+            stiffness: 1.0,
+            energy: Energy::DES,
+            start: end(0.0),
+            end: end(1.0),
+            torque: 0.3,
+        }
+    }
+
+    #[test]
+    fn energy_and_jacobian_consistent() {
+        jacobian_check(r1());
+        let end = |x: f64| SpaceEnd {
+            point: Some(DVec3::new(x, 0.0, 0.0)),
+            curvature: Some(DVec3::ZERO),
+            curvature_rate: Some(DVec3::ZERO),
+            ..Default::default()
+        };
+        let mut pr = r1();
+        pr.start = end(0.0);
+        pr.end = end(0.5);
+        jacobian_check(pr);
+        pr.end = SpaceEnd {
+            moment: Some(DVec3::new(0.3, -0.2, 0.5)),
+            force: Some(DVec3::new(0.1, 0.2, 0.3)),
+            ..Default::default()
+        };
+        jacobian_check(pr);
+    }
+
+    fn jacobian_check(pr: SpaceProblem) {
+        let basis = Basis::new(3, 8);
+        let ctrl = fit(&basis, &r1_exact, 1.0);
+        let sc = Scales {
+            length: 1.0,
+            force: 1.0,
+            moment: 1.0,
+        };
+        let ends = [
+            ends::resolve(&pr.start, "start", 0.0, sc, DVec3::X).unwrap(),
+            ends::resolve(&pr.end, "end", 1.0, sc, DVec3::X).unwrap(),
+        ];
+        let sys = System::new(basis, pr.energy, pr.torque, ends);
+        let n = sys.size();
+        let mut x: Vec<f64> = (0..n).map(|i| 0.01 * ((i * 7 % 5) as f64 - 2.0)).collect();
+        x[..ctrl.len()].copy_from_slice(&ctrl);
+        let mut jac = vec![0.0; n * n];
+        let ev = sys.eval(&x, Some(&mut jac));
+        eprintln!("energy of the fitted exact curve {}", ev.energy);
+        let mut worst = 0.0f64;
+        for j in 0..n {
+            let h = 1e-6;
+            let mut xp = x.clone();
+            xp[j] += h;
+            let mut xm = x.clone();
+            xm[j] -= h;
+            let (rp, rm) = (sys.eval(&xp, None).r, sys.eval(&xm, None).r);
+            for i in 0..n {
+                let fd = (rp[i] - rm[i]) / (2.0 * h);
+                let d = (fd - jac[i * n + j]).abs() / (1.0 + fd.abs());
+                if d > worst {
+                    worst = d;
+                    eprintln!("i {i} j {j} fd {fd} jac {}", jac[i * n + j]);
+                }
+            }
+        }
+        // gradient of the energy against the residual rows (no multipliers, no torque)
+        assert!(worst < 1e-5, "jacobian mismatch {worst}");
+    }
+}
