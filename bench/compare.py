@@ -537,7 +537,7 @@ def main():
     w("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for name, r in rows.items():
         v, l_ = r["vs_ref"], r["vs_lath"]
-        ref_cols = ("(is the reference) | | | | " if v is None else
+        ref_cols = ("(is the reference) | | | | | " if v is None else
                     f"{fmt_e(v['median'])} | {fmt_e(v['p90'])} | {fmt_e(v['max'])} | "
                     f"{fmt_e(v['loads_median'])} | {v['same']} / {v['other']} | ")
         lath_cols = ("| | " if l_ is None else f"{fmt_e(l_['median'])} | {fmt_e(l_['max'])} | ")

@@ -6,6 +6,10 @@
 //! lath batch FILE.jsonl [-o OUT]                              one JSON problem per line
 //! ```
 //!
+//! `lath march` takes plane (2-vector) or spatial (3-vector) problems; a spatial curve's SVG
+//! is its plan view. `lath solve` takes plane problems only (a 3D one is bad input: "3D
+//! boundary value problems are not supported yet").
+//!
 //! Exit status: 0 success; 1 the computation failed (no curve is printed) or an output could
 //! not be written, or in a batch any line failed; 2 bad input, with one line
 //! `lath: <file>: <key>: <reason>` on standard error.
@@ -18,16 +22,16 @@ use std::process::ExitCode;
 
 use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use lath_io::{Method, Output, OutputFormat, ProblemInput};
+use lath_io::{AnyMarch, Method, Output, OutputFormat, ProblemInput, SpaceOutput};
 use rayon::prelude::*;
 
 #[derive(Parser)]
 #[command(
     name = "lath",
     version,
-    about = "Plane curves of minimal higher-order strain energy (the deformed Euler spiral)",
-    long_about = "Plane curves of minimal higher-order strain energy (the deformed Euler spiral \
-                  and its relatives).\n\nExit status: 0 success; 1 the computation or writing \
+    about = "Curves of minimal higher-order strain energy (the deformed Euler spiral)",
+    long_about = "Curves of minimal higher-order strain energy (the deformed Euler spiral and \
+                  its relatives), plane or spatial.\n\nExit status: 0 success; 1 the computation or writing \
                   failed (in a batch: any line failed); 2 bad input."
 )]
 struct Cli {
@@ -37,9 +41,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Solve a two-point boundary value problem (problem file with [start] and [end]).
+    /// Solve a plane two-point boundary value problem (problem file with [start] and [end]).
     Solve(RunArgs),
-    /// March the equilibrium equations from complete start data ([start] and [load]).
+    /// March the equilibrium equations from complete start data ([start] and [load]), in the
+    /// plane (2-vectors) or in space (3-vectors).
     March(RunArgs),
     /// Solve or march one JSON problem per line; one JSON result per line, in order.
     Batch(BatchArgs),
@@ -192,12 +197,18 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
                 .map_err(|e| core_error(file, method, e))?;
             lath_io::render(&sol, method, input.samples, format, args.comb)
         }
-        Method::March => {
-            let input = lath_io::read_march(file).map_err(|e| read_error(file, e))?;
-            let sol = lath::march(&input.problem, &input.params())
-                .map_err(|e| core_error(file, method, e))?;
-            lath_io::render(&sol, method, input.samples, format, args.comb)
-        }
+        Method::March => match lath_io::read_any_march(file).map_err(|e| read_error(file, e))? {
+            AnyMarch::Plane(input) => {
+                let sol = lath::march(&input.problem, &input.params())
+                    .map_err(|e| core_error(file, method, e))?;
+                lath_io::render(&sol, method, input.samples, format, args.comb)
+            }
+            AnyMarch::Space(input) => {
+                let sol = lath::space::march(&input.problem, &input.params())
+                    .map_err(|e| core_error(file, method, e))?;
+                lath_io::render_space(&sol, method, input.samples, format, args.comb)
+            }
+        },
     }
     .with_context(|| format!("{}: cannot render the result", file.display()))?;
     emit(args.output.as_deref(), text.as_bytes())?;
@@ -233,6 +244,15 @@ fn batch_line(line: &str) -> Result<String, String> {
                 let sol =
                     lath::march(&i.problem, &i.params()).map_err(|e| failed(Method::March, e))?;
                 Output::new(&sol, Method::March, i.samples)
+            }
+            ProblemInput::SpaceMarch(i) => {
+                let sol = lath::space::march(&i.problem, &i.params())
+                    .map_err(|e| failed(Method::March, e))?;
+                let output = SpaceOutput::new(&sol, Method::March, i.samples);
+                if !output.is_finite() {
+                    return Err("the result has non-finite numbers".into());
+                }
+                return Ok(output.to_json_line());
             }
         };
         if !output.is_finite() {

@@ -216,13 +216,94 @@ const BAD: &[(&str, &str, &str, &str)] = &[
         "solve",
         "toml",
         "length = 1\n[start]\npoint = [0, 0, 0]\n",
-        "start.point: 3D problems are not supported yet",
+        "start.point: 3D boundary value problems are not supported yet",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[start]\nangle = 0\n[end]\ncurvature = [0, 0, 1]\n",
+        "end.curvature: 3D boundary value problems are not supported yet",
+    ),
+    // 3D march problems: mixed dimensions, plane keys, zero tangent, checks of the core.
+    (
+        "march",
+        "json",
+        r#"{"length": 1, "start": {"point": [0, 0]}, "load": {"force": [0, 0, 1]}}"#,
+        "load.force: mixed dimensions",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\npoint = [0, 0, 0]\ntangent = [1, 0]\n",
+        "start.tangent: mixed dimensions",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\ncurvature = [0, 1, 0]\n[load]\nmoment = [0, 0]\n",
+        "load.moment: ",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\ntangent = [0, 0, 0]\n",
+        "start.tangent: must be nonzero",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\npoint = [0, 0, 0]\nangle = 0.5\n",
+        "start.angle: `angle` is a plane key",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\ntangent = [1, 0, 0]\ncurvature = 0.5\n",
+        "start.curvature: ",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\nangle = 0\n[load]\ntorque = 0\n",
+        "load.torque: `torque` is a 3D key",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\ntangent = [1, 0, 0]\ncurvature = [0.1, 1, 0]\n",
+        "start.curvature: must be perpendicular to the tangent",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\ntangent = [0, 1, 0]\ncurvature_rate = [0, 1, 1]\n",
+        "start.curvature_rate: must be perpendicular to the tangent",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\norder = 2\n[start]\ntangent = [0, 0, 1]\n\
+         curvature_derivatives = [[1, 0, 0], [0, 1, 1e-3]]\n",
+        "start.curvature_derivatives[1]: must be perpendicular to the tangent",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\ntangent = [1, 0, 0]\nframe = [2, 0, 0]\n",
+        "start.frame: ",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[start]\ntangent = [1, 0, 0]\n[load]\nmoment = [1, 0, 0]\n\
+         torque = 0.5\n",
+        "load.torque: ",
     ),
     (
         "march",
         "json",
-        r#"{"length": 1, "load": {"force": [0, 0, 1]}}"#,
-        "load.force: 3D problems are not supported yet",
+        r#"{"length": 1, "start": {"point": [0, 0, 0], "frame": [0, 1]}}"#,
+        "start.frame: ",
     ),
     (
         "solve",
@@ -742,4 +823,298 @@ fn numerical_failure_exits_1_and_prints_no_curve() {
         assert_clean_stderr(&r);
     }
     assert_eq!(entries(dir.path()), vec!["hopeless.toml"]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3D march (needs lath::space::march).
+
+const R6_END: [f64; 3] = [0.28111919, 0.80339854, 0.21063946];
+
+fn last3(out: &Value, key: &str) -> [f64; 3] {
+    let p = out[key].as_array().unwrap().last().unwrap();
+    [f(&p[0]), f(&p[1]), f(&p[2])]
+}
+
+fn march_json(args: &[&OsStr], stdin: Option<&str>) -> Value {
+    let mut all: Vec<&OsStr> = vec!["march".as_ref()];
+    all.extend_from_slice(args);
+    let r = run_with(all, stdin);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.stderr, "");
+    json(&r.stdout)
+}
+
+/// Needs lath::space::march.
+#[test]
+fn space_r6_json_reaches_the_r6_end() {
+    let v = march_json(&[example("space-r6.toml").as_os_str()], None);
+    let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    keys.sort_unstable();
+    let mut want = vec![
+        "length",
+        "stiffness",
+        "energy_kind",
+        "method",
+        "converged",
+        "iterations",
+        "residual",
+        "error_estimate",
+        "nodes",
+        "notes",
+        "energy",
+        "force",
+        "torque",
+        "moment0",
+        "s",
+        "point",
+        "tangent",
+        "curvature",
+        "curvature_vector",
+        "curvature_rate",
+        "torsion",
+        "curvature_torsion",
+        "moment",
+    ];
+    want.sort_unstable();
+    assert_eq!(keys, want);
+    assert_eq!(v["method"], "march");
+    assert_eq!(v["energy_kind"], "des");
+    assert_eq!(v["converged"], true);
+    assert_eq!(
+        v["notes"].as_array().unwrap().len(),
+        0,
+        "the frame is given"
+    );
+    assert_eq!(v["s"].as_array().unwrap().len(), 101);
+    let p = last3(&v, "point");
+    for c in 0..3 {
+        assert!((p[c] - R6_END[c]).abs() < 1e-7, "{p:?}");
+    }
+    assert_eq!(f(&v["torque"]), -0.85);
+    // F = 0 and M = 0 all along; DES energy beta/2 |k'|^2 L = (1.5^2 + 0.8^2) = 2.89.
+    assert!(v["force"].as_array().unwrap().iter().all(|x| f(x) == 0.0));
+    assert!(last3(&v, "moment").iter().all(|m| m.abs() < 1e-12));
+    assert!((f(&v["energy"]) - 2.89).abs() < 1e-9, "{}", v["energy"]);
+    // At s = 2: k = (3.5, 1.3).
+    let kappa = f64::hypot(3.5, 1.3);
+    let kl = v["curvature"].as_array().unwrap().last().unwrap();
+    assert!((f(kl) - kappa).abs() < 1e-9);
+    let kt = v["curvature_torsion"].as_array().unwrap().last().unwrap();
+    assert!((f(kt) - (3.5 * 0.8 - 1.3 * 1.5) / kappa).abs() < 1e-9);
+}
+
+/// Needs lath::space::march.
+#[test]
+fn space_r6_csv_reaches_the_r6_end() {
+    let r = run([
+        OsStr::new("march"),
+        example("space-r6.toml").as_os_str(),
+        "--format".as_ref(),
+        "csv".as_ref(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let mut lines = r.stdout.lines();
+    assert_eq!(
+        lines.next(),
+        Some("s,x,y,z,tx,ty,tz,curvature,curvature_rate,torsion,curvature_torsion,mx,my,mz")
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 101);
+    assert!(rows.iter().all(|r| r.len() == 14));
+    let last = rows.last().unwrap();
+    assert_eq!(last[0], 2.0);
+    for c in 0..3 {
+        assert!((last[1 + c] - R6_END[c]).abs() < 1e-7, "{last:?}");
+    }
+    assert_eq!(&rows[0][..7], &[0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+}
+
+/// Needs lath::space::march.
+#[test]
+fn space_outputs_by_extension() {
+    let problem = example("space-r6.toml");
+    let dir = tempfile::tempdir().unwrap();
+    for (name, start) in [
+        ("out.json", "{"),
+        ("out.csv", "s,x,y,z,"),
+        ("out.svg", "<?xml"),
+    ] {
+        let out = dir.path().join(name);
+        let r = run([
+            OsStr::new("march"),
+            problem.as_os_str(),
+            "-o".as_ref(),
+            out.as_os_str(),
+        ]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        assert_eq!(r.stdout, "");
+        let text = std::fs::read_to_string(&out).unwrap();
+        assert!(text.starts_with(start), "{name}: {text:.80}");
+    }
+    let r = run([
+        OsStr::new("march"),
+        problem.as_os_str(),
+        "--format".as_ref(),
+        "svg".as_ref(),
+        "--comb".as_ref(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("id=\"curve\"") && r.stdout.contains("id=\"comb\""));
+}
+
+/// Needs lath::march and lath::space::march.
+#[test]
+fn a_plane_problem_in_3_vectors_marches_as_in_the_plane() {
+    // The R1 spiral, and a loaded elastica, each written with z = 0 3-vectors.
+    let (a, k0, k1) = (0.1f64, 0.5, 3.0);
+    let (c, s) = (a.cos(), a.sin());
+    let spiral_3d = format!(
+        r#"{{"length": 1.0, "start": {{"point": [0, 0, 0], "tangent": [{c}, {s}, 0],
+            "curvature": [{}, {}, 0], "curvature_rate": [{}, {}, 0]}},
+            "load": {{"force": [0, 0, 0], "moment": [0, 0, 0]}}}}"#,
+        -k0 * s,
+        k0 * c,
+        -k1 * s,
+        k1 * c
+    );
+    let elastica_2d = r#"{"length": 2.0, "energy": "elastica", "start": {"angle": 0.0},
+        "load": {"force": [-1.0, 0.0], "moment": 0.5}}"#;
+    let elastica_3d = r#"{"length": 2.0, "energy": "elastica",
+        "start": {"tangent": [1, 0, 0], "frame": [0, 1, 0]},
+        "load": {"force": [-1.0, 0.0, 0.0], "moment": [0, 0, 0.5]}}"#;
+    let spiral_2d = std::fs::read_to_string(example("march-spiral.toml")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let plane_file = dir.path().join("spiral.toml");
+    std::fs::write(&plane_file, spiral_2d).unwrap();
+    let pairs = [
+        (
+            march_json(&[plane_file.as_os_str()], None),
+            spiral_3d.as_str(),
+        ),
+        (march_json(&["-".as_ref()], Some(elastica_2d)), elastica_3d),
+    ];
+    for (plane, text) in pairs {
+        let space = march_json(&["-".as_ref()], Some(text));
+        let (p2, p3) = (
+            plane["point"].as_array().unwrap(),
+            space["point"].as_array().unwrap(),
+        );
+        assert_eq!(p2.len(), p3.len());
+        for (a, b) in p2.iter().zip(p3) {
+            assert!((f(&a[0]) - f(&b[0])).abs() < 1e-9, "{a} {b}");
+            assert!((f(&a[1]) - f(&b[1])).abs() < 1e-9, "{a} {b}");
+            assert_eq!(f(&b[2]), 0.0);
+        }
+        let (k2, k3) = (
+            plane["curvature"].as_array().unwrap(),
+            space["curvature"].as_array().unwrap(),
+        );
+        for (a, b) in k2.iter().zip(k3) {
+            assert!((f(a).abs() - f(b)).abs() < 1e-8, "{a} {b}");
+        }
+        let (m2, m3) = (
+            plane["moment"].as_array().unwrap(),
+            space["moment"].as_array().unwrap(),
+        );
+        for (a, b) in m2.iter().zip(m3) {
+            assert!((f(a) - f(&b[2])).abs() < 1e-8, "{a} {b}");
+        }
+        assert!((f(&plane["energy"]) - f(&space["energy"])).abs() < 1e-8);
+    }
+}
+
+/// Needs lath::march, lath::solve and lath::space::march.
+#[test]
+fn batch_takes_3d_march_lines() {
+    let r6 = r#"{"length": 2, "samples": 3, "start": {"tangent": [1, 0, 0], "frame": [0, 1, 0], "curvature": [0, 0.5, -0.3], "curvature_rate": [0, 1.5, 0.8]}, "load": {"torque": -0.85}}"#;
+    let plane = r#"{"length": 1.0, "samples": 3, "start": {"angle": 0.1, "curvature": 0.5, "curvature_rate": 3.0}, "load": {}}"#;
+    let solve3 = r#"{"length": 1, "start": {"point": [0, 0, 0]}, "end": {"point": [0.5, 0, 0]}}"#;
+    let bad =
+        r#"{"length": 1, "start": {"tangent": [1, 0, 0], "curvature": [1, 1, 0]}, "load": {}}"#;
+    let text = format!("{r6}\n{plane}\n{solve3}\n{bad}\n{r6}\n");
+    let r = run_with(["batch", "-"], Some(&text));
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    let lines: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(lines.len(), 5);
+    for v in [&lines[0], &lines[4]] {
+        assert_eq!(v["method"], "march");
+        assert_eq!(v["s"].as_array().unwrap().len(), 3);
+        let p = last3(v, "point");
+        for c in 0..3 {
+            assert!((p[c] - R6_END[c]).abs() < 1e-7, "{p:?}");
+        }
+    }
+    assert!(r
+        .stdout
+        .lines()
+        .next()
+        .unwrap()
+        .contains("\"torque\":-0.85"));
+    let p = last_point(&lines[1]);
+    assert!((p[0] - R1_END[0]).abs() < 1e-9 && (p[1] - R1_END[1]).abs() < 1e-9);
+    assert_eq!(lines[2]["line"], 3);
+    assert_eq!(
+        lines[2]["error"],
+        "start.point: 3D boundary value problems are not supported yet"
+    );
+    assert_eq!(lines[3]["line"], 4);
+    let e = lines[3]["error"].as_str().unwrap();
+    assert!(
+        e.starts_with("start.curvature: must be perpendicular"),
+        "{e}"
+    );
+}
+
+#[test]
+fn solving_a_3d_problem_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("space.toml");
+    std::fs::write(
+        &file,
+        "length = 1\n[start]\npoint = [0, 0, 0]\ntangent = [1, 0, 0]\n\
+         [end]\npoint = [0.5, 0, 0.5]\ntangent = [0, 0, 1]\n",
+    )
+    .unwrap();
+    let name = file.display().to_string();
+    let r = run(["solve", name.as_str()]);
+    assert_bad_input(
+        &r,
+        &name,
+        "start.point: 3D boundary value problems are not supported yet",
+    );
+}
+
+/// Needs lath::space::march.
+#[test]
+fn helix_example_is_the_r5_helix() {
+    let v = march_json(&[example("space-helix.toml").as_os_str()], None);
+    let (kappa, tau) = (2.0f64, 0.7f64);
+    let w = kappa.hypot(tau);
+    let (rad, h) = (kappa / (w * w), tau / (w * w));
+    let s = v["s"].as_array().unwrap();
+    let points = v["point"].as_array().unwrap();
+    for (s, p) in s.iter().zip(points) {
+        let s = f(s);
+        let want = [rad * (w * s).cos(), rad * (w * s).sin(), h * w * s];
+        for c in 0..3 {
+            assert!(
+                (f(&p[c]) - want[c]).abs() < 1e-8,
+                "s = {s}: {p} vs {want:?}"
+            );
+        }
+    }
+    for k in v["curvature"].as_array().unwrap() {
+        assert!((f(k) - kappa).abs() < 1e-8, "{k}");
+    }
+    for t in v["torsion"].as_array().unwrap() {
+        assert!((f(t) - tau).abs() < 1e-8, "{t}");
+    }
+    for k in v["curvature_rate"].as_array().unwrap() {
+        assert!(f(k).abs() < 1e-8, "{k}");
+    }
+    assert!((f(&v["energy"]) - 2.94).abs() < 1e-8, "{}", v["energy"]);
+    assert_eq!(f(&v["torque"]), 0.0);
+    assert!((f(&v["force"][2]) - 5.206289658672479).abs() < 1e-15);
 }

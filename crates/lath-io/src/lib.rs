@@ -1,16 +1,19 @@
 //! Problem files and output formats for [lath].
 //!
 //! - [`problem`]: TOML or JSON problem files into [`lath::PlaneProblem`] ([`read_solve`],
-//!   [`parse_solve`]) or [`lath::MarchProblem`] ([`read_march`], [`parse_march`]), with the
-//!   output `samples` and the `tolerance`; every input error names its dotted key.
-//! - [`output`]: a solution as data ([`Output`]), written as JSON (the contract for other
-//!   tools) or CSV.
-//! - [`svg`]: the curve drawn as fitted cubic Beziers, optionally with a curvature comb.
+//!   [`parse_solve`]), [`lath::MarchProblem`] ([`read_march`], [`parse_march`]) or
+//!   [`lath::space::SpaceMarchProblem`] ([`parse_space_march`]; either march by dimension:
+//!   [`read_any_march`], [`parse_any_march`]), with the output `samples` and the `tolerance`;
+//!   every input error names its dotted key.
+//! - [`output`]: a solution as data ([`Output`], 3D [`SpaceOutput`]), written as JSON (the
+//!   contract for other tools) or CSV.
+//! - [`svg`]: the curve (a 3D curve's plan view) drawn as fitted cubic Beziers, optionally
+//!   with a curvature comb.
 //! - [`mod@write`]: choosing a format ([`OutputFormat`], [`render`]) and atomic file writes
 //!   ([`write_atomic`]).
 //!
 //! ```
-//! use lath_io::{parse_solve, InputFormat};
+//! use lath_io::{parse_solve, parse_space_march, InputFormat};
 //! let input = parse_solve(
 //!     "length = 1\n[start]\npoint = [0, 0]\nangle = 0\n[end]\npoint = [0.5, 0]\nangle = 0\n",
 //!     InputFormat::Toml,
@@ -22,8 +25,15 @@
 //! let err = parse_solve("length = 1\n[start]\npoint = [0, 0, 1]\n", InputFormat::Toml);
 //! assert_eq!(
 //!     err.unwrap_err().to_string(),
-//!     "start.point: 3D problems are not supported yet: give [x, y]"
+//!     "start.point: 3D boundary value problems are not supported yet"
 //! );
+//!
+//! let input = parse_space_march(
+//!     "length = 1\n[start]\ntangent = [0, 0, 2]\n[load]\nforce = [0, 0, 1]\n",
+//!     InputFormat::Toml,
+//! )
+//! .unwrap();
+//! assert_eq!(input.problem.tangent, lath::space::DVec3::Z);
 //! ```
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -35,14 +45,14 @@ pub mod svg;
 pub mod write;
 
 pub use error::Error;
-pub use output::{Method, Output};
+pub use output::{Method, Output, SpaceOutput};
 pub use problem::{
-    nearest_branch, parse_any, parse_march, parse_solve, read_march, read_solve, read_text,
-    InputFormat, MarchInput, ProblemInput, SolveInput, DEFAULT_SAMPLES, DEFAULT_TOLERANCE,
-    MAX_SAMPLES,
+    nearest_branch, parse_any, parse_any_march, parse_march, parse_solve, parse_space_march,
+    read_any_march, read_march, read_solve, read_text, AnyMarch, InputFormat, MarchInput,
+    ProblemInput, SolveInput, SpaceMarchInput, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES,
 };
-pub use svg::{fit_curve, to_svg, FitCurve, SvgOptions};
-pub use write::{render, write_atomic, write_stdout, OutputFormat};
+pub use svg::{fit_curve, to_svg, to_svg_space, FitCurve, SvgOptions};
+pub use write::{render, render_space, write_atomic, write_stdout, OutputFormat};
 
 #[cfg(test)]
 mod tests;

@@ -1,5 +1,10 @@
 //! The result of a solve or march as data: JSON (the contract for other tools) and CSV.
+//!
+//! A plane curve is an [`Output`], a spatial one a [`SpaceOutput`]; their JSON differs in the
+//! per-sample keys (and `point` has 2 or 3 components), so a reader can tell them apart by
+//! the presence of `torque`.
 
+use lath::space::{SpaceCurve, SpaceSolution};
 use lath::{PlaneCurve, Solution};
 use serde::{Deserialize, Serialize};
 
@@ -161,6 +166,166 @@ impl Output {
                 self.moment[i],
             ];
             let row: Vec<String> = row.iter().map(|v| format!("{v:?}")).collect();
+            out.push_str(&row.join(","));
+            out.push('\n');
+        }
+        out
+    }
+}
+
+/// Where the torsion of a sample is undefined: `kappa` below this fraction of the largest
+/// `kappa` of the samples.
+pub const TORSION_CUTOFF: f64 = 1e-8;
+
+/// A computed spatial curve as data, sampled uniformly in arc length (both ends included).
+///
+/// Serialised to JSON with exactly these keys, in this order (the contract for other tools).
+/// Vectors are `[x, y, z]`. `torsion` is `null` where it is undefined (`kappa` below
+/// [`TORSION_CUTOFF`] times the largest `kappa` of the samples); other non-finite numbers
+/// (which a successful march does not have) are written as `null` and read back as NaN.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpaceOutput {
+    /// Arc length `L`.
+    pub length: f64,
+    /// Bending stiffness `beta`.
+    pub stiffness: f64,
+    /// The energy measure (`lath::Energy::name`).
+    pub energy_kind: String,
+    /// How the curve was computed.
+    pub method: Method,
+    /// Whether the computation met its conditions.
+    pub converged: bool,
+    /// Newton iterations or integration steps.
+    pub iterations: usize,
+    /// Largest residual (for a march: the drift of the integrated frame from orthonormality).
+    #[serde(deserialize_with = "nan_if_null")]
+    pub residual: f64,
+    /// Estimated position error relative to the length.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub error_estimate: f64,
+    /// Collocation nodes or integration steps.
+    pub nodes: usize,
+    /// Choices the solver made (gauge fixing) or how it found the solution.
+    pub notes: Vec<String>,
+    /// The strain energy.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub energy: f64,
+    /// The constant internal force `[Fx, Fy, Fz]`.
+    pub force: [f64; 3],
+    /// The torque `mu` about the tangent carried by the natural frame.
+    #[serde(deserialize_with = "nan_if_null")]
+    pub torque: f64,
+    /// The internal moment at the start, `M(0)`.
+    pub moment0: [f64; 3],
+    /// Arc length of each sample.
+    pub s: Vec<f64>,
+    /// Position of each sample.
+    pub point: Vec<[f64; 3]>,
+    /// Unit tangent `T` of each sample.
+    pub tangent: Vec<[f64; 3]>,
+    /// Curvature `kappa = |K|` (never negative) of each sample.
+    pub curvature: Vec<f64>,
+    /// Curvature vector `K = T'` of each sample.
+    pub curvature_vector: Vec<[f64; 3]>,
+    /// Curvature rate `kappa'` of each sample (0 where `kappa = 0`).
+    pub curvature_rate: Vec<f64>,
+    /// Torsion `tau` of each sample, `null` where it is undefined.
+    pub torsion: Vec<Option<f64>>,
+    /// `kappa tau` of each sample, defined everywhere (0 where `kappa = 0`).
+    pub curvature_torsion: Vec<f64>,
+    /// Internal moment `M(s)` of each sample.
+    pub moment: Vec<[f64; 3]>,
+}
+
+impl SpaceOutput {
+    /// Samples `solution` at `samples` points uniform in arc length (`samples >= 2`; fewer
+    /// are taken as 2).
+    pub fn new<C: SpaceCurve>(solution: &SpaceSolution<C>, method: Method, samples: usize) -> Self {
+        let states = solution.curve.samples(samples.max(2));
+        let r = &solution.report;
+        let kmax = states.iter().map(|st| st.curvature()).fold(0.0, f64::max);
+        let cutoff = TORSION_CUTOFF * kmax;
+        SpaceOutput {
+            length: solution.curve.length(),
+            stiffness: solution.stiffness,
+            energy_kind: solution.energy_kind.name(),
+            method,
+            converged: r.converged,
+            iterations: r.iterations,
+            residual: r.residual,
+            error_estimate: r.error_estimate,
+            nodes: r.nodes,
+            notes: r.notes.clone(),
+            energy: solution.energy,
+            force: solution.force.to_array(),
+            torque: solution.torque,
+            moment0: solution.moment0().to_array(),
+            s: states.iter().map(|st| st.s).collect(),
+            point: states.iter().map(|st| st.point.to_array()).collect(),
+            tangent: states.iter().map(|st| st.tangent.to_array()).collect(),
+            curvature: states.iter().map(|st| st.curvature()).collect(),
+            curvature_vector: states
+                .iter()
+                .map(|st| st.curvature_vector().to_array())
+                .collect(),
+            curvature_rate: states.iter().map(|st| st.curvature_rate()).collect(),
+            torsion: states.iter().map(|st| st.torsion(cutoff)).collect(),
+            curvature_torsion: states.iter().map(|st| st.curvature_torsion()).collect(),
+            moment: states.iter().map(|st| st.moment.to_array()).collect(),
+        }
+    }
+
+    /// Whether every number in the result is finite (an undefined torsion does not count).
+    pub fn is_finite(&self) -> bool {
+        let scalars = [self.length, self.stiffness, self.energy, self.torque];
+        let vectors = [&self.force, &self.moment0]
+            .into_iter()
+            .chain(&self.point)
+            .chain(&self.tangent)
+            .chain(&self.curvature_vector)
+            .chain(&self.moment)
+            .flatten();
+        let series = [
+            &self.s,
+            &self.curvature,
+            &self.curvature_rate,
+            &self.curvature_torsion,
+        ];
+        scalars.iter().chain(vectors).all(|v| v.is_finite())
+            && series.iter().all(|v| v.iter().all(|x| x.is_finite()))
+            && self.torsion.iter().flatten().all(|x| x.is_finite())
+    }
+
+    /// Pretty-printed JSON with a final newline (shortest round-trip numbers).
+    pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).expect("an Output always serialises");
+        s.push('\n');
+        s
+    }
+
+    /// Compact JSON on one line, without a newline (one line of `lath batch`).
+    pub fn to_json_line(&self) -> String {
+        serde_json::to_string(self).expect("an Output always serialises")
+    }
+
+    /// CSV: the header `s,x,y,z,tx,ty,tz,curvature,curvature_rate,torsion,curvature_torsion,
+    /// mx,my,mz`, then one row per sample, with an empty field where the torsion is
+    /// undefined. Numbers as in [`Output::to_csv`].
+    pub fn to_csv(&self) -> String {
+        let mut out = String::from(
+            "s,x,y,z,tx,ty,tz,curvature,curvature_rate,torsion,curvature_torsion,mx,my,mz\n",
+        );
+        let num = |v: f64| format!("{v:?}");
+        for i in 0..self.s.len() {
+            let mut row = vec![num(self.s[i])];
+            row.extend(self.point[i].map(num));
+            row.extend(self.tangent[i].map(num));
+            row.push(num(self.curvature[i]));
+            row.push(num(self.curvature_rate[i]));
+            row.push(self.torsion[i].map(num).unwrap_or_default());
+            row.push(num(self.curvature_torsion[i]));
+            row.extend(self.moment[i].map(num));
             out.push_str(&row.join(","));
             out.push('\n');
         }

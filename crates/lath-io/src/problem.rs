@@ -21,6 +21,39 @@
 //! moment = 0.0            # the internal moment at the start, M(0)
 //! ```
 //!
+//! # 3D problems
+//!
+//! The same keys with 3-vectors make a spatial problem (only marching is supported so far:
+//! a 3D boundary value problem is the error "3D boundary value problems are not supported
+//! yet", naming the key that makes it 3D):
+//!
+//! ```toml
+//! length = 2.0
+//! [start]
+//! point = [0.0, 0.0, 0.0]        # default the origin
+//! tangent = [1.0, 0.0, 0.0]      # T(0), normalised, nonzero; default [1, 0, 0]
+//! frame = [0.0, 1.0, 0.0]        # the natural frame vector M1(0) (projected normal to T and
+//!                                # normalised); default a perpendicular of T, noted in the output
+//! curvature = [0.0, 0.5, -0.3]   # the curvature vector K = T', perpendicular to T
+//! curvature_rate = [0.0, 1.5, 0.8]        # X = T'' - (T''.T) T, perpendicular to T
+//! curvature_derivatives = [[0, 1.5, 0.8]] # [X, d^2 K_nat/ds^2, ...] (orders n >= 2), each
+//!                                         # k1^(j) M1 + k2^(j) M2, perpendicular to T
+//! [load]
+//! force = [0.0, 0.0, 0.0]        # the constant internal force F
+//! moment = [0.0, 0.0, 0.0]       # the internal moment vector M(0)
+//! torque = -0.85                 # optional: the torque mu about the tangent; must agree with
+//!                                # moment and curvature (lath checks, naming `load.torque`)
+//! ```
+//!
+//! The dimension is decided by the vectors (`point`, `tangent`, `force`, and `curvature`,
+//! `curvature_rate`, `curvature_derivatives`, `moment` when they are vectors): 2 components
+//! are the plane, 3 are space. Where no vector says, keys of one dimension decide: `angle` and
+//! scalar `curvature`, `curvature_rate`, `moment` are the plane's, `frame` and `torque` are
+//! space's; a problem with none of these is plane. A key that disagrees (a 2-vector beside a
+//! 3-vector, `angle` or a scalar curvature in 3D, `torque` in the plane) is an error naming
+//! it. Perpendicularity of the curvature vectors (to `1e-9` of their size), the frame and the
+//! torque are checked by `lath::space::march`, with the same keys.
+//!
 //! Unknown keys are rejected at every level. Every error names the dotted key at fault
 //! (`start.point`, `start.curvature_derivatives[1]`, `samples`); malformed files give the
 //! parser's line and column. What `lath::solve` and `lath::march` check themselves (positive
@@ -43,6 +76,7 @@
 use std::io::Read;
 use std::path::Path;
 
+use lath::space::{DVec3, SpaceMarchProblem};
 use lath::{End, Energy, MarchProblem, PlaneProblem, MAX_ORDER, N_DERIV};
 use serde::Deserialize;
 
@@ -131,15 +165,51 @@ impl MarchInput {
     }
 }
 
-/// Either kind of problem.
+/// A spatial marching problem read from a file, for `lath::space::march`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpaceMarchInput {
+    /// The start data and loads.
+    pub problem: SpaceMarchProblem,
+    /// Output samples, uniform in arc length, both ends included (`>= 2`).
+    pub samples: usize,
+    /// Target accuracy relative to the length, in `(0, 1)`.
+    pub tolerance: f64,
+}
+
+impl SpaceMarchInput {
+    /// The integrator parameters: the file's tolerance, the integrator's defaults otherwise.
+    pub fn params(&self) -> lath::march::Params {
+        // The update keeps this compiling when the integrator gains parameters.
+        #[allow(clippy::needless_update)]
+        lath::march::Params {
+            tolerance: self.tolerance,
+            ..lath::march::Params::default()
+        }
+    }
+}
+
+/// A marching problem of either dimension.
+#[derive(Clone, Debug, PartialEq)]
+// A problem is parsed, solved and dropped: boxing would buy nothing.
+#[allow(clippy::large_enum_variant)]
+pub enum AnyMarch {
+    /// A plane march (2-vectors, or nothing that says 3D).
+    Plane(MarchInput),
+    /// A spatial march (3-vectors, `frame` or `torque`).
+    Space(SpaceMarchInput),
+}
+
+/// Any kind of problem.
 #[derive(Clone, Debug, PartialEq)]
 // A problem is parsed, solved and dropped: boxing would buy nothing.
 #[allow(clippy::large_enum_variant)]
 pub enum ProblemInput {
-    /// A boundary value problem (no `load`).
+    /// A plane boundary value problem (no `load`).
     Solve(SolveInput),
-    /// A marching problem (has `load`).
+    /// A plane marching problem (has `load`).
     March(MarchInput),
+    /// A spatial marching problem (has `load`, and 3-vectors).
+    SpaceMarch(SpaceMarchInput),
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -186,18 +256,56 @@ struct RawEnd {
     point: Option<Vec<f64>>,
     angle: Option<f64>,
     tangent: Option<Vec<f64>>,
-    curvature: Option<f64>,
-    curvature_rate: Option<f64>,
-    curvature_derivatives: Option<Vec<f64>>,
+    frame: Option<Vec<f64>>,
+    curvature: Option<Num>,
+    curvature_rate: Option<Num>,
+    curvature_derivatives: Option<Vec<Num>>,
     force: Option<Vec<f64>>,
-    moment: Option<f64>,
+    moment: Option<Num>,
 }
 
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct RawLoad {
     force: Option<Vec<f64>>,
-    moment: Option<f64>,
+    moment: Option<Num>,
+    torque: Option<f64>,
+}
+
+/// A value that is a number in the plane and a vector in space (`curvature`, `moment`).
+#[derive(Clone, Debug)]
+enum Num {
+    Scalar(f64),
+    Vector(Vec<f64>),
+}
+
+impl<'de> Deserialize<'de> for Num {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Num;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number (plane) or a vector of numbers [x, y, z] (3D)")
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<Num, E> {
+                Ok(Num::Scalar(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<Num, E> {
+                Ok(Num::Scalar(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<Num, E> {
+                Ok(Num::Scalar(v as f64))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Num, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = seq.next_element::<f64>()? {
+                    v.push(x);
+                }
+                Ok(Num::Vector(v))
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -228,23 +336,48 @@ pub fn read_march(path: &Path) -> Result<MarchInput, Error> {
     parse_march(&read_text(path)?, format)
 }
 
-/// Parses a boundary value problem. A `load` table is an error (it belongs to march problems).
+/// Reads a marching problem of either dimension from `path` (format by extension, `-` for
+/// JSON on stdin).
+pub fn read_any_march(path: &Path) -> Result<AnyMarch, Error> {
+    let format = InputFormat::from_path(path)?;
+    parse_any_march(&read_text(path)?, format)
+}
+
+/// Parses a (plane) boundary value problem. A `load` table is an error (it belongs to march
+/// problems); so is a 3D problem: "3D boundary value problems are not supported yet", naming
+/// the key that makes it 3D.
 pub fn parse_solve(text: &str, format: InputFormat) -> Result<SolveInput, Error> {
     to_solve(parse_raw(text, format)?)
 }
 
-/// Parses a marching problem. An `end` table is an error, and so are `force` and `moment` in
-/// `start` (a march takes its loads from `load`).
+/// Parses a plane marching problem. An `end` table is an error, and so are `force` and
+/// `moment` in `start` (a march takes its loads from `load`), and a 3D problem (read it with
+/// [`parse_space_march`] or [`parse_any_march`]).
 pub fn parse_march(text: &str, format: InputFormat) -> Result<MarchInput, Error> {
     to_march(parse_raw(text, format)?)
 }
 
-/// Parses either kind: a problem with a `load` table is a march problem, any other a solve
-/// problem (the rule of `lath batch`).
+/// Parses a spatial marching problem (3-vectors; a problem that says nothing about its
+/// dimension is taken as 3D with the defaults). A plane key or 2-vector is an error naming it.
+pub fn parse_space_march(text: &str, format: InputFormat) -> Result<SpaceMarchInput, Error> {
+    to_space_march(parse_raw(text, format)?)
+}
+
+/// Parses a marching problem of either dimension (the module documentation tells how the
+/// dimension is decided; a problem that does not say is plane).
+pub fn parse_any_march(text: &str, format: InputFormat) -> Result<AnyMarch, Error> {
+    to_any_march(parse_raw(text, format)?)
+}
+
+/// Parses any kind: a problem with a `load` table is a march problem (plane or 3D), any other
+/// a solve problem (the rule of `lath batch`).
 pub fn parse_any(text: &str, format: InputFormat) -> Result<ProblemInput, Error> {
     let raw = parse_raw(text, format)?;
     if raw.load.is_some() {
-        to_march(raw).map(ProblemInput::March)
+        to_any_march(raw).map(|m| match m {
+            AnyMarch::Plane(m) => ProblemInput::March(m),
+            AnyMarch::Space(m) => ProblemInput::SpaceMarch(m),
+        })
     } else {
         to_solve(raw).map(ProblemInput::Solve)
     }
@@ -369,12 +502,7 @@ fn finite(key: &str, v: f64) -> Result<f64, Error> {
 fn vec2(key: &str, v: &[f64]) -> Result<[f64; 2], Error> {
     match v.len() {
         2 => {}
-        3 => {
-            return Err(Error::input(
-                key,
-                "3D problems are not supported yet: give [x, y]",
-            ))
-        }
+        3 => return Err(Error::input(key, "a plane problem takes [x, y] here")),
         n => {
             return Err(Error::input(
                 key,
@@ -386,6 +514,224 @@ fn vec2(key: &str, v: &[f64]) -> Result<[f64; 2], Error> {
         finite(&format!("{key}.x"), v[0])?,
         finite(&format!("{key}.y"), v[1])?,
     ])
+}
+
+fn vec3(key: &str, v: &[f64]) -> Result<DVec3, Error> {
+    if v.len() != 3 {
+        return Err(Error::input(
+            key,
+            format!(
+                "a 3D problem takes 3 numbers [x, y, z] here, got {}",
+                v.len()
+            ),
+        ));
+    }
+    Ok(DVec3::new(
+        finite(&format!("{key}.x"), v[0])?,
+        finite(&format!("{key}.y"), v[1])?,
+        finite(&format!("{key}.z"), v[2])?,
+    ))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Plane or space.
+
+/// Whether a problem is a plane or a spatial one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Dimension {
+    /// 2-vectors, an `angle`, scalar `curvature` and `moment`.
+    Plane,
+    /// 3-vectors, a `frame`, a `torque`.
+    Space,
+}
+
+impl Dimension {
+    fn name(self) -> &'static str {
+        match self {
+            Dimension::Plane => "plane",
+            Dimension::Space => "3D",
+        }
+    }
+}
+
+/// What a key says about the dimension: a vector's length decides it (strong); a plane-only
+/// or space-only key (`angle`, a scalar `curvature`, `frame`, `torque`) only leans (weak).
+struct Clue {
+    key: String,
+    dim: Dimension,
+    strong: bool,
+}
+
+/// The dimension of a vector of `len` components at `key`.
+fn vector_clue(key: String, len: usize) -> Result<Clue, Error> {
+    let dim = match len {
+        2 => Dimension::Plane,
+        3 => Dimension::Space,
+        n => {
+            return Err(Error::input(
+                key,
+                format!("expected 2 numbers [x, y] (plane) or 3 numbers [x, y, z] (3D), got {n}"),
+            ))
+        }
+    };
+    Ok(Clue {
+        key,
+        dim,
+        strong: true,
+    })
+}
+
+/// The dimension of a number-or-vector at `key`: a number is the plane's, a 3-vector space's.
+fn num_clue(key: String, v: &Num) -> Result<Clue, Error> {
+    match v {
+        Num::Scalar(_) => Ok(Clue {
+            key,
+            dim: Dimension::Plane,
+            strong: false,
+        }),
+        Num::Vector(v) if v.len() == 3 => Ok(Clue {
+            key,
+            dim: Dimension::Space,
+            strong: true,
+        }),
+        Num::Vector(v) => Err(Error::input(
+            key,
+            format!(
+                "expected a number (plane) or 3 numbers [x, y, z] (3D), got {} numbers",
+                v.len()
+            ),
+        )),
+    }
+}
+
+fn end_clues(raw: &RawEnd, name: &str, clues: &mut Vec<Clue>) -> Result<(), Error> {
+    let key = |k: &str| format!("{name}.{k}");
+    if let Some(p) = &raw.point {
+        clues.push(vector_clue(key("point"), p.len())?);
+    }
+    if raw.angle.is_some() {
+        clues.push(Clue {
+            key: key("angle"),
+            dim: Dimension::Plane,
+            strong: false,
+        });
+    }
+    if let Some(t) = &raw.tangent {
+        clues.push(vector_clue(key("tangent"), t.len())?);
+    }
+    if raw.frame.is_some() {
+        clues.push(Clue {
+            key: key("frame"),
+            dim: Dimension::Space,
+            strong: false,
+        });
+    }
+    if let Some(c) = &raw.curvature {
+        clues.push(num_clue(key("curvature"), c)?);
+    }
+    if let Some(c) = &raw.curvature_rate {
+        clues.push(num_clue(key("curvature_rate"), c)?);
+    }
+    for (i, c) in raw.curvature_derivatives.iter().flatten().enumerate() {
+        clues.push(num_clue(format!("{name}.curvature_derivatives[{i}]"), c)?);
+    }
+    if let Some(f) = &raw.force {
+        clues.push(vector_clue(key("force"), f.len())?);
+    }
+    if let Some(m) = &raw.moment {
+        clues.push(num_clue(key("moment"), m)?);
+    }
+    Ok(())
+}
+
+/// Why a key does not fit a problem of dimension `dim`, decided by the key `by`.
+fn misfit(clue: &Clue, dim: Dimension, by: &str) -> Error {
+    let what = format!("this is a {} problem (see `{by}`)", dim.name());
+    let field = clue.key.rsplit('.').next().unwrap_or(&clue.key);
+    let field = field.split('[').next().unwrap_or(field);
+    let reason = match (clue.strong, dim, field) {
+        (true, _, _) => format!(
+            "mixed dimensions: a {}-vector, but {what}; give every vector 2 components (plane) \
+             or 3 (3D)",
+            if dim == Dimension::Plane { 3 } else { 2 }
+        ),
+        (false, Dimension::Space, "angle") => {
+            format!("`angle` is a plane key and {what}: give `tangent = [tx, ty, tz]`")
+        }
+        (false, Dimension::Space, "moment") => {
+            format!("a number is a plane moment and {what}: give the vector [mx, my, mz]")
+        }
+        (false, Dimension::Space, _) => format!(
+            "a number is a plane (signed) curvature and {what}: give the vector [x, y, z], \
+             perpendicular to the tangent"
+        ),
+        (false, Dimension::Plane, _) => {
+            format!("`{field}` is a 3D key and {what}: remove it, or give 3-vectors")
+        }
+    };
+    Error::input(clue.key.clone(), reason)
+}
+
+/// The dimension of a problem and the key that decides it (`None`: nothing says, which is
+/// taken as the plane). Vectors decide; keys of one dimension only (`angle`, a scalar
+/// `curvature` or `moment`; `frame`, `torque`) decide only where no vector does. A key that
+/// disagrees is an error naming it.
+fn dimension(raw: &RawProblem) -> Result<Option<(Dimension, String)>, Error> {
+    let clues = clues(raw)?;
+    let decider = clues.iter().find(|c| c.strong).or_else(|| clues.first());
+    let Some(decider) = decider else {
+        return Ok(None);
+    };
+    if let Some(bad) = clues.iter().find(|c| c.dim != decider.dim) {
+        return Err(misfit(bad, decider.dim, &decider.key));
+    }
+    Ok(Some((decider.dim, decider.key.clone())))
+}
+
+/// What the keys of a problem say about its dimension, in the order of the schema.
+fn clues(raw: &RawProblem) -> Result<Vec<Clue>, Error> {
+    let mut clues = Vec::new();
+    for (name, end) in [("start", &raw.start), ("end", &raw.end)] {
+        if let Some(Table(end)) = end {
+            end_clues(end, name, &mut clues)?;
+        }
+    }
+    if let Some(Table(load)) = &raw.load {
+        if let Some(f) = &load.force {
+            clues.push(vector_clue("load.force".into(), f.len())?);
+        }
+        if let Some(m) = &load.moment {
+            clues.push(num_clue("load.moment".into(), m)?);
+        }
+        if load.torque.is_some() {
+            clues.push(Clue {
+                key: "load.torque".into(),
+                dim: Dimension::Space,
+                strong: false,
+            });
+        }
+    }
+    Ok(clues)
+}
+
+/// A scalar of a problem known to be plane (a vector here was caught by [`dimension`]).
+fn plane_scalar(key: &str, v: &Option<Num>) -> Result<Option<f64>, Error> {
+    match v {
+        None => Ok(None),
+        Some(Num::Scalar(x)) => finite(key, *x).map(Some),
+        Some(Num::Vector(_)) => Err(Error::input(key, "a plane problem takes a number here")),
+    }
+}
+
+/// A vector of a problem known to be spatial.
+fn space_vector(key: &str, v: &Num) -> Result<DVec3, Error> {
+    match v {
+        Num::Vector(v) => vec3(key, v),
+        Num::Scalar(_) => Err(Error::input(
+            key,
+            "a 3D problem takes a vector [x, y, z] here",
+        )),
+    }
 }
 
 /// The settings shared by both kinds of problem.
@@ -500,12 +846,8 @@ fn energy_by_name(name: &str) -> Result<Energy, Error> {
 /// The curvature derivatives an end gives, `c[j] = kappa^(j)`.
 fn curvature(raw: &RawEnd, name: &str) -> Result<[Option<f64>; N_DERIV], Error> {
     let mut c = [None; N_DERIV];
-    if let Some(v) = raw.curvature {
-        c[0] = Some(finite(&format!("{name}.curvature"), v)?);
-    }
-    if let Some(v) = raw.curvature_rate {
-        c[1] = Some(finite(&format!("{name}.curvature_rate"), v)?);
-    }
+    c[0] = plane_scalar(&format!("{name}.curvature"), &raw.curvature)?;
+    c[1] = plane_scalar(&format!("{name}.curvature_rate"), &raw.curvature_rate)?;
     if let Some(d) = &raw.curvature_derivatives {
         let key = format!("{name}.curvature_derivatives");
         if d.len() > N_DERIV - 1 {
@@ -522,7 +864,7 @@ fn curvature(raw: &RawEnd, name: &str) -> Result<[Option<f64>; N_DERIV], Error> 
         }
         for (i, v) in d.iter().enumerate() {
             let key = format!("{key}[{i}]");
-            let v = finite(&key, *v)?;
+            let v = plane_scalar(&key, &Some(v.clone()))?.unwrap_or_default();
             if i == 0 && raw.curvature_rate.is_some() {
                 return Err(Error::input(
                     key,
@@ -573,10 +915,7 @@ fn plane_end(raw: &RawEnd, name: &str) -> Result<(End, Option<[f64; 2]>), Error>
         .map(|f| vec2(&format!("{name}.force"), f))
         .transpose()?;
     let (angle, tangent) = angle_or_tangent(raw, name)?;
-    let moment = raw
-        .moment
-        .map(|m| finite(&format!("{name}.moment"), m))
-        .transpose()?;
+    let moment = plane_scalar(&format!("{name}.moment"), &raw.moment)?;
     let curvature = curvature(raw, name)?;
     Ok((
         End {
@@ -600,6 +939,22 @@ fn to_solve(raw: RawProblem) -> Result<SolveInput, Error> {
             "load",
             "only march problems take [load]: a boundary value problem gives its applied \
              loads as `force` and `moment` in [start] or [end]",
+        ));
+    }
+    // A 3-vector anywhere makes this a 3D problem, whatever else disagrees.
+    let three_d = clues(&raw)?
+        .into_iter()
+        .find(|c| c.strong && c.dim == Dimension::Space);
+    if let Some(Clue { key, .. }) = three_d {
+        return Err(Error::input(
+            key,
+            "3D boundary value problems are not supported yet",
+        ));
+    }
+    if let Some((Dimension::Space, key)) = dimension(&raw)? {
+        return Err(Error::input(
+            key,
+            "3D boundary value problems are not supported yet",
         ));
     }
     let c = common(&raw)?;
@@ -633,7 +988,8 @@ fn to_solve(raw: RawProblem) -> Result<SolveInput, Error> {
     })
 }
 
-fn to_march(raw: RawProblem) -> Result<MarchInput, Error> {
+/// A march problem has no `end` table.
+fn reject_end(raw: &RawProblem) -> Result<(), Error> {
     if raw.end.is_some() {
         return Err(Error::input(
             "end",
@@ -641,9 +997,11 @@ fn to_march(raw: RawProblem) -> Result<MarchInput, Error> {
              boundary value problem with `lath solve`)",
         ));
     }
-    let c = common(&raw)?;
-    let n = c.energy.order();
-    let s = raw.start.map(|t| t.0).unwrap_or_default();
+    Ok(())
+}
+
+/// A march problem's start gives neither `force` nor `moment`.
+fn reject_start_loads(s: &RawEnd) -> Result<(), Error> {
     if s.force.is_some() {
         return Err(Error::input(
             "start.force",
@@ -656,6 +1014,48 @@ fn to_march(raw: RawProblem) -> Result<MarchInput, Error> {
             "a march problem takes its moment from [load]: use `load.moment`",
         ));
     }
+    Ok(())
+}
+
+/// Why `curvature[j]` cannot be given to a march of order `n` (`j + 1 > 2 n`).
+fn too_many_derivatives(j: usize, n: usize) -> Error {
+    let key = match j {
+        0 => "start.curvature".to_string(),
+        1 => "start.curvature_rate".to_string(),
+        _ => format!("start.curvature_derivatives[{}]", j - 1),
+    };
+    let reason = if n == 0 {
+        "the elastica's start curvature is load.moment / stiffness: give `load.moment`".to_string()
+    } else {
+        format!(
+            "a march of order {n} starts from kappa .. d^{m}kappa/ds^{m}; the higher \
+             derivatives follow from `load.moment` and the equilibrium",
+            m = 2 * n - 1
+        )
+    };
+    Error::input(key, reason)
+}
+
+fn to_any_march(raw: RawProblem) -> Result<AnyMarch, Error> {
+    reject_end(&raw)?;
+    match dimension(&raw)? {
+        Some((Dimension::Space, _)) => to_space_march(raw).map(AnyMarch::Space),
+        _ => to_march(raw).map(AnyMarch::Plane),
+    }
+}
+
+fn to_march(raw: RawProblem) -> Result<MarchInput, Error> {
+    reject_end(&raw)?;
+    if let Some((Dimension::Space, key)) = dimension(&raw)? {
+        return Err(Error::input(
+            key,
+            "this is a 3D problem: read it as one (parse_space_march, parse_any_march)",
+        ));
+    }
+    let c = common(&raw)?;
+    let n = c.energy.order();
+    let s = raw.start.map(|t| t.0).unwrap_or_default();
+    reject_start_loads(&s)?;
     let point = match &s.point {
         Some(p) => vec2("start.point", p)?,
         None => [0.0, 0.0],
@@ -667,22 +1067,7 @@ fn to_march(raw: RawProblem) -> Result<MarchInput, Error> {
     for (j, v) in given.iter().enumerate() {
         let Some(v) = v else { continue };
         if j + 1 > 2 * n {
-            let key = match j {
-                0 => "start.curvature".to_string(),
-                1 => "start.curvature_rate".to_string(),
-                _ => format!("start.curvature_derivatives[{}]", j - 1),
-            };
-            let reason = if n == 0 {
-                "the elastica's start curvature is load.moment / stiffness: give `load.moment`"
-                    .to_string()
-            } else {
-                format!(
-                    "a march of order {n} starts from kappa .. d^{m}kappa/ds^{m}; the higher \
-                     derivatives follow from `load.moment` and the equilibrium",
-                    m = 2 * n - 1
-                )
-            };
-            return Err(Error::input(key, reason));
+            return Err(too_many_derivatives(j, n));
         }
         curvature[j] = *v;
     }
@@ -691,7 +1076,7 @@ fn to_march(raw: RawProblem) -> Result<MarchInput, Error> {
         Some(f) => vec2("load.force", f)?,
         None => [0.0, 0.0],
     };
-    let moment = finite("load.moment", load.moment.unwrap_or(0.0))?;
+    let moment = plane_scalar("load.moment", &load.moment)?.unwrap_or(0.0);
     Ok(MarchInput {
         problem: MarchProblem {
             length: c.length,
@@ -702,6 +1087,108 @@ fn to_march(raw: RawProblem) -> Result<MarchInput, Error> {
             curvature,
             force,
             moment,
+        },
+        samples: c.samples,
+        tolerance: c.tolerance,
+    })
+}
+
+fn to_space_march(raw: RawProblem) -> Result<SpaceMarchInput, Error> {
+    reject_end(&raw)?;
+    if let Some((Dimension::Plane, key)) = dimension(&raw)? {
+        return Err(Error::input(
+            key,
+            "this is a plane problem: a 3D march takes 3-vectors",
+        ));
+    }
+    let c = common(&raw)?;
+    let n = c.energy.order();
+    let s = raw.start.map(|t| t.0).unwrap_or_default();
+    reject_start_loads(&s)?;
+    let point = match &s.point {
+        Some(p) => vec3("start.point", p)?,
+        None => DVec3::ZERO,
+    };
+    if s.angle.is_some() {
+        return Err(Error::input(
+            "start.angle",
+            "`angle` is a plane key: a 3D problem gives `tangent = [tx, ty, tz]`",
+        ));
+    }
+    let tangent = match &s.tangent {
+        Some(t) => vec3("start.tangent", t)?,
+        None => DVec3::X,
+    };
+    if tangent == DVec3::ZERO {
+        return Err(Error::input("start.tangent", "must be nonzero"));
+    }
+    let tangent = tangent / tangent.length();
+    let frame = s
+        .frame
+        .as_deref()
+        .map(|f| vec3("start.frame", f))
+        .transpose()?;
+    let mut given: Vec<(usize, String, &Num)> = Vec::new();
+    if let Some(v) = &s.curvature {
+        given.push((0, "start.curvature".into(), v));
+    }
+    if let Some(v) = &s.curvature_rate {
+        given.push((1, "start.curvature_rate".into(), v));
+    }
+    if let Some(d) = &s.curvature_derivatives {
+        if d.len() > N_DERIV - 1 {
+            return Err(Error::input(
+                "start.curvature_derivatives",
+                format!(
+                    "at most {} vectors [X, ..., d^{}K/ds^{}] are supported, got {}",
+                    N_DERIV - 1,
+                    N_DERIV - 1,
+                    N_DERIV - 1,
+                    d.len()
+                ),
+            ));
+        }
+        for (i, v) in d.iter().enumerate() {
+            let key = format!("start.curvature_derivatives[{i}]");
+            if i == 0 && s.curvature_rate.is_some() {
+                return Err(Error::input(
+                    key,
+                    "clashes with `start.curvature_rate`: both give X = T'' - (T''.T) T",
+                ));
+            }
+            given.push((i + 1, key, v));
+        }
+    }
+    let mut curvature = [DVec3::ZERO; N_DERIV];
+    for (j, key, v) in given {
+        let v = space_vector(&key, v)?;
+        if j + 1 > 2 * n {
+            return Err(too_many_derivatives(j, n));
+        }
+        curvature[j] = v;
+    }
+    let load = raw.load.map(|t| t.0).unwrap_or_default();
+    let force = match &load.force {
+        Some(f) => vec3("load.force", f)?,
+        None => DVec3::ZERO,
+    };
+    let moment = match &load.moment {
+        Some(m) => space_vector("load.moment", m)?,
+        None => DVec3::ZERO,
+    };
+    let torque = load.torque.map(|t| finite("load.torque", t)).transpose()?;
+    Ok(SpaceMarchInput {
+        problem: SpaceMarchProblem {
+            length: c.length,
+            stiffness: c.stiffness,
+            energy: c.energy,
+            point,
+            tangent,
+            frame,
+            curvature,
+            force,
+            moment,
+            torque,
         },
         samples: c.samples,
         tolerance: c.tolerance,

@@ -1,8 +1,10 @@
-//! SVG drawing of a curve: cubic Beziers fitted to the curve, optionally a curvature comb.
+//! SVG drawing of a curve: cubic Beziers fitted to the curve (a spatial curve's plan view),
+//! optionally a curvature comb.
 
 use kurbo::{
     fit_to_bezpath, BezPath, CurveFitSample, ParamCurveFit, PathEl, Point, Rect, Shape, Vec2,
 };
+use lath::space::SpaceCurve;
 use lath::PlaneCurve;
 
 use crate::Error;
@@ -135,14 +137,8 @@ impl Num {
 /// of 5% of the larger side, and the stroke width is relative to that side.
 pub fn to_svg<C: PlaneCurve>(curve: &C, options: &SvgOptions) -> Result<String, Error> {
     let path = fit_curve(curve)?;
-    let mut bbox = path.bounding_box();
-    let size0 = bbox.width().max(bbox.height());
-    let size0 = if size0 > 0.0 { size0 } else { curve.length() };
-
-    // The comb: teeth from the curve to the tips, and the outline through the tips.
-    let mut teeth = BezPath::new();
-    let mut outline = BezPath::new();
-    if options.comb {
+    let comb = |size0: f64| {
+        let mut teeth = Vec::new();
         let states = curve.samples(options.comb_teeth.max(2));
         let kmax = states
             .iter()
@@ -150,20 +146,152 @@ pub fn to_svg<C: PlaneCurve>(curve: &C, options: &SvgOptions) -> Result<String, 
             .fold(0.0, f64::max);
         if kmax > 0.0 && kmax.is_finite() {
             let scale = 0.2 * size0 / kmax;
-            for (i, st) in states.iter().enumerate() {
+            for st in &states {
                 let p = Point::new(st.point[0], st.point[1]);
                 let [tx, ty] = st.tangent();
                 // The left normal points to the centre of curvature where kappa > 0.
                 let normal = Vec2::new(-ty, tx);
-                let tip = p - normal * (scale * st.curvature[0]);
-                bbox = bbox.union(Rect::from_points(tip, tip));
-                teeth.move_to(p);
-                teeth.line_to(tip);
-                if i == 0 {
-                    outline.move_to(tip);
-                } else {
-                    outline.line_to(tip);
-                }
+                teeth.push((p, p - normal * (scale * st.curvature[0])));
+            }
+        }
+        teeth
+    };
+    Ok(draw(
+        &path,
+        curve.length(),
+        options.comb.then_some(&comb),
+        options,
+    ))
+}
+
+/// The plan view of a spatial curve as kurbo sees it: parameter `t` in `[0, 1]` is arc length
+/// `t L`; the point is `(x, y)`, the tangent the direction of `(tx, ty)`.
+struct PlanView<'a, C> {
+    curve: &'a C,
+    length: f64,
+}
+
+impl<C: SpaceCurve> PlanView<'_, C> {
+    fn point_deriv(&self, t: f64) -> (Point, Vec2) {
+        let st = self.curve.eval(t * self.length);
+        (
+            Point::new(st.point.x, st.point.y),
+            Vec2::new(st.tangent.x, st.tangent.y),
+        )
+    }
+}
+
+impl<C: SpaceCurve> ParamCurveFit for PlanView<'_, C> {
+    fn sample_pt_tangent(&self, t: f64, _sign: f64) -> CurveFitSample {
+        let (p, d) = self.point_deriv(t);
+        CurveFitSample {
+            p,
+            tangent: d.normalize(),
+        }
+    }
+
+    fn sample_pt_deriv(&self, t: f64) -> (Point, Vec2) {
+        let (p, d) = self.point_deriv(t);
+        (p, d * self.length)
+    }
+
+    /// Only used where the projected tangent never vanishes ([`to_svg_space`]).
+    fn break_cusp(&self, _range: std::ops::Range<f64>) -> Option<f64> {
+        None
+    }
+}
+
+/// The smallest size of the projected tangent `(tx, ty)` for which [`to_svg_space`] fits
+/// Beziers to the plan view; where the curve is steeper somewhere the plan view may have a
+/// cusp, and it is drawn as a polyline of [`PLAN_POLYLINE_SAMPLES`] samples instead.
+pub const PLAN_MIN_SLOPE: f64 = 1e-2;
+/// Samples of the polyline of a plan view with (near) cusps.
+pub const PLAN_POLYLINE_SAMPLES: usize = 4097;
+
+/// Draws the plan view (`x`, `y`; the projection along `z`) of a spatial curve as SVG, laid
+/// out as [`to_svg`] does. The projection is drawn as cubic Beziers fitted to within
+/// [`FIT_ACCURACY`] times the length, or, where its tangent `(tx, ty)` drops below
+/// [`PLAN_MIN_SLOPE`] somewhere (a near-vertical stretch, where the projection may have a
+/// cusp), as a polyline of [`PLAN_POLYLINE_SAMPLES`] samples uniform in arc length. The comb's
+/// teeth are the plan projections of `-K` (away from the centre of curvature), scaled so that
+/// the largest `kappa` is a fifth of the drawing; for a curve in the plane `z = 0` this is the
+/// plane curve's comb.
+pub fn to_svg_space<C: SpaceCurve>(curve: &C, options: &SvgOptions) -> Result<String, Error> {
+    let length = curve.length();
+    if !(length.is_finite() && length > 0.0) {
+        return Err(Error::Output(format!(
+            "cannot draw a curve of length {length}"
+        )));
+    }
+    let dense = curve.samples(PLAN_POLYLINE_SAMPLES);
+    if !dense
+        .iter()
+        .all(|st| st.point.is_finite() && st.tangent.is_finite())
+    {
+        return Err(Error::Output(
+            "cannot draw a curve with non-finite coordinates".into(),
+        ));
+    }
+    let min_slope = dense
+        .iter()
+        .map(|st| st.tangent.x.hypot(st.tangent.y))
+        .fold(f64::INFINITY, f64::min);
+    let path = if min_slope >= PLAN_MIN_SLOPE {
+        let view = PlanView { curve, length };
+        fit_to_bezpath(&view, FIT_ACCURACY * length)
+    } else {
+        let mut path = BezPath::new();
+        for (i, st) in dense.iter().enumerate() {
+            let p = Point::new(st.point.x, st.point.y);
+            if i == 0 {
+                path.move_to(p);
+            } else {
+                path.line_to(p);
+            }
+        }
+        path
+    };
+    let comb = |size0: f64| {
+        let mut teeth = Vec::new();
+        let states = curve.samples(options.comb_teeth.max(2));
+        let kmax = states.iter().map(|st| st.curvature()).fold(0.0, f64::max);
+        if kmax > 0.0 && kmax.is_finite() {
+            let scale = 0.2 * size0 / kmax;
+            for st in &states {
+                let p = Point::new(st.point.x, st.point.y);
+                let k = st.curvature_vector();
+                teeth.push((p, p - Vec2::new(k.x, k.y) * scale));
+            }
+        }
+        teeth
+    };
+    Ok(draw(&path, length, options.comb.then_some(&comb), options))
+}
+
+/// Lays out and writes the SVG of a curve's `path` and, if `comb` is given, the comb whose
+/// teeth `(foot, tip)` it returns for a drawing of size `size0`.
+fn draw(
+    path: &BezPath,
+    length: f64,
+    comb: Option<&dyn Fn(f64) -> Vec<(Point, Point)>>,
+    options: &SvgOptions,
+) -> String {
+    let mut bbox = path.bounding_box();
+    let size0 = bbox.width().max(bbox.height());
+    let size0 = if size0 > 0.0 { size0 } else { length };
+
+    // The comb: teeth from the curve to the tips, and the outline through the tips.
+    let mut teeth = BezPath::new();
+    let mut outline = BezPath::new();
+    if let Some(comb) = comb {
+        for (i, (p, tip)) in comb(size0).into_iter().enumerate() {
+            bbox = bbox.union(Rect::from_points(tip, tip));
+            teeth.move_to(p);
+            teeth.line_to(tip);
+            if i == 0 {
+                outline.move_to(tip);
+            } else {
+                outline.line_to(tip);
             }
         }
     }
@@ -190,10 +318,7 @@ pub fn to_svg<C: PlaneCurve>(curve: &C, options: &SvgOptions) -> Result<String, 
         f.num(vw),
         f.num(vh)
     ));
-    svg.push_str(&format!(
-        "  <title>lath curve, length {}</title>\n",
-        curve.length()
-    ));
+    svg.push_str(&format!("  <title>lath curve, length {length}</title>\n"));
     svg.push_str(
         "  <g transform=\"scale(1,-1)\" fill=\"none\" stroke-linecap=\"round\" \
          stroke-linejoin=\"round\">\n",
@@ -212,9 +337,9 @@ pub fn to_svg<C: PlaneCurve>(curve: &C, options: &SvgOptions) -> Result<String, 
     }
     svg.push_str(&format!(
         "    <path id=\"curve\" d=\"{}\" stroke=\"#202020\" stroke-width=\"{}\"/>\n",
-        f.path(&path),
+        f.path(path),
         f.num(stroke)
     ));
     svg.push_str("  </g>\n</svg>\n");
-    Ok(svg)
+    svg
 }

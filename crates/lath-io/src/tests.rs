@@ -347,10 +347,13 @@ fn non_finite_numbers_name_their_key() {
 }
 
 #[test]
-fn vectors_must_have_two_components() {
+fn vectors_must_have_two_or_three_components() {
     let e = toml_err("length = 1\n[start]\npoint = [0, 0, 0]");
     assert_key(&e, "start.point");
-    assert!(reason(&e).contains("3D problems are not supported yet"));
+    assert_eq!(
+        reason(&e),
+        "3D boundary value problems are not supported yet"
+    );
     let e = json_err(r#"{"length": 1, "end": {"tangent": [1, 0, 0]}}"#);
     assert_key(&e, "end.tangent");
     assert!(reason(&e).contains("3D"));
@@ -360,8 +363,13 @@ fn vectors_must_have_two_components() {
         &toml_err("length = 1\n[end]\npoint = [1, 2, 3, 4]"),
         "end.point",
     );
+    // A plane march refuses a 3D problem (parse_any_march takes it).
     assert_key(
         &march_err("length = 1\n[load]\nforce = [1, 2, 3]"),
+        "load.force",
+    );
+    assert_key(
+        &march_err("length = 1\n[load]\nforce = [1, 2, 3, 4]"),
         "load.force",
     );
     assert_key(&toml_err("length = 1\n[end]\npoint = 3"), "end.point");
@@ -886,4 +894,416 @@ fn atomic_writes_leave_nothing_behind() {
         vec!["out.json".to_string(), "sub".to_string()]
     );
     assert!(entries(&dir.path().join("sub")).is_empty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// 3D problems and output.
+
+const R6_TOML: &str = "length = 2\n[start]\npoint = [0, 0, 0]\ntangent = [1, 0, 0]\n\
+    frame = [0, 1, 0]\ncurvature = [0, 0.5, -0.3]\ncurvature_rate = [0, 1.5, 0.8]\n\
+    [load]\nforce = [0, 0, 0]\nmoment = [0, 0, 0]\ntorque = -0.85\n";
+
+fn space_err(text: &str) -> Error {
+    parse_any_march(text, InputFormat::Toml).expect_err(text)
+}
+
+fn space(text: &str) -> SpaceMarchInput {
+    match parse_any_march(text, InputFormat::Toml).unwrap() {
+        AnyMarch::Space(i) => i,
+        AnyMarch::Plane(_) => panic!("a plane problem: {text}"),
+    }
+}
+
+#[test]
+fn space_march_problem_maps_to_the_core() {
+    use lath::space::DVec3;
+    let i = space(R6_TOML);
+    let p = i.problem;
+    assert_eq!((p.length, p.stiffness, p.energy), (2.0, 1.0, Energy::DES));
+    assert_eq!(p.point, DVec3::ZERO);
+    assert_eq!(p.tangent, DVec3::X);
+    assert_eq!(p.frame, Some(DVec3::Y));
+    assert_eq!(p.curvature[0], DVec3::new(0.0, 0.5, -0.3));
+    assert_eq!(p.curvature[1], DVec3::new(0.0, 1.5, 0.8));
+    assert!(p.curvature[2..].iter().all(|c| *c == DVec3::ZERO));
+    assert_eq!(
+        (p.force, p.moment, p.torque),
+        (DVec3::ZERO, DVec3::ZERO, Some(-0.85))
+    );
+    assert_eq!(i.samples, DEFAULT_SAMPLES);
+    assert_eq!(i.params().tolerance, DEFAULT_TOLERANCE);
+    assert_eq!(parse_space_march(R6_TOML, InputFormat::Toml).unwrap(), i);
+
+    // The tangent is normalised; the defaults are the origin, +x, no frame, no load.
+    let p = space("length = 1\n[start]\ntangent = [0, 3, 4]").problem;
+    assert_eq!(p.tangent, DVec3::new(0.0, 0.6, 0.8));
+    let p = parse_space_march("length = 1", InputFormat::Toml)
+        .unwrap()
+        .problem;
+    assert_eq!((p.point, p.tangent, p.frame), (DVec3::ZERO, DVec3::X, None));
+    assert_eq!(
+        (p.force, p.moment, p.torque),
+        (DVec3::ZERO, DVec3::ZERO, None)
+    );
+
+    // Order 2 takes [X, K_nat'', K_nat'''] as curvature_derivatives.
+    let p = space(
+        "length = 1\norder = 2\n[start]\ncurvature = [0, 1, 0]\n\
+         curvature_derivatives = [[0, 2, 0], [0, 0, 3], [0, 4, 4]]",
+    )
+    .problem;
+    assert_eq!(p.curvature[1], DVec3::new(0.0, 2.0, 0.0));
+    assert_eq!(p.curvature[3], DVec3::new(0.0, 4.0, 4.0));
+
+    // JSON reads the same schema.
+    let j = r#"{"length": 2, "start": {"point": [0, 0, 0], "tangent": [1, 0, 0],
+        "frame": [0, 1, 0], "curvature": [0, 0.5, -0.3], "curvature_rate": [0, 1.5, 0.8]},
+        "load": {"force": [0, 0, 0], "moment": [0, 0, 0], "torque": -0.85}}"#;
+    assert_eq!(
+        parse_any_march(j, InputFormat::Json).unwrap(),
+        AnyMarch::Space(i.clone())
+    );
+    assert_eq!(
+        parse_any(j, InputFormat::Json).unwrap(),
+        ProblemInput::SpaceMarch(i)
+    );
+}
+
+#[test]
+fn the_dimension_is_decided_by_the_keys() {
+    let plane = |t: &str| {
+        matches!(
+            parse_any_march(t, InputFormat::Toml).unwrap(),
+            AnyMarch::Plane(_)
+        )
+    };
+    assert!(plane("length = 1"));
+    assert!(plane("length = 1\n[start]\nangle = 1\ncurvature = 2"));
+    assert!(plane("length = 1\n[load]\nforce = [1, 0]"));
+    assert!(!plane("length = 1\n[load]\nforce = [1, 0, 0]"));
+    assert!(!plane("length = 1\n[load]\ntorque = 0"));
+    assert!(!plane("length = 1\n[start]\nframe = [0, 1, 0]"));
+    assert!(!plane("length = 1\n[start]\ncurvature = [0, 1, 0]"));
+    assert!(!plane("length = 1\n[load]\nmoment = [0, 0, 1]"));
+    // The plane-only and space-only entry points name the key that decides.
+    assert_key(
+        &march_err("length = 1\n[start]\nframe = [0, 1, 0]"),
+        "start.frame",
+    );
+    assert_key(
+        &parse_space_march("length = 1\n[start]\npoint = [0, 0]", InputFormat::Toml).unwrap_err(),
+        "start.point",
+    );
+}
+
+#[test]
+fn space_errors_name_their_key() {
+    // Mixed dimensions: the key that disagrees with the first vector.
+    let e = space_err("length = 1\n[start]\npoint = [0, 0, 0]\ntangent = [1, 0]");
+    assert_key(&e, "start.tangent");
+    assert!(reason(&e).contains("mixed dimensions"), "{e}");
+    assert!(reason(&e).contains("start.point"), "{e}");
+    assert_key(
+        &space_err("length = 1\n[start]\npoint = [0, 0]\n[load]\nforce = [0, 0, 1]"),
+        "load.force",
+    );
+    assert_key(
+        &space_err("length = 1\n[start]\ntangent = [1, 0]\ncurvature = [0, 1, 0]"),
+        "start.curvature",
+    );
+    assert_key(
+        &space_err("length = 1\norder = 2\n[start]\ncurvature_derivatives = [[0, 1, 0], 2]"),
+        "start.curvature_derivatives[1]",
+    );
+    // Keys of the other dimension.
+    let e = space_err("length = 1\n[start]\nangle = 0.5\n[load]\nforce = [0, 0, 1]");
+    assert_key(&e, "start.angle");
+    assert!(reason(&e).contains("tangent = [tx, ty, tz]"), "{e}");
+    assert_key(
+        &space_err("length = 1\n[start]\ntangent = [1, 0, 0]\ncurvature = 1"),
+        "start.curvature",
+    );
+    assert_key(
+        &space_err("length = 1\n[start]\ntangent = [1, 0, 0]\ncurvature_rate = 1"),
+        "start.curvature_rate",
+    );
+    assert_key(
+        &space_err("length = 1\n[load]\nforce = [0, 0, 1]\nmoment = 1"),
+        "load.moment",
+    );
+    assert_key(
+        &space_err("length = 1\n[start]\ntangent = [1, 0]\nframe = [0, 1, 0]"),
+        "start.frame",
+    );
+    let e = space_err("length = 1\n[start]\nangle = 0\n[load]\ntorque = 1");
+    assert_key(&e, "load.torque");
+    assert!(reason(&e).contains("3D key"), "{e}");
+    // Shapes and values.
+    assert_key(
+        &space_err("length = 1\n[start]\ntangent = [0, 0, 0]"),
+        "start.tangent",
+    );
+    assert_key(
+        &space_err("length = 1\n[start]\ntangent = [0.0, -0.0, 0.0]\n[load]\ntorque = 0"),
+        "start.tangent",
+    );
+    assert_key(
+        &space_err("length = 1\n[start]\ncurvature = [0, 1, nan]"),
+        "start.curvature.z",
+    );
+    assert_key(
+        &space_err("length = 1\n[load]\nmoment = [0, 1, inf]"),
+        "load.moment.z",
+    );
+    assert_key(
+        &space_err("length = 1\n[load]\ntorque = nan"),
+        "load.torque",
+    );
+    assert_key(
+        &space_err("length = 1\n[start]\nframe = [0, 1]\ntangent = [1, 0, 0]"),
+        "start.frame",
+    );
+    assert_key(
+        &space_err("length = 1\n[start]\ncurvature = [0, 1]"),
+        "start.curvature",
+    );
+    assert_key(
+        &space_err("length = 1\n[start]\npoint = [0, 0, 0, 0]"),
+        "start.point",
+    );
+    assert_key(
+        &space_err("length = 1\n[start]\ncurvature = \"x\""),
+        "start.curvature",
+    );
+    // Derivatives a march of the order does not take, and clashes.
+    assert_key(
+        &space_err("length = 1\n[start]\ncurvature_derivatives = [[0, 1, 0], [0, 0, 1]]"),
+        "start.curvature_derivatives[1]",
+    );
+    let e = space_err("length = 1\nenergy = \"elastica\"\n[start]\ncurvature = [0, 1, 0]");
+    assert_key(&e, "start.curvature");
+    assert!(reason(&e).contains("load.moment"));
+    assert_key(
+        &space_err(
+            "length = 1\n[start]\ncurvature_rate = [0, 1, 0]\n\
+             curvature_derivatives = [[0, 1, 0]]",
+        ),
+        "start.curvature_derivatives[0]",
+    );
+    // Start loads and end tables belong elsewhere.
+    assert_key(
+        &space_err("length = 1\n[start]\nforce = [0, 0, 1]"),
+        "start.force",
+    );
+    assert_key(&space_err("length = 1\n[end]\npoint = [0, 0, 1]"), "end");
+}
+
+#[test]
+fn a_3d_boundary_value_problem_is_not_supported_yet() {
+    for (text, key) in [
+        (
+            "length = 1\n[start]\npoint = [0, 0, 0]\nangle = 0",
+            "start.point",
+        ),
+        (
+            "length = 1\n[start]\nangle = 0\n[end]\ntangent = [0, 0, 1]",
+            "end.tangent",
+        ),
+        ("length = 1\n[end]\nmoment = [0, 0, 1]", "end.moment"),
+        ("length = 1\n[start]\nframe = [0, 1, 0]", "start.frame"),
+    ] {
+        let e = toml_err(text);
+        assert_key(&e, key);
+        assert_eq!(
+            reason(&e),
+            "3D boundary value problems are not supported yet"
+        );
+    }
+}
+
+fn march_space(text: &str) -> lath::space::SpaceSolution<lath::space::SpaceMarchCurve> {
+    let i = space(text);
+    lath::space::march(&i.problem, &i.params()).unwrap()
+}
+
+const SPACE_KEYS: [&str; 23] = [
+    "length",
+    "stiffness",
+    "energy_kind",
+    "method",
+    "converged",
+    "iterations",
+    "residual",
+    "error_estimate",
+    "nodes",
+    "notes",
+    "energy",
+    "force",
+    "torque",
+    "moment0",
+    "s",
+    "point",
+    "tangent",
+    "curvature",
+    "curvature_vector",
+    "curvature_rate",
+    "torsion",
+    "curvature_torsion",
+    "moment",
+];
+
+#[test]
+fn space_output_json_has_the_contract_keys_in_order() {
+    let sol = march_space(R6_TOML);
+    let out = SpaceOutput::new(&sol, Method::March, 21);
+    assert!(out.is_finite());
+    let text = out.to_json();
+    let back: SpaceOutput = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, out, "full precision round trip");
+    let line = out.to_json_line();
+    assert!(!line.contains('\n'));
+    assert_eq!(serde_json::from_str::<SpaceOutput>(&line).unwrap(), out);
+    // Keys in the documented order (serde_json's Value would sort them: find them in the text).
+    let mut at = 0;
+    for key in SPACE_KEYS {
+        let pos = line[at..]
+            .find(&format!("\"{key}\":"))
+            .unwrap_or_else(|| panic!("{key} missing or out of order"));
+        at += pos + 1;
+    }
+    let v: serde_json::Value = serde_json::from_str(&line).unwrap();
+    assert_eq!(v.as_object().unwrap().len(), SPACE_KEYS.len());
+    assert_eq!(v["force"].as_array().unwrap().len(), 3);
+    assert_eq!(v["point"][20].as_array().unwrap().len(), 3);
+    assert_eq!(v["torque"].as_f64(), Some(-0.85));
+
+    // R6: the end point, kappa = |k|, kappa tau = (k1 k2' - k2 k1') / kappa.
+    let end = out.point[20];
+    let want = [0.28111919, 0.80339854, 0.21063946];
+    for c in 0..3 {
+        assert!((end[c] - want[c]).abs() < 1e-7, "{end:?}");
+    }
+    let (k1, k2) = (0.5 + 1.5 * 2.0, -0.3 + 0.8 * 2.0);
+    let kappa = f64::hypot(k1, k2);
+    assert!((out.curvature[20] - kappa).abs() < 1e-9);
+    assert!((out.curvature_rate[20] - (k1 * 1.5 + k2 * 0.8) / kappa).abs() < 1e-9);
+    assert!((out.curvature_torsion[20] - (k1 * 0.8 - k2 * 1.5) / kappa).abs() < 1e-9);
+    let tau = out.torsion[20].unwrap();
+    assert!((tau - (k1 * 0.8 - k2 * 1.5) / (kappa * kappa)).abs() < 1e-9);
+    let kv = out.curvature_vector[20];
+    assert!((f64::hypot(f64::hypot(kv[0], kv[1]), kv[2]) - kappa).abs() < 1e-9);
+}
+
+#[test]
+fn torsion_is_null_where_the_curvature_vanishes() {
+    // k = (s - 1, 0) on [0, 2]: kappa = 0 at the middle sample, a straight line nowhere else.
+    let sol = march_space(
+        "length = 2\nsamples = 5\n[start]\nframe = [0, 1, 0]\ncurvature = [0, -1, 0]\n\
+         curvature_rate = [0, 1, 0]\n[load]",
+    );
+    let out = SpaceOutput::new(&sol, Method::March, 5);
+    assert!(
+        out.curvature[2] < 1e-8 * out.curvature[0],
+        "{:?}",
+        out.curvature
+    );
+    assert_eq!(out.torsion[2], None);
+    assert!(out.torsion[0].unwrap().abs() < 1e-9);
+    assert!(out.is_finite());
+    let v: serde_json::Value = serde_json::from_str(&out.to_json()).unwrap();
+    assert!(v["torsion"][2].is_null());
+    let csv = out.to_csv();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("s,x,y,z,tx,ty,tz,curvature,curvature_rate,torsion,curvature_torsion,mx,my,mz")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 5);
+    assert!(rows.iter().all(|r| r.len() == 14));
+    assert_eq!(rows[2][9], "");
+    assert!(rows[0][9].parse::<f64>().is_ok());
+
+    // A straight line has no torsion anywhere.
+    let out = SpaceOutput::new(
+        &march_space("length = 1\n[load]\ntorque = 0"),
+        Method::March,
+        3,
+    );
+    assert_eq!(out.torsion, vec![None; 3]);
+    assert_eq!(out.curvature_torsion, vec![0.0; 3]);
+}
+
+#[test]
+fn space_csv_round_trip() {
+    let sol = march_space(R6_TOML);
+    let out = SpaceOutput::new(&sol, Method::March, 9);
+    let text = out.to_csv();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    for (i, r) in rows.iter().enumerate() {
+        let mut want = vec![out.s[i]];
+        want.extend(out.point[i]);
+        want.extend(out.tangent[i]);
+        want.extend([
+            out.curvature[i],
+            out.curvature_rate[i],
+            out.torsion[i].unwrap(),
+            out.curvature_torsion[i],
+        ]);
+        want.extend(out.moment[i]);
+        assert_eq!(r, &want);
+    }
+}
+
+#[test]
+fn space_svg_is_the_plan_view() {
+    use lath::space::SpaceCurve;
+    let sol = march_space(R6_TOML);
+    for comb in [false, true] {
+        let options = SvgOptions {
+            comb,
+            ..SvgOptions::default()
+        };
+        let text = to_svg_space(&sol.curve, &options).unwrap();
+        let doc = roxmltree::Document::parse(&text).expect("well-formed XML");
+        assert_eq!(svg_path(&doc, "comb").is_some(), comb);
+        let path = kurbo::BezPath::from_svg(svg_path(&doc, "curve").unwrap()).unwrap();
+        let segs: Vec<kurbo::PathSeg> = path.segments().collect();
+        assert!(segs.iter().all(|s| matches!(s, kurbo::PathSeg::Cubic(_))));
+        // The Beziers follow the projection (x, y) within the fit accuracy.
+        let dense = sol.curve.samples(4001);
+        for seg in &segs {
+            for k in 0..=8 {
+                let p = kurbo::ParamCurve::eval(seg, k as f64 / 8.0);
+                let d = dense
+                    .iter()
+                    .map(|st| (st.point.x - p.x).hypot(st.point.y - p.y))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(d < 2.0 * svg::FIT_ACCURACY * 2.0, "{d}");
+            }
+        }
+        let end = kurbo::ParamCurve::end(segs.last().unwrap());
+        assert!((end.x - 0.28111919).abs() < 1e-7 && (end.y - 0.80339854).abs() < 1e-7);
+    }
+
+    // A curve that stands up out of the plane (here: straight up the z axis) is a polyline.
+    let sol = march_space("length = 1\n[start]\ntangent = [0, 0, 1]\n[load]\ntorque = 0");
+    let text = to_svg_space(&sol.curve, &SvgOptions::default()).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let d = svg_path(&doc, "curve").unwrap();
+    let path = kurbo::BezPath::from_svg(d).unwrap();
+    assert!(path
+        .segments()
+        .all(|s| matches!(s, kurbo::PathSeg::Line(_))));
+
+    let json = render_space(&sol, Method::March, 5, OutputFormat::Json, false).unwrap();
+    assert!(json.contains("\"torque\""));
+    let csv = render_space(&sol, Method::March, 5, OutputFormat::Csv, false).unwrap();
+    assert_eq!(csv.lines().count(), 6);
+    let svg = render_space(&sol, Method::March, 5, OutputFormat::Svg, true).unwrap();
+    assert!(svg.contains("id=\"curve\""));
 }

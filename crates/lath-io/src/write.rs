@@ -4,10 +4,11 @@ use std::io::Write;
 use std::path::Path;
 use std::str::FromStr;
 
+use lath::space::{SpaceCurve, SpaceSolution};
 use lath::{PlaneCurve, Solution};
 
-use crate::output::{Method, Output};
-use crate::svg::{to_svg, SvgOptions};
+use crate::output::{Method, Output, SpaceOutput};
+use crate::svg::{to_svg, to_svg_space, SvgOptions};
 use crate::Error;
 
 /// An output format.
@@ -65,6 +66,37 @@ pub fn render<C: PlaneCurve>(
         OutputFormat::Json => Ok(output.to_json()),
         OutputFormat::Csv => Ok(output.to_csv()),
         OutputFormat::Svg => to_svg(
+            &solution.curve,
+            &SvgOptions {
+                comb,
+                comb_teeth: samples,
+                ..SvgOptions::default()
+            },
+        ),
+    }
+}
+
+/// Renders a spatial solution in `format`, as [`render`] does: [`SpaceOutput`] as JSON or
+/// CSV, or the plan view as SVG ([`to_svg_space`]).
+///
+/// Refuses a result with non-finite numbers rather than write it.
+pub fn render_space<C: SpaceCurve>(
+    solution: &SpaceSolution<C>,
+    method: Method,
+    samples: usize,
+    format: OutputFormat,
+    comb: bool,
+) -> Result<String, Error> {
+    let output = SpaceOutput::new(solution, method, samples);
+    if !output.is_finite() {
+        return Err(Error::Output(
+            "the result has non-finite numbers; nothing written".into(),
+        ));
+    }
+    match format {
+        OutputFormat::Json => Ok(output.to_json()),
+        OutputFormat::Csv => Ok(output.to_csv()),
+        OutputFormat::Svg => to_svg_space(
             &solution.curve,
             &SvgOptions {
                 comb,

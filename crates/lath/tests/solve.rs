@@ -1750,6 +1750,30 @@ fn check_tension(p: &PlaneProblem, sol: &Sol) {
     assert!(err < 1e-9, "moment identity {err:e}");
 }
 
+/// A nearly taut arch (end angles +-0.1, chord 0.999 L): its chord answers the tension only at
+/// second order, so Newton and natural continuation stall and arclength continuation finds it.
+/// Reference: scipy `solve_bvp` at tol 1e-8 (bench/RESULTS.md): Fx = 12444.2017, M0 = -166.731164,
+/// energy 4.23602; shooting from its start data meets the end point to 1.4e-12.
+#[test]
+fn taut_arch_needs_arclength_continuation() {
+    let p = problem(
+        Energy::DES,
+        1.0,
+        1.0,
+        clamp([0.0, 0.0], 0.1, &[0.0]),
+        clamp([0.999, 0.0], -0.1, &[0.0]),
+    );
+    let sol = run(&p);
+    check_conditions(&p, &sol, 1e-10).unwrap();
+    assert!((sol.force[0] - 12444.2017).abs() < 1e-3, "{:?}", sol.force);
+    assert!(
+        (sol.moment0() + 166.731164).abs() < 1e-5,
+        "{}",
+        sol.moment0()
+    );
+    assert!((sol.energy - 4.23602).abs() < 1e-5, "{}", sol.energy);
+}
+
 #[test]
 fn high_tension_displacement_controlled() {
     // with lambda = 0 at both ends the clamped column is in compression (R3, P -> 3803.5);

@@ -26,6 +26,7 @@
 //! second variation, keeping the converged stable curve of least potential energy. The node
 //! count is raised until the Chebyshev tail of the angle is below the tolerance.
 
+mod arclength;
 mod curve;
 mod newton;
 mod search;
@@ -98,8 +99,8 @@ pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCur
     let max_it = params.max_iterations;
     let no_equilibrium = |count: &Counter| {
         fail(
-            "no equilibrium meets the end conditions (Newton, continuation and restarts along \
-             the buckling modes all failed on every grid up to the node limit)"
+            "no equilibrium meets the end conditions (Newton, continuation, arclength \
+             continuation and restarts along the buckling modes all failed)"
                 .into(),
             count.iterations,
             count.best_residual,
@@ -115,7 +116,9 @@ pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCur
             notes.extend(found);
             break (g, z);
         }
-        if n >= params.max_nodes {
+        // Continuation grows its own grid where the path needs it; a whole new search on a
+        // finer grid helps only where the start grid misses the shape altogether.
+        if n >= params.max_nodes || n >= 4 * n0 {
             return Err(no_equilibrium(&count));
         }
         n = (2 * n).min(params.max_nodes);

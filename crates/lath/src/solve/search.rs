@@ -1,6 +1,7 @@
 //! Finding an equilibrium without an initial guess: the force-free companion, continuation,
 //! restarts along buckling modes, and the choice among candidates.
 
+use super::arclength::arclength;
 use super::max_abs;
 use super::newton::{newton, Newton};
 use super::system::{Cond, Kind, Layout, System};
@@ -181,6 +182,13 @@ pub(super) fn attempt(
             }
             // keep the path's curve first: it is compared by potential below
             candidates.insert(0, regrid(&g, grid, &z));
+        }
+    }
+
+    if candidates.is_empty() {
+        if let Some(z) = arclength(&sys, &q0, z_relaxed.clone(), max_it, count) {
+            notes.push("found by arclength continuation from the force-free curve".into());
+            candidates.push(z);
         }
     }
 

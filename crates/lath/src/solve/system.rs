@@ -306,3 +306,75 @@ pub(super) fn scale_conditions(problem: &PlaneProblem, resolved: &Resolved) -> V
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The analytic Jacobian against central differences, for every energy and every kind of
+    /// condition, at random states.
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let mut seed = 7u64;
+        let mut rand = move || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        for energy in [
+            Energy::Order(0),
+            Energy::DES,
+            Energy::Order(2),
+            Energy::DesAlt,
+        ] {
+            let n = energy.order();
+            let m = 2 * n + 2;
+            let grid = Grid::get(12, m);
+            let c = |at_end, kind, value| Cond {
+                at_end,
+                kind,
+                value,
+            };
+            let mut conds = vec![
+                c(false, Kind::X, 0.1),
+                c(false, Kind::Y, -0.2),
+                c(true, Kind::Fx, 0.5),
+                c(true, Kind::Y, 0.3),
+                c(false, Kind::Moment, 0.3),
+                c(true, Kind::Moment, -0.2),
+            ];
+            for k in 0..2 * n {
+                conds.push(c(k % 2 == 0, Kind::Deriv(k), 0.1));
+            }
+            assert_eq!(conds.len(), m + 4);
+            let sys = System {
+                grid: &grid,
+                energy,
+                conds,
+            };
+            let lay = sys.layout();
+            let nz = lay.len();
+            let rows = lay.n + sys.conds.len();
+            let z: Vec<f64> = (0..nz).map(|_| rand()).collect();
+            let mut jac = Vec::new();
+            sys.eval(&z, Some(&mut jac));
+            for j in 0..nz {
+                let h = 1e-6;
+                let mut zp = z.clone();
+                let mut zm = z.clone();
+                zp[j] += h;
+                zm[j] -= h;
+                let (rp, rm) = (sys.eval(&zp, None), sys.eval(&zm, None));
+                for i in 0..rows {
+                    let fd = (rp[i] - rm[i]) / (2.0 * h);
+                    let an = jac[i * nz + j];
+                    assert!(
+                        (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
+                        "{energy:?}: d r[{i}] / d z[{j}]: analytic {an}, differences {fd}"
+                    );
+                }
+            }
+        }
+    }
+}
