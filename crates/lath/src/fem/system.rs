@@ -390,9 +390,6 @@ pub(crate) fn newton(sys: &System, x: &mut [f64], tol: f64, max_it: usize) -> Ou
             break;
         }
         best = best.min(res);
-        if std::env::var("FEM_DEBUG").is_ok() {
-            eprintln!("it {it} res {res:.3e} energy {:.6e}", ev.energy);
-        }
         // the round-off floor: no progress while already near the tolerance
         let floor = it >= 2 && res <= 1e3 * tol && res >= 0.5 * prev;
         prev = res;
