@@ -33,13 +33,19 @@ pub trait PlaneCurve {
 
     /// `n` states uniform in arc length, both ends included (`n >= 2`; `n == 1` gives the start).
     fn samples(&self, n: usize) -> Vec<PlaneState> {
-        let l = self.length();
-        match n {
-            0 => Vec::new(),
-            1 => vec![self.eval(0.0)],
-            _ => (0..n)
-                .map(|i| self.eval(l * i as f64 / (n - 1) as f64))
-                .collect(),
-        }
+        sample_positions(self.length(), n)
+            .map(|s| self.eval(s))
+            .collect()
     }
+}
+
+/// `n` arc lengths uniform on `[0, l]`, both ends included (`n == 1`: the start only).
+pub(crate) fn sample_positions(l: f64, n: usize) -> impl Iterator<Item = f64> {
+    (0..n).map(move |i| {
+        if n == 1 {
+            0.0
+        } else {
+            l * i as f64 / (n - 1) as f64
+        }
+    })
 }

@@ -50,7 +50,7 @@
 
 use crate::energy::sign;
 use crate::problem::{MAX_ORDER, N_DERIV};
-use crate::rk::{self, all_finite, MIN_TOLERANCE};
+use crate::rk::{self, all_finite};
 use crate::{Energy, Error, MarchProblem, PlaneCurve, PlaneState, Report, Solution};
 
 /// Storage size of the nondimensional state: `X, Y, Lambda_0..=Lambda_2n`, energy.
@@ -224,14 +224,7 @@ impl PlaneCurve for MarchCurve {
 /// `exp(s (P/beta)^(1/(2n+2)))`), the step size underflows, or the step count runs out.
 pub fn march(problem: &MarchProblem, params: &Params) -> Result<Solution<MarchCurve>, Error> {
     problem.check()?;
-    let tol = params.tolerance;
-    if !(tol.is_finite() && tol > 0.0) {
-        return Err(Error::input(
-            "tolerance",
-            format!("must be a positive number, got {tol}"),
-        ));
-    }
-    let tol = tol.max(MIN_TOLERANCE);
+    let tol = rk::tolerance(params.tolerance)?;
     let numerical = |reason: String, iterations: usize, residual: f64| Error::Numerical {
         reason,
         iterations,

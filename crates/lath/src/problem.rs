@@ -110,7 +110,8 @@ pub(crate) struct Resolved {
     pub notes: Vec<String>,
 }
 
-fn check_finite(key: &str, v: f64) -> Result<(), Error> {
+/// `v` is finite, else an input error for `key`.
+pub(crate) fn check_finite(key: &str, v: f64) -> Result<(), Error> {
     if v.is_finite() {
         Ok(())
     } else {
@@ -121,7 +122,8 @@ fn check_finite(key: &str, v: f64) -> Result<(), Error> {
     }
 }
 
-fn check_positive(key: &str, v: f64) -> Result<(), Error> {
+/// `v` is finite and positive, else an input error for `key`.
+pub(crate) fn check_positive(key: &str, v: f64) -> Result<(), Error> {
     check_finite(key, v)?;
     if v > 0.0 {
         Ok(())

@@ -395,6 +395,19 @@ impl Failure {
     }
 }
 
+/// A march tolerance checked (a positive number, else an input error for `tolerance`) and
+/// raised to [`MIN_TOLERANCE`].
+pub(crate) fn tolerance(tol: f64) -> Result<f64, crate::Error> {
+    if tol.is_finite() && tol > 0.0 {
+        Ok(tol.max(MIN_TOLERANCE))
+    } else {
+        Err(crate::Error::input(
+            "tolerance",
+            format!("must be a positive number, got {tol}"),
+        ))
+    }
+}
+
 /// A failed [`integrate`]: why, and how far it got.
 pub(crate) struct Stopped {
     /// Why.

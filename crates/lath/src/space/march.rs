@@ -55,8 +55,9 @@
 use super::{DVec3, SpaceCurve, SpaceSolution, SpaceState};
 use crate::energy::sign;
 use crate::march::Params;
+use crate::problem::{check_finite, check_positive};
 use crate::problem::{curvature_key, MAX_ORDER, N_DERIV};
-use crate::rk::{self, MIN_TOLERANCE};
+use crate::rk;
 use crate::{Energy, Error, Report};
 
 /// Storage size of the nondimensional state: `X, T, M1, M2`, `Kappa_0..Kappa_(2n-1)`, energy.
@@ -113,26 +114,6 @@ impl Default for SpaceMarchProblem {
             moment: DVec3::ZERO,
             torque: None,
         }
-    }
-}
-
-fn check_finite(key: &str, v: f64) -> Result<(), Error> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(Error::input(
-            key,
-            format!("must be a finite number, got {v}"),
-        ))
-    }
-}
-
-fn check_positive(key: &str, v: f64) -> Result<(), Error> {
-    check_finite(key, v)?;
-    if v > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::input(key, format!("must be positive, got {v}")))
     }
 }
 
@@ -524,14 +505,7 @@ pub fn march(
     params: &Params,
 ) -> Result<SpaceSolution<SpaceMarchCurve>, Error> {
     problem.check()?;
-    let tol = params.tolerance;
-    if !(tol.is_finite() && tol > 0.0) {
-        return Err(Error::input(
-            "tolerance",
-            format!("must be a positive number, got {tol}"),
-        ));
-    }
-    let tol = tol.max(MIN_TOLERANCE);
+    let tol = rk::tolerance(params.tolerance)?;
     let numerical = |reason: String, iterations: usize, residual: f64| Error::Numerical {
         reason,
         iterations,

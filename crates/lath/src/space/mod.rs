@@ -83,14 +83,9 @@ pub trait SpaceCurve {
 
     /// `n` states uniform in arc length, both ends included.
     fn samples(&self, n: usize) -> Vec<SpaceState> {
-        let l = self.length();
-        match n {
-            0 => Vec::new(),
-            1 => vec![self.eval(0.0)],
-            _ => (0..n)
-                .map(|i| self.eval(l * i as f64 / (n - 1) as f64))
-                .collect(),
-        }
+        crate::curve::sample_positions(self.length(), n)
+            .map(|s| self.eval(s))
+            .collect()
     }
 }
 
