@@ -5,12 +5,12 @@
 use super::max_abs;
 use super::newton::row_scales;
 use super::search::{homotopy, Counter};
-use super::system::System;
+use super::system::{Cond, System};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 
 /// The system at homotopy parameter `t`, with `d residual / dt`.
-fn at(sys: &System, q0: &[f64], t: f64) -> (Vec<super::system::Cond>, Vec<f64>) {
+fn at(sys: &System, q0: &[f64], t: f64) -> (Vec<Cond>, Vec<f64>) {
     let mut conds = sys.conds.clone();
     homotopy(&mut conds, q0, t);
     let h = 1e-6;
@@ -27,8 +27,9 @@ fn at(sys: &System, q0: &[f64], t: f64) -> (Vec<super::system::Cond>, Vec<f64>) 
     (conds, drdt)
 }
 
-/// Follows the path from `(z0, t = 0)` to `t = 1` by pseudo-arclength steps in the unknowns
-/// scaled by `1 / (1 + |z0|)`; returns the curve at `t = 1`.
+/// Follows the path from `(z0, t = 0)` to `t = 1` by pseudo-arclength steps, the unknowns
+/// scaled by `1 / (1 + |z|)` at the current point (so that steps grow with the tension); the
+/// last step is interpolated back to `t = 1` and finished by Newton there.
 pub(super) fn arclength(
     sys: &System,
     q0: &[f64],
