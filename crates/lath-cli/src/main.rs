@@ -7,8 +7,13 @@
 //! ```
 //!
 //! `lath march` takes plane (2-vector) or spatial (3-vector) problems; a spatial curve's SVG
-//! is its plan view. `lath solve` takes plane problems only (a 3D one is bad input: "3D
-//! boundary value problems are not supported yet").
+//! is its plan view. `lath solve` takes plane problems (the spectral solver) and spatial ones
+//! with `[solver] method = "fem"` (B-spline finite elements, `lath::fem`; `degree` 3, 4 or 5,
+//! default 3; `elements`, default 32; the torque as `[load] torque`); a spatial problem without
+//! it is bad input naming `solver.method`. The finite element result is the 3D march's output
+//! with `method = "fem"`, `error_estimate = null` and `max_stretch_error`. Where Newton does
+//! not converge from the solver's default guess and there is a torque, `lath solve` continues
+//! in the torque from 0 (noted in the output).
 //!
 //! Exit status: 0 success; 1 the computation failed (no curve is printed) or an output could
 //! not be written, or in a batch any line failed; 2 bad input, with one line
@@ -22,7 +27,10 @@ use std::process::ExitCode;
 
 use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use lath_io::{AnyMarch, Method, Output, OutputFormat, ProblemInput, SpaceOutput};
+use lath::fem::FemSolution;
+use lath_io::{
+    AnyMarch, AnySolve, Method, Output, OutputFormat, ProblemInput, SpaceOutput, SpaceSolveInput,
+};
 use rayon::prelude::*;
 
 #[derive(Parser)]
@@ -41,7 +49,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Solve a plane two-point boundary value problem (problem file with [start] and [end]).
+    /// Solve a two-point boundary value problem ([start] and [end]): plane, or spatial with
+    /// [solver] method = "fem".
     Solve(RunArgs),
     /// March the equilibrium equations from complete start data ([start] and [load]), in the
     /// plane (2-vectors) or in space (3-vectors).
@@ -191,11 +200,18 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
     let format = output_format(args)?;
     let file = &args.file;
     let text = match method {
-        Method::Solve => {
-            let input = lath_io::read_solve(file).map_err(|e| read_error(file, e))?;
-            let sol = lath::solve(&input.problem, &input.params())
-                .map_err(|e| core_error(file, method, e))?;
-            lath_io::render(&sol, method, input.samples, format, args.comb)
+        Method::Solve | Method::Fem => {
+            match lath_io::read_any_solve(file).map_err(|e| read_error(file, e))? {
+                AnySolve::Plane(input) => {
+                    let sol = lath::solve(&input.problem, &input.params())
+                        .map_err(|e| core_error(file, Method::Solve, e))?;
+                    lath_io::render(&sol, Method::Solve, input.samples, format, args.comb)
+                }
+                AnySolve::Space(input) => {
+                    let sol = solve_space(&input).map_err(|e| core_error(file, Method::Fem, e))?;
+                    lath_io::render_fem(&sol, &input.problem, input.samples, format, args.comb)
+                }
+            }
         }
         Method::March => match lath_io::read_any_march(file).map_err(|e| read_error(file, e))? {
             AnyMarch::Plane(input) => {
@@ -213,6 +229,11 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
     .with_context(|| format!("{}: cannot render the result", file.display()))?;
     emit(args.output.as_deref(), text.as_bytes())?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// Solves a spatial boundary value problem by finite elements (`lath::fem`).
+fn solve_space(input: &SpaceSolveInput) -> Result<FemSolution, lath::Error> {
+    lath::fem::solve(&input.problem, &input.params())
 }
 
 /// Writes to `out` atomically, or to standard output (no `out`, or `-`).
@@ -244,6 +265,14 @@ fn batch_line(line: &str) -> Result<String, String> {
                 let sol =
                     lath::march(&i.problem, &i.params()).map_err(|e| failed(Method::March, e))?;
                 Output::new(&sol, Method::March, i.samples)
+            }
+            ProblemInput::SpaceSolve(i) => {
+                let sol = solve_space(&i).map_err(|e| failed(Method::Fem, e))?;
+                let output = SpaceOutput::from_fem(&sol, &i.problem, i.samples);
+                if !output.is_finite() {
+                    return Err("the result has non-finite numbers".into());
+                }
+                return Ok(output.to_json_line());
             }
             ProblemInput::SpaceMarch(i) => {
                 let sol = lath::space::march(&i.problem, &i.params())

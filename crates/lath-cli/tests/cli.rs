@@ -216,13 +216,13 @@ const BAD: &[(&str, &str, &str, &str)] = &[
         "solve",
         "toml",
         "length = 1\n[start]\npoint = [0, 0, 0]\n",
-        "start.point: 3D boundary value problems are not supported yet",
+        "solver.method: the spatial spectral solver is not available yet",
     ),
     (
         "solve",
         "toml",
         "length = 1\n[start]\nangle = 0\n[end]\ncurvature = [0, 0, 1]\n",
-        "end.curvature: 3D boundary value problems are not supported yet",
+        "start.angle: `angle` is a plane key and this is a 3D problem (see `end.curvature`)",
     ),
     // 3D march problems: mixed dimensions, plane keys, zero tangent, checks of the core.
     (
@@ -399,6 +399,76 @@ const BAD: &[(&str, &str, &str, &str)] = &[
     ),
     // A file that is neither TOML nor JSON by name.
     ("solve", "txt", "length = 1\n", "file: "),
+    // [solver]: the finite element method for 3D problems only, and its settings.
+    (
+        "solve",
+        "toml",
+        "length = 1\n[solver]\nmethod = \"fem\"\ndegree = 7\n[start]\npoint = [0, 0, 0]\n\
+         [end]\npoint = [0.5, 0, 0]\n",
+        "solver.degree: must be 3, 4 or 5, got 7",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[solver]\nmethod = \"fem\"\nelements = 0\n[start]\npoint = [0, 0, 0]\n\
+         [end]\npoint = [0.5, 0, 0]\n",
+        "solver.elements: must be an integer in 1..=",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[solver]\nmethod = \"spectral\"\n[start]\npoint = [0, 0, 0]\n",
+        "solver.method: the spatial spectral solver is not available yet",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[solver]\nmethod = \"fem\"\n[start]\npoint = [0, 0]\n",
+        "solver.method: the finite element method is spatial",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[solver]\nmethod = \"fdm\"\n[start]\npoint = [0, 0]\n",
+        "solver.method: unknown method `fdm`",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[solver]\ndegree = 3\n[start]\npoint = [0, 0]\n",
+        "solver.degree: only method = \"fem\"",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\ntolerance = 1e-8\n[solver]\nmethod = \"fem\"\n[start]\npoint = [0, 0, 0]\n",
+        "tolerance: the finite element method takes no `tolerance`",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[solver]\nmethod = \"fem\"\n[start]\npoint = [0, 0, 0]\ntangent = [0, 0, 0]\n",
+        "start.tangent: must be nonzero",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[solver]\nmethod = \"fem\"\n[start]\npoint = [0, 0, 0]\n[load]\nforce = [0, 0, 1]\n",
+        "load.force: a boundary value problem gives its applied loads",
+    ),
+    (
+        "solve",
+        "toml",
+        "length = 1\n[solver]\nmethod = \"fem\"\n[start]\npoint = [0, 0, 0]\n\
+         [end]\npoint = [1, 0, 0]\n",
+        "end.point: the end points are at least the length apart",
+    ),
+    (
+        "march",
+        "toml",
+        "length = 1\n[solver]\nmethod = \"fem\"\n[load]\nforce = [0, 0, 1]\n",
+        "solver: a march problem has no solver settings",
+    ),
 ];
 
 #[test]
@@ -446,7 +516,11 @@ fn standard_input_is_json() {
         ["solve", "-"],
         Some(r#"{"length": 1, "start": {"point": [1, 2, 3]}}"#),
     );
-    assert_bad_input(&r, "-", "start.point: 3D");
+    assert_bad_input(
+        &r,
+        "-",
+        "solver.method: the spatial spectral solver is not available yet",
+    );
     let r = run_with(["march", "-"], Some("length = 1\n"));
     assert_bad_input(&r, "-", "line 1, column ");
 }
@@ -493,7 +567,10 @@ fn batch_reports_bad_lines_by_number_in_order() {
             text.push_str("   \n");
         } else if n % 5 == 0 {
             text.push_str("{\"length\": 1, \"start\": {\"point\": [0, 0, 0]}}\n");
-            expected.push((n, "start.point: 3D".to_string()));
+            expected.push((
+                n,
+                "solver.method: the spatial spectral solver is not available yet".to_string(),
+            ));
         } else if n % 11 == 0 {
             text.push_str("{\"length\": 1,\n");
             expected.push((n, "line 1, column ".to_string()));
@@ -582,7 +659,7 @@ fn batch_example_keeps_good_lines_around_a_bad_one() {
     assert!(lines[2]["error"]
         .as_str()
         .unwrap()
-        .starts_with("start.point: 3D"));
+        .starts_with("start.angle: `angle` is a plane key"));
     // The R1 solve and march.
     for v in &lines[..2] {
         assert!(f(&v["force"][0]).abs() < 1e-9 && f(&v["force"][1]).abs() < 1e-9);
@@ -1057,7 +1134,7 @@ fn batch_takes_3d_march_lines() {
     assert_eq!(lines[2]["line"], 3);
     assert_eq!(
         lines[2]["error"],
-        "start.point: 3D boundary value problems are not supported yet"
+        "solver.method: the spatial spectral solver is not available yet: add [solver] method = \"fem\""
     );
     assert_eq!(lines[3]["line"], 4);
     let e = lines[3]["error"].as_str().unwrap();
@@ -1068,7 +1145,7 @@ fn batch_takes_3d_march_lines() {
 }
 
 #[test]
-fn solving_a_3d_problem_exits_2() {
+fn solving_a_3d_problem_without_a_method_exits_2() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("space.toml");
     std::fs::write(
@@ -1082,7 +1159,7 @@ fn solving_a_3d_problem_exits_2() {
     assert_bad_input(
         &r,
         &name,
-        "start.point: 3D boundary value problems are not supported yet",
+        "solver.method: the spatial spectral solver is not available yet: add [solver] method = \"fem\"",
     );
 }
 
@@ -1117,4 +1194,215 @@ fn helix_example_is_the_r5_helix() {
     assert!((f(&v["energy"]) - 2.94).abs() < 1e-8, "{}", v["energy"]);
     assert_eq!(f(&v["torque"]), 0.0);
     assert!((f(&v["force"][2]) - 5.206289658672479).abs() < 1e-15);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Spatial boundary value problems by finite elements (needs lath::fem).
+
+/// The R1 Euler spiral (`lambda = 0.1 + 0.5 s + 1.5 s^2`, `kappa = 0.5 + 3 s`) written in 3D
+/// (z = 0): the clamped ends of `examples/euler-spiral.toml` as points, tangents and
+/// curvature vectors.
+fn r1_space(extra: &str) -> String {
+    let end = |s: f64, point: [f64; 2]| {
+        let lam: f64 = 0.1 + 0.5 * s + 1.5 * s * s;
+        let kap = 0.5 + 3.0 * s;
+        let (sn, cs) = lam.sin_cos();
+        format!(
+            "point = [{:?}, {:?}, 0.0]\ntangent = [{cs:?}, {sn:?}, 0.0]\n\
+             curvature = [{:?}, {:?}, 0.0]\n",
+            point[0],
+            point[1],
+            -sn * kap,
+            cs * kap
+        )
+    };
+    format!(
+        "length = 1.0\nenergy = \"des\"\n{extra}\n[start]\n{}\n[end]\n{}",
+        end(0.0, [0.0, 0.0]),
+        end(1.0, R1_END)
+    )
+}
+
+fn solve_file(dir: &Path, name: &str, text: &str, extra: &[&str]) -> Run {
+    let file = dir.join(name);
+    std::fs::write(&file, text).unwrap();
+    let mut args = vec![OsStr::new("solve"), file.as_os_str()];
+    args.extend(extra.iter().map(OsStr::new));
+    run(args)
+}
+
+/// Needs lath::solve and lath::fem.
+#[test]
+fn r1_in_3d_by_fem_matches_the_plane_solve() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = r1_space("[solver]\nmethod = \"fem\"\ndegree = 5\nelements = 32\n");
+    let r = solve_file(dir.path(), "r1.toml", &text, &[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.stderr, "");
+    let space = json(&r.stdout);
+    let plane = solve_example("euler-spiral.toml");
+    assert_eq!(space["method"], "fem");
+    assert_eq!(space["converged"], true);
+    assert_eq!(space["energy_kind"], "des");
+    assert_eq!(space["torque"], 0.0);
+    assert!(space["error_estimate"].is_null());
+    let stretch = f(&space["max_stretch_error"]);
+    assert!(stretch < 1e-6, "{stretch}");
+    assert_eq!(
+        space["nodes"], 37,
+        "32 spans of degree 5: 37 control points"
+    );
+    for key in [
+        "length",
+        "stiffness",
+        "iterations",
+        "residual",
+        "notes",
+        "energy",
+        "force",
+        "moment0",
+        "s",
+        "point",
+        "tangent",
+        "curvature",
+        "curvature_vector",
+        "curvature_rate",
+        "torsion",
+        "curvature_torsion",
+        "moment",
+    ] {
+        assert!(space.get(key).is_some(), "{key}");
+    }
+    let (p2, p3) = (
+        plane["point"].as_array().unwrap(),
+        space["point"].as_array().unwrap(),
+    );
+    assert_eq!(p2.len(), 101);
+    assert_eq!(p3.len(), 101);
+    let mut worst = 0.0f64;
+    for (a, b) in p2.iter().zip(p3) {
+        worst = worst
+            .max((f(&a[0]) - f(&b[0])).abs())
+            .max((f(&a[1]) - f(&b[1])).abs())
+            .max(f(&b[2]).abs());
+    }
+    assert!(worst < 1e-8, "position difference {worst}");
+    assert!((f(&space["energy"]) - 4.5).abs() < 1e-7);
+    for c in 0..3 {
+        assert!(f(&space["force"][c]).abs() < 1e-5, "{}", space["force"]);
+    }
+}
+
+/// Needs lath::fem.
+#[test]
+fn fem_writes_csv_and_a_plan_view_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = r1_space("samples = 5\n[solver]\nmethod = \"fem\"\nelements = 8\n");
+    let r = solve_file(dir.path(), "r1.toml", &text, &["--format", "csv"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let lines: Vec<&str> = r.stdout.lines().collect();
+    assert_eq!(
+        lines[0],
+        "s,x,y,z,tx,ty,tz,curvature,curvature_rate,torsion,curvature_torsion,mx,my,mz"
+    );
+    assert_eq!(lines.len(), 6);
+    let r = solve_file(dir.path(), "r1.toml", &text, &["--format", "svg", "--comb"]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.starts_with("<svg") || r.stdout.starts_with("<?xml"));
+    assert!(r.stdout.contains("<path"));
+}
+
+/// Needs lath::fem.
+#[test]
+fn a_3d_solve_names_its_solver_keys() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = solve_file(dir.path(), "none.toml", &r1_space(""), &[]);
+    let name = dir.path().join("none.toml").display().to_string();
+    assert_bad_input(
+        &r,
+        &name,
+        "solver.method: the spatial spectral solver is not available yet: add [solver] method = \"fem\"",
+    );
+    let text = r1_space("[solver]\nmethod = \"fem\"\ndegree = 7\n");
+    let r = solve_file(dir.path(), "seven.toml", &text, &[]);
+    let name = dir.path().join("seven.toml").display().to_string();
+    assert_bad_input(&r, &name, "solver.degree: must be 3, 4 or 5, got 7");
+    // spectral in the plane is the default, and may be named
+    let r = run_with(
+        ["solve", "-"],
+        Some(&format!(
+            r#"{{"length": 1, "solver": {{"method": "spectral"}}, "start": {{"point": [0, 0], "angle": 0.1, "curvature": 0.5}}, "end": {{"point": [{:?}, {:?}], "angle": 2.1, "curvature": 3.5}}}}"#,
+            R1_END[0], R1_END[1]
+        )),
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(json(&r.stdout)["method"], "solve");
+}
+
+/// Needs lath::fem.
+#[test]
+fn fig7_example_solves_and_is_symmetric_in_plan() {
+    let r = run([OsStr::new("solve"), example("space-fig7.toml").as_os_str()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.stderr, "");
+    let v = json(&r.stdout);
+    assert_eq!(v["method"], "fem");
+    assert_eq!(v["converged"], true);
+    assert_eq!(v["torque"], 30.0);
+    assert_eq!(v["nodes"], 29, "24 spans of degree 5");
+    let p: Vec<[f64; 3]> = v["point"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [f(&p[0]), f(&p[1]), f(&p[2])])
+        .collect();
+    let n = p.len();
+    assert_eq!(n, 101);
+    assert!((p[0][0] + 0.6).abs() < 1e-12 && (p[n - 1][0] - 0.6).abs() < 1e-12);
+    let ymax = p.iter().map(|q| q[1].abs()).fold(0.0, f64::max);
+    let zmax = p.iter().map(|q| q[2].abs()).fold(0.0, f64::max);
+    assert!(
+        zmax > 1e-2,
+        "the torque lifts the curve out of its plane: {zmax}"
+    );
+    // symmetric in plan (x -> -x about the midpoint, reversed) and antisymmetric in elevation
+    let (mut plan, mut elev) = (0.0f64, 0.0f64);
+    for i in 0..n {
+        let (a, b) = (p[i], p[n - 1 - i]);
+        plan = plan.max((a[0] + b[0]).abs()).max((a[1] - b[1]).abs());
+        elev = elev.max((a[2] + b[2]).abs());
+    }
+    assert!(plan < 1e-3 * ymax, "plan asymmetry {plan} (max |y| {ymax})");
+    assert!(elev < 1e-2 * zmax, "elevation {elev} (max |z| {zmax})");
+    // kappa = kappa' = 0 at both ends
+    let k = v["curvature"].as_array().unwrap();
+    let kr = v["curvature_rate"].as_array().unwrap();
+    for i in [0, n - 1] {
+        assert!(f(&k[i]) < 1e-8 && f(&kr[i]).abs() < 1e-6);
+    }
+    assert!(f(&v["max_stretch_error"]) < 1e-5);
+}
+
+/// Needs lath::fem.
+#[test]
+fn batch_takes_3d_solve_lines() {
+    let fem = r#"{"length": 2, "samples": 3, "solver": {"method": "fem", "degree": 4, "elements": 16}, "start": {"point": [-0.6, 0, 0], "curvature": [0, 0, 0], "curvature_rate": [0, 0, 0]}, "end": {"point": [0.6, 0, 0], "curvature": [0, 0, 0], "curvature_rate": [0, 0, 0]}, "load": {"torque": 5}}"#;
+    let no_method = r#"{"length": 2, "start": {"point": [-0.6, 0, 0]}, "end": {"point": [0.6, 0, 0]}, "load": {"torque": 5}}"#;
+    let text = format!("{fem}\n{no_method}\n");
+    let r = run_with(["batch", "-"], Some(&text));
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    let lines: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(lines.len(), 2);
+    assert_eq!(lines[0]["method"], "fem", "{}", lines[0]);
+    assert_eq!(lines[0]["torque"], 5.0);
+    assert_eq!(lines[0]["s"].as_array().unwrap().len(), 3);
+    assert!(lines[0]["error_estimate"].is_null());
+    assert!(f(&lines[0]["max_stretch_error"]) < 1e-4);
+    let p = last3(&lines[0], "point");
+    assert!((p[0] - 0.6).abs() < 1e-12 && p[1].abs() < 1e-12 && p[2].abs() < 1e-12);
+    assert_eq!(lines[1]["line"], 2);
+    assert!(lines[1]["error"]
+        .as_str()
+        .unwrap()
+        .starts_with("solver.method: the spatial spectral solver is not available yet"));
 }

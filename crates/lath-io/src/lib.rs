@@ -3,10 +3,12 @@
 //! - [`problem`]: TOML or JSON problem files into [`lath::PlaneProblem`] ([`read_solve`],
 //!   [`parse_solve`]), [`lath::MarchProblem`] ([`read_march`], [`parse_march`]) or
 //!   [`lath::space::SpaceMarchProblem`] ([`parse_space_march`]; either march by dimension:
-//!   [`read_any_march`], [`parse_any_march`]), with the output `samples` and the `tolerance`;
-//!   every input error names its dotted key.
-//! - [`output`]: a solution as data ([`Output`], 3D [`SpaceOutput`]), written as JSON (the
-//!   contract for other tools) or CSV.
+//!   [`read_any_march`], [`parse_any_march`]) or [`lath::space::SpaceProblem`] for the finite
+//!   element solver (either solve by dimension: [`read_any_solve`], [`parse_any_solve`]), with
+//!   the output `samples` and the `tolerance`; every input error names its dotted key.
+//! - [`output`]: a solution as data ([`Output`], 3D [`SpaceOutput`], also of the finite
+//!   element solver: [`SpaceOutput::from_fem`]), written as JSON (the contract for other
+//!   tools) or CSV.
 //! - [`svg`]: the curve (a 3D curve's plan view) drawn as fitted cubic Beziers, optionally
 //!   with a curvature comb.
 //! - [`mod@write`]: choosing a format ([`OutputFormat`], [`render`]) and atomic file writes
@@ -45,14 +47,15 @@ pub mod svg;
 pub mod write;
 
 pub use error::Error;
-pub use output::{Method, Output, SpaceOutput};
+pub use output::{fem_space_solution, Method, Output, SpaceOutput};
 pub use problem::{
-    nearest_branch, parse_any, parse_any_march, parse_march, parse_solve, parse_space_march,
-    read_any_march, read_march, read_solve, read_text, AnyMarch, InputFormat, MarchInput,
-    ProblemInput, SolveInput, SpaceMarchInput, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES,
+    nearest_branch, parse_any, parse_any_march, parse_any_solve, parse_march, parse_solve,
+    parse_space_march, read_any_march, read_any_solve, read_march, read_solve, read_text, AnyMarch,
+    AnySolve, InputFormat, MarchInput, ProblemInput, SolveInput, SpaceMarchInput, SpaceSolveInput,
+    DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_ELEMENTS, MAX_SAMPLES,
 };
 pub use svg::{fit_curve, to_svg, to_svg_space, FitCurve, SvgOptions};
-pub use write::{render, render_space, write_atomic, write_stdout, OutputFormat};
+pub use write::{render, render_fem, render_space, write_atomic, write_stdout, OutputFormat};
 
 #[cfg(test)]
 mod tests;

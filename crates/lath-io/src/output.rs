@@ -4,7 +4,8 @@
 //! per-sample keys (and `point` has 2 or 3 components), so a reader can tell them apart by
 //! the presence of `torque`.
 
-use lath::space::{SpaceCurve, SpaceSolution};
+use lath::fem::{FemCurve, FemSolution};
+use lath::space::{SpaceCurve, SpaceProblem, SpaceSolution};
 use lath::{PlaneCurve, Solution};
 use serde::{Deserialize, Serialize};
 
@@ -16,14 +17,17 @@ pub enum Method {
     Solve,
     /// The marching integrator, `lath::march`.
     March,
+    /// The finite element boundary value solver, `lath::fem::solve` (spatial problems).
+    Fem,
 }
 
 impl Method {
-    /// `"solve"` or `"march"`.
+    /// `"solve"`, `"march"` or `"fem"`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Solve => "solve",
             Method::March => "march",
+            Method::Fem => "fem",
         }
     }
 }
@@ -236,9 +240,40 @@ pub struct SpaceOutput {
     pub curvature_torsion: Vec<f64>,
     /// Internal moment `M(s)` of each sample.
     pub moment: Vec<[f64; 3]>,
+    /// Finite element results only (absent otherwise): the worst stretch
+    /// `| |r'(u)|/L - 1 |` of the discrete curve.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_stretch_error: Option<f64>,
+}
+
+/// A finite element solution of `problem` as a [`SpaceSolution`] (its torque is the
+/// problem's).
+pub fn fem_space_solution(
+    solution: &FemSolution,
+    problem: &SpaceProblem,
+) -> SpaceSolution<FemCurve> {
+    SpaceSolution {
+        curve: solution.curve.clone(),
+        energy_kind: problem.energy,
+        stiffness: problem.stiffness,
+        force: solution.force,
+        torque: problem.torque,
+        energy: solution.energy,
+        report: solution.report.clone(),
+    }
 }
 
 impl SpaceOutput {
+    /// A finite element solution of `problem` ([`Method::Fem`]), sampled as [`SpaceOutput::new`]
+    /// does, with `max_stretch_error`. Its `error_estimate` is NaN (written `null`): the
+    /// finite element solver has no a-posteriori estimate.
+    pub fn from_fem(solution: &FemSolution, problem: &SpaceProblem, samples: usize) -> Self {
+        let mut out =
+            SpaceOutput::new(&fem_space_solution(solution, problem), Method::Fem, samples);
+        out.max_stretch_error = Some(solution.max_stretch_error);
+        out
+    }
+
     /// Samples `solution` at `samples` points uniform in arc length (`samples >= 2`; fewer
     /// are taken as 2).
     pub fn new<C: SpaceCurve>(solution: &SpaceSolution<C>, method: Method, samples: usize) -> Self {
@@ -273,12 +308,19 @@ impl SpaceOutput {
             torsion: states.iter().map(|st| st.torsion(cutoff)).collect(),
             curvature_torsion: states.iter().map(|st| st.curvature_torsion()).collect(),
             moment: states.iter().map(|st| st.moment.to_array()).collect(),
+            max_stretch_error: None,
         }
     }
 
     /// Whether every number in the result is finite (an undefined torsion does not count).
     pub fn is_finite(&self) -> bool {
-        let scalars = [self.length, self.stiffness, self.energy, self.torque];
+        let scalars = [
+            self.length,
+            self.stiffness,
+            self.energy,
+            self.torque,
+            self.max_stretch_error.unwrap_or(0.0),
+        ];
         let vectors = [&self.force, &self.moment0]
             .into_iter()
             .chain(&self.point)

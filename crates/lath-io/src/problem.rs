@@ -16,6 +16,9 @@
 //! force = [0.0, 0.0]      # applied force where point is omitted
 //! moment = 0.0            # applied moment where angle is omitted
 //!
+//! [solver]                # boundary value problems only
+//! method = "spectral"     # the default (and the only method in the plane)
+//!
 //! [load]                  # march problems only
 //! force = [0.0, 0.0]      # the constant internal force F
 //! moment = 0.0            # the internal moment at the start, M(0)
@@ -23,9 +26,10 @@
 //!
 //! # 3D problems
 //!
-//! The same keys with 3-vectors make a spatial problem (only marching is supported so far:
-//! a 3D boundary value problem is the error "3D boundary value problems are not supported
-//! yet", naming the key that makes it 3D):
+//! The same keys with 3-vectors make a spatial problem. A march (read by
+//! [`parse_space_march`] or [`parse_any_march`]; [`parse_solve`] reads plane problems only,
+//! with the error "3D boundary value problems are not supported yet" naming the key that makes
+//! it 3D):
 //!
 //! ```toml
 //! length = 2.0
@@ -44,6 +48,36 @@
 //! torque = -0.85                 # optional: the torque mu about the tangent; must agree with
 //!                                # moment and curvature (lath checks, naming `load.torque`)
 //! ```
+//!
+//! # 3D boundary value problems
+//!
+//! A spatial problem with `[start]` and `[end]` is solved by the finite element method
+//! (`lath::fem`), which must be named (the spatial spectral solver is not available yet: without
+//! it the error names `solver.method`); read it with [`parse_any_solve`]:
+//!
+//! ```toml
+//! length = 2.0
+//! energy = "des"                 # "des", "des-alt" or "elastica"
+//! samples = 101
+//! [solver]
+//! method = "fem"                 # required in 3D; "spectral" (the default) in the plane
+//! degree = 5                     # B-spline degree: 3 (default), 4 or 5
+//! elements = 24                  # spans, 1..=1024 (default 32)
+//! [start]                        # and [end]; every key optional
+//! point = [-0.6, 0.0, 0.0]       # or force = [fx, fy, fz], applied where point is omitted
+//! tangent = [1.0, 0.0, 0.0]      # normalised, nonzero; or moment = [mx, my, mz] where free
+//! curvature = [0.0, 0.0, 0.0]    # the curvature vector K = T'
+//! curvature_rate = [0.0, 0.0, 0.0]   # X = T'' - (T''.T) T
+//! [load]
+//! torque = 30.0                  # the constant torque mu about the tangent (default 0)
+//! ```
+//!
+//! `[load]` takes only `torque` here (applied forces and moments belong to the ends); the
+//! plane's `angle`, `frame` and `curvature_derivatives` are errors. `tolerance` is an error
+//! too: the finite element accuracy is set by `degree` and `elements` (compare two element
+//! counts), and its Newton iteration always runs to `1e-12` on the row-scaled residual. In a
+//! plane problem `[solver]` takes only `method = "spectral"`. A march problem takes no
+//! `[solver]`.
 //!
 //! The dimension is decided by the vectors (`point`, `tangent`, `force`, and `curvature`,
 //! `curvature_rate`, `curvature_derivatives`, `moment` when they are vectors): 2 components
@@ -76,7 +110,7 @@
 use std::io::Read;
 use std::path::Path;
 
-use lath::space::{DVec3, SpaceMarchProblem};
+use lath::space::{DVec3, SpaceEnd, SpaceMarchProblem, SpaceProblem};
 use lath::{End, Energy, MarchProblem, PlaneProblem, MAX_ORDER, N_DERIV};
 use serde::Deserialize;
 
@@ -188,6 +222,47 @@ impl SpaceMarchInput {
     }
 }
 
+/// The most finite elements a problem may ask for (a guard against exhausting memory and
+/// time: the finite element solver factors a dense matrix of about `4 (E + p)` rows).
+pub const MAX_ELEMENTS: usize = 1024;
+
+/// A spatial boundary value problem read from a file, for `lath::fem::solve` (the file says
+/// `[solver] method = "fem"`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpaceSolveInput {
+    /// The problem.
+    pub problem: SpaceProblem,
+    /// Output samples, uniform in arc length, both ends included (`>= 2`).
+    pub samples: usize,
+    /// B-spline degree (`solver.degree`: 3, 4 or 5; default 3).
+    pub degree: usize,
+    /// Number of elements (spans) (`solver.elements`, default 32).
+    pub elements: usize,
+}
+
+impl SpaceSolveInput {
+    /// The finite element parameters: the file's degree and elements, the solver's defaults
+    /// otherwise (Newton tolerance `1e-12` on the row-scaled residual).
+    pub fn params(&self) -> lath::fem::Params {
+        lath::fem::Params {
+            degree: self.degree,
+            elements: self.elements,
+            ..lath::fem::Params::default()
+        }
+    }
+}
+
+/// A boundary value problem of either dimension.
+#[derive(Clone, Debug, PartialEq)]
+// A problem is parsed, solved and dropped: boxing would buy nothing.
+#[allow(clippy::large_enum_variant)]
+pub enum AnySolve {
+    /// A plane problem, for `lath::solve`.
+    Plane(SolveInput),
+    /// A spatial problem, for `lath::fem::solve`.
+    Space(SpaceSolveInput),
+}
+
 /// A marching problem of either dimension.
 #[derive(Clone, Debug, PartialEq)]
 // A problem is parsed, solved and dropped: boxing would buy nothing.
@@ -210,6 +285,9 @@ pub enum ProblemInput {
     March(MarchInput),
     /// A spatial marching problem (has `load`, and 3-vectors).
     SpaceMarch(SpaceMarchInput),
+    /// A spatial boundary value problem (3-vectors; `[solver]`, or `[end]` and no `load`
+    /// beyond `torque`).
+    SpaceSolve(SpaceSolveInput),
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -248,6 +326,15 @@ struct RawProblem {
     start: Option<Table<RawEnd>>,
     end: Option<Table<RawEnd>>,
     load: Option<Table<RawLoad>>,
+    solver: Option<Table<RawSolver>>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawSolver {
+    method: Option<String>,
+    degree: Option<f64>,
+    elements: Option<f64>,
 }
 
 #[derive(Deserialize, Default)]
@@ -343,9 +430,23 @@ pub fn read_any_march(path: &Path) -> Result<AnyMarch, Error> {
     parse_any_march(&read_text(path)?, format)
 }
 
-/// Parses a (plane) boundary value problem. A `load` table is an error (it belongs to march
+/// Reads a boundary value problem of either dimension from `path` (format by extension, `-`
+/// for JSON on stdin).
+pub fn read_any_solve(path: &Path) -> Result<AnySolve, Error> {
+    let format = InputFormat::from_path(path)?;
+    parse_any_solve(&read_text(path)?, format)
+}
+
+/// Parses a boundary value problem of either dimension (the module documentation tells how
+/// the dimension is decided, and what a spatial one takes; a problem that does not say is
+/// plane).
+pub fn parse_any_solve(text: &str, format: InputFormat) -> Result<AnySolve, Error> {
+    to_any_solve(parse_raw(text, format)?)
+}
+
+/// Parses a plane boundary value problem. A `load` table is an error (it belongs to march
 /// problems); so is a 3D problem: "3D boundary value problems are not supported yet", naming
-/// the key that makes it 3D.
+/// the key that makes it 3D (read it with [`parse_any_solve`]).
 pub fn parse_solve(text: &str, format: InputFormat) -> Result<SolveInput, Error> {
     to_solve(parse_raw(text, format)?)
 }
@@ -369,18 +470,35 @@ pub fn parse_any_march(text: &str, format: InputFormat) -> Result<AnyMarch, Erro
     to_any_march(parse_raw(text, format)?)
 }
 
-/// Parses any kind: a problem with a `load` table is a march problem (plane or 3D), any other
-/// a solve problem (the rule of `lath batch`).
+/// Parses any kind (the rule of `lath batch`): a problem with a `load` table is a march
+/// problem (plane or 3D), any other a solve problem (plane or 3D); except that a problem
+/// with a `solver` table, or with an `end` table and a `load` holding `torque` and nothing
+/// else, is a (spatial) solve problem.
 pub fn parse_any(text: &str, format: InputFormat) -> Result<ProblemInput, Error> {
     let raw = parse_raw(text, format)?;
-    if raw.load.is_some() {
+    if is_march(&raw) {
         to_any_march(raw).map(|m| match m {
             AnyMarch::Plane(m) => ProblemInput::March(m),
             AnyMarch::Space(m) => ProblemInput::SpaceMarch(m),
         })
     } else {
-        to_solve(raw).map(ProblemInput::Solve)
+        to_any_solve(raw).map(|s| match s {
+            AnySolve::Plane(s) => ProblemInput::Solve(s),
+            AnySolve::Space(s) => ProblemInput::SpaceSolve(s),
+        })
     }
+}
+
+/// Whether `lath batch` takes `raw` as a march problem (see [`parse_any`]).
+fn is_march(raw: &RawProblem) -> bool {
+    let Some(Table(load)) = &raw.load else {
+        return false;
+    };
+    if raw.solver.is_some() {
+        return false;
+    }
+    // `[load] torque` beside `[end]`: the torque of a spatial boundary value problem
+    !(raw.end.is_some() && load.torque.is_some() && load.force.is_none() && load.moment.is_none())
 }
 
 /// Shifts `angle` by the multiple of `2 pi` that brings it nearest to `reference`.
@@ -957,6 +1075,7 @@ fn to_solve(raw: RawProblem) -> Result<SolveInput, Error> {
             "3D boundary value problems are not supported yet",
         ));
     }
+    plane_solver(&raw)?;
     let c = common(&raw)?;
     let (mut start, start_tangent) =
         plane_end(&raw.start.map(|t| t.0).unwrap_or_default(), "start")?;
@@ -988,8 +1107,237 @@ fn to_solve(raw: RawProblem) -> Result<SolveInput, Error> {
     })
 }
 
+/// The solver method of a boundary value problem.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum SolverMethod {
+    /// The spectral collocation solver, `lath::solve` (the plane; the default).
+    Spectral,
+    /// The finite element solver, `lath::fem::solve` (space).
+    Fem,
+}
+
+/// `solver.method`, if given.
+fn solver_method(raw: &RawProblem) -> Result<Option<SolverMethod>, Error> {
+    let Some(Table(solver)) = &raw.solver else {
+        return Ok(None);
+    };
+    let Some(name) = &solver.method else {
+        return Ok(None);
+    };
+    match name.trim().to_ascii_lowercase().as_str() {
+        "spectral" => Ok(Some(SolverMethod::Spectral)),
+        "fem" => Ok(Some(SolverMethod::Fem)),
+        _ => Err(Error::input(
+            "solver.method",
+            format!(
+                "unknown method `{name}`: expected \"spectral\" (plane problems, the default) \
+                 or \"fem\" (3D problems)"
+            ),
+        )),
+    }
+}
+
+/// A plane boundary value problem's `[solver]`: only `method = "spectral"`.
+fn plane_solver(raw: &RawProblem) -> Result<(), Error> {
+    if solver_method(raw)? == Some(SolverMethod::Fem) {
+        return Err(Error::input(
+            "solver.method",
+            "the finite element method is spatial: a plane problem is solved by \"spectral\" \
+             (the default), or give 3-vectors (z = 0) to solve it by \"fem\"",
+        ));
+    }
+    if let Some(Table(solver)) = &raw.solver {
+        for (key, given) in [
+            ("solver.degree", solver.degree.is_some()),
+            ("solver.elements", solver.elements.is_some()),
+        ] {
+            if given {
+                return Err(Error::input(
+                    key,
+                    "only method = \"fem\" (3D problems) takes this: the spectral solver \
+                     chooses its own discretisation",
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// An integer setting of `[solver]` in `lo..=hi`.
+fn solver_integer(
+    key: &str,
+    v: Option<f64>,
+    default: usize,
+    lo: usize,
+    hi: usize,
+    expected: &str,
+) -> Result<usize, Error> {
+    let Some(v) = v else {
+        return Ok(default);
+    };
+    if v.is_finite() && v.fract() == 0.0 && v >= lo as f64 && v <= hi as f64 {
+        Ok(v as usize)
+    } else {
+        Err(Error::input(key, format!("must be {expected}, got {v}")))
+    }
+}
+
+fn space_solve_end(raw: &RawEnd, name: &str) -> Result<SpaceEnd, Error> {
+    let key = |k: &str| format!("{name}.{k}");
+    if raw.angle.is_some() {
+        return Err(Error::input(
+            key("angle"),
+            "`angle` is a plane key: a 3D problem gives `tangent = [tx, ty, tz]`",
+        ));
+    }
+    if raw.frame.is_some() {
+        return Err(Error::input(
+            key("frame"),
+            "a boundary value problem takes no frame (only a march starts from one): remove it",
+        ));
+    }
+    if raw.curvature_derivatives.is_some() {
+        return Err(Error::input(
+            key("curvature_derivatives"),
+            "the finite element solver takes `curvature` (K) and `curvature_rate` (X) only",
+        ));
+    }
+    let v3 = |k: &str, v: &Option<Vec<f64>>| v.as_deref().map(|v| vec3(&key(k), v)).transpose();
+    let num = |k: &str, v: &Option<Num>| v.as_ref().map(|v| space_vector(&key(k), v)).transpose();
+    let tangent = match v3("tangent", &raw.tangent)? {
+        Some(t) if t == DVec3::ZERO => {
+            return Err(Error::input(key("tangent"), "must be nonzero"));
+        }
+        Some(t) => {
+            let n = t / t.length();
+            if !n.is_finite() {
+                return Err(Error::input(key("tangent"), "cannot be normalised"));
+            }
+            Some(n)
+        }
+        None => None,
+    };
+    Ok(SpaceEnd {
+        point: v3("point", &raw.point)?,
+        force: v3("force", &raw.force)?,
+        tangent,
+        moment: num("moment", &raw.moment)?,
+        curvature: num("curvature", &raw.curvature)?,
+        curvature_rate: num("curvature_rate", &raw.curvature_rate)?,
+    })
+}
+
+fn to_any_solve(raw: RawProblem) -> Result<AnySolve, Error> {
+    match dimension(&raw)? {
+        Some((Dimension::Space, _)) => to_space_solve(raw).map(AnySolve::Space),
+        _ => to_solve(raw).map(AnySolve::Plane),
+    }
+}
+
+fn to_space_solve(raw: RawProblem) -> Result<SpaceSolveInput, Error> {
+    if let Some((Dimension::Plane, key)) = dimension(&raw)? {
+        return Err(Error::input(
+            key,
+            "this is a plane problem: a 3D boundary value problem takes 3-vectors",
+        ));
+    }
+    let load = raw.load.as_ref().map(|t| &t.0);
+    if let Some(load) = load {
+        for (key, given) in [
+            ("load.force", load.force.is_some()),
+            ("load.moment", load.moment.is_some()),
+        ] {
+            if given {
+                return Err(Error::input(
+                    key,
+                    "a boundary value problem gives its applied loads as `force` and `moment` \
+                     in [start] or [end]; its [load] takes only `torque`",
+                ));
+            }
+        }
+    }
+    match solver_method(&raw)? {
+        Some(SolverMethod::Fem) => {}
+        _ => {
+            return Err(Error::input(
+                "solver.method",
+                "the spatial spectral solver is not available yet: add [solver] method = \"fem\"",
+            ))
+        }
+    }
+    let solver = raw.solver.as_ref().map(|t| &t.0);
+    let defaults = lath::fem::Params::default();
+    let degree = solver_integer(
+        "solver.degree",
+        solver.and_then(|s| s.degree),
+        defaults.degree,
+        3,
+        5,
+        "3, 4 or 5",
+    )?;
+    let elements = solver_integer(
+        "solver.elements",
+        solver.and_then(|s| s.elements),
+        defaults.elements,
+        1,
+        MAX_ELEMENTS,
+        &format!("an integer in 1..={MAX_ELEMENTS}"),
+    )?;
+    if raw.tolerance.is_some() {
+        return Err(Error::input(
+            "tolerance",
+            "the finite element method takes no `tolerance`: its accuracy is set by \
+             `solver.degree` and `solver.elements` (compare two element counts), and its Newton \
+             iteration always converges to 1e-12 on the row-scaled residual; remove `tolerance`",
+        ));
+    }
+    let c = common(&raw)?;
+    let torque = load
+        .and_then(|l| l.torque)
+        .map(|t| finite("load.torque", t))
+        .transpose()?
+        .unwrap_or(0.0);
+    let start = space_solve_end(
+        raw.start
+            .as_ref()
+            .map(|t| &t.0)
+            .unwrap_or(&RawEnd::default()),
+        "start",
+    )?;
+    let end = space_solve_end(
+        raw.end.as_ref().map(|t| &t.0).unwrap_or(&RawEnd::default()),
+        "end",
+    )?;
+    Ok(SpaceSolveInput {
+        problem: SpaceProblem {
+            length: c.length,
+            stiffness: c.stiffness,
+            energy: c.energy,
+            start,
+            end,
+            torque,
+        },
+        samples: c.samples,
+        degree,
+        elements,
+    })
+}
+
+/// A march problem has no `solver` table.
+fn reject_solver(raw: &RawProblem) -> Result<(), Error> {
+    if raw.solver.is_some() {
+        return Err(Error::input(
+            "solver",
+            "a march problem has no solver settings: remove [solver] (or solve the boundary \
+             value problem with `lath solve`)",
+        ));
+    }
+    Ok(())
+}
+
 /// A march problem has no `end` table.
 fn reject_end(raw: &RawProblem) -> Result<(), Error> {
+    reject_solver(raw)?;
     if raw.end.is_some() {
         return Err(Error::input(
             "end",

@@ -1307,3 +1307,187 @@ fn space_svg_is_the_plan_view() {
     let svg = render_space(&sol, Method::March, 5, OutputFormat::Svg, true).unwrap();
     assert!(svg.contains("id=\"curve\""));
 }
+
+// ---------------------------------------------------------------------------------------------
+// Spatial boundary value problems (finite elements).
+
+fn any_solve(text: &str) -> Result<AnySolve, Error> {
+    parse_any_solve(text, InputFormat::Toml)
+}
+
+#[test]
+fn a_3d_solve_maps_to_the_space_problem() {
+    let text = "length = 2\nsamples = 7\nenergy = \"des-alt\"\n[solver]\nmethod = \"fem\"\n\
+                degree = 4\nelements = 10\n[start]\npoint = [0, 0, 0]\ntangent = [0, 0, 2]\n\
+                curvature = [1, 0, 0]\n[end]\nforce = [0, 1, 0]\nmoment = [0, 0, 1]\n\
+                curvature_rate = [0, 1, 0]\n[load]\ntorque = 0.5\n";
+    let Ok(AnySolve::Space(i)) = any_solve(text) else {
+        panic!("a 3D solve")
+    };
+    use lath::space::DVec3;
+    assert_eq!(i.samples, 7);
+    assert_eq!((i.degree, i.elements), (4, 10));
+    let p = i.params();
+    assert_eq!((p.degree, p.elements), (4, 10));
+    assert_eq!(p.tolerance, lath::fem::Params::default().tolerance);
+    let pr = i.problem;
+    assert_eq!((pr.length, pr.stiffness, pr.torque), (2.0, 1.0, 0.5));
+    assert_eq!(pr.energy, Energy::DesAlt);
+    assert_eq!(pr.start.point, Some(DVec3::ZERO));
+    assert_eq!(pr.start.tangent, Some(DVec3::Z));
+    assert_eq!(pr.start.curvature, Some(DVec3::X));
+    assert_eq!(pr.end.force, Some(DVec3::Y));
+    assert_eq!(pr.end.moment, Some(DVec3::Z));
+    assert_eq!(pr.end.curvature_rate, Some(DVec3::Y));
+    assert_eq!(pr.end.point, None);
+    // the defaults
+    let Ok(AnySolve::Space(i)) =
+        any_solve("length = 1\n[solver]\nmethod = \"FEM\"\n[start]\npoint = [0, 0, 0]\n")
+    else {
+        panic!("a 3D solve")
+    };
+    assert_eq!((i.degree, i.elements, i.problem.torque), (3, 32, 0.0));
+    // a plane problem, with or without the spectral method named
+    for text in [
+        "length = 1\n[start]\npoint = [0, 0]\n",
+        "length = 1\n[solver]\nmethod = \"spectral\"\n[start]\npoint = [0, 0]\n",
+    ] {
+        assert!(matches!(any_solve(text), Ok(AnySolve::Plane(_))));
+    }
+}
+
+#[test]
+fn a_3d_solve_names_its_faults() {
+    let fem = "[solver]\nmethod = \"fem\"\n";
+    for (text, key, start) in [
+        (
+            "length = 1\n[start]\npoint = [0, 0, 0]\n".to_string(),
+            "solver.method",
+            "the spatial spectral solver is not available yet: add [solver] method = \"fem\"",
+        ),
+        (
+            format!("length = 1\n{fem}degree = 7\n[start]\npoint = [0, 0, 0]\n"),
+            "solver.degree",
+            "must be 3, 4 or 5, got 7",
+        ),
+        (
+            format!("length = 1\n{fem}degree = 3.5\n[start]\npoint = [0, 0, 0]\n"),
+            "solver.degree",
+            "must be 3, 4 or 5",
+        ),
+        (
+            format!("length = 1\n{fem}elements = 5000\n[start]\npoint = [0, 0, 0]\n"),
+            "solver.elements",
+            "must be an integer in 1..=1024",
+        ),
+        (
+            format!("length = 1\n{fem}order = 1\n"),
+            "solver.order",
+            "unknown field",
+        ),
+        (
+            format!("length = 1\ntolerance = 1e-6\n{fem}[start]\npoint = [0, 0, 0]\n"),
+            "tolerance",
+            "the finite element method takes no `tolerance`",
+        ),
+        (
+            format!("length = 1\n{fem}[start]\npoint = [0, 0, 0]\ntangent = [0, 0, 0]\n"),
+            "start.tangent",
+            "must be nonzero",
+        ),
+        (
+            format!("length = 1\n{fem}[start]\npoint = [0, 0, 0]\nframe = [0, 1, 0]\n"),
+            "start.frame",
+            "a boundary value problem takes no frame",
+        ),
+        (
+            format!(
+                "length = 1\n{fem}[start]\npoint = [0, 0, 0]\n\
+                 curvature_derivatives = [[0, 1, 0]]\n"
+            ),
+            "start.curvature_derivatives",
+            "the finite element solver takes",
+        ),
+        (
+            format!("length = 1\n{fem}[end]\npoint = [0, 0, 0]\n[load]\nmoment = [0, 0, 1]\n"),
+            "load.moment",
+            "a boundary value problem gives its applied loads",
+        ),
+        (
+            format!("length = 1\n{fem}[start]\npoint = [0, 0]\n"),
+            "solver.method",
+            "the finite element method is spatial",
+        ),
+        (
+            "length = 1\n[solver]\nmethod = \"shooting\"\n".to_string(),
+            "solver.method",
+            "unknown method `shooting`",
+        ),
+        (
+            "length = 1\n[solver]\nelements = 4\n[start]\npoint = [0, 0]\n".to_string(),
+            "solver.elements",
+            "only method = \"fem\"",
+        ),
+    ] {
+        let e = any_solve(&text).unwrap_err();
+        assert_key(&e, key);
+        assert!(reason(&e).starts_with(start), "{text:?}: {e}");
+    }
+    // a march takes no [solver]
+    let e = parse_any_march(
+        "length = 1\n[solver]\nmethod = \"fem\"\n[load]\nforce = [0, 0, 1]\n",
+        InputFormat::Toml,
+    )
+    .unwrap_err();
+    assert_key(&e, "solver");
+}
+
+#[test]
+fn parse_any_tells_a_3d_solve_by_solver_or_end() {
+    let json = |t: &str| parse_any(t, InputFormat::Json);
+    let solve = r#"{"length": 1, "solver": {"method": "fem"}, "start": {"point": [0, 0, 0]}, "load": {"torque": 1}}"#;
+    assert!(matches!(json(solve), Ok(ProblemInput::SpaceSolve(_))));
+    let solve = r#"{"length": 1, "solver": {"method": "fem"}, "start": {"point": [0, 0, 0]}, "end": {"point": [0.5, 0, 0]}}"#;
+    assert!(matches!(json(solve), Ok(ProblemInput::SpaceSolve(_))));
+    // [end] beside a [load] of only a torque: a solve, missing its method
+    let e =
+        json(r#"{"length": 1, "end": {"point": [0.5, 0, 0]}, "load": {"torque": 1}}"#).unwrap_err();
+    assert_key(&e, "solver.method");
+    // still a march: [load] with a force
+    let e = json(r#"{"length": 1, "end": {"point": [0.5, 0, 0]}, "load": {"force": [0, 0, 1]}}"#)
+        .unwrap_err();
+    assert_key(&e, "end");
+    let m = r#"{"length": 1, "load": {"torque": 1}}"#;
+    assert!(matches!(json(m), Ok(ProblemInput::SpaceMarch(_))));
+}
+
+#[test]
+fn fem_output_has_the_space_keys_and_the_stretch() {
+    let text = "length = 1\nsamples = 5\n[solver]\nmethod = \"fem\"\nelements = 4\n\
+                [start]\npoint = [0, 0, 0]\ntangent = [1, 0, 0]\n\
+                [end]\npoint = [0.9, 0, 0]\ntangent = [1, 0, 0]\n";
+    let Ok(AnySolve::Space(i)) = any_solve(text) else {
+        panic!("a 3D solve")
+    };
+    let sol = lath::fem::solve(&i.problem, &i.params()).unwrap();
+    let out = SpaceOutput::from_fem(&sol, &i.problem, i.samples);
+    assert_eq!(out.method, Method::Fem);
+    assert!(out.error_estimate.is_nan());
+    assert_eq!(out.max_stretch_error, Some(sol.max_stretch_error));
+    assert!(out.is_finite());
+    let json = render_fem(&sol, &i.problem, 5, OutputFormat::Json, false).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["method"], "fem");
+    assert!(v["error_estimate"].is_null());
+    assert!(v["max_stretch_error"].is_number());
+    let back: SpaceOutput = serde_json::from_str(&json).unwrap();
+    assert_eq!(back.max_stretch_error, out.max_stretch_error);
+    // a march's output has no `max_stretch_error` key
+    let m = parse_space_march("length = 1\n", InputFormat::Toml).unwrap();
+    let msol = lath::space::march(&m.problem, &m.params()).unwrap();
+    let json = render_space(&msol, Method::March, 3, OutputFormat::Json, false).unwrap();
+    assert!(!json.contains("max_stretch_error"));
+    assert!(render_fem(&sol, &i.problem, 5, OutputFormat::Svg, false)
+        .unwrap()
+        .contains("<path"));
+}

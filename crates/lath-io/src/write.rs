@@ -4,7 +4,8 @@ use std::io::Write;
 use std::path::Path;
 use std::str::FromStr;
 
-use lath::space::{SpaceCurve, SpaceSolution};
+use lath::fem::FemSolution;
+use lath::space::{SpaceCurve, SpaceProblem, SpaceSolution};
 use lath::{PlaneCurve, Solution};
 
 use crate::output::{Method, Output, SpaceOutput};
@@ -87,7 +88,42 @@ pub fn render_space<C: SpaceCurve>(
     format: OutputFormat,
     comb: bool,
 ) -> Result<String, Error> {
-    let output = SpaceOutput::new(solution, method, samples);
+    render_space_output(
+        &SpaceOutput::new(solution, method, samples),
+        &solution.curve,
+        samples,
+        format,
+        comb,
+    )
+}
+
+/// Renders a finite element solution of `problem` in `format`, as [`render_space`] does, with
+/// [`SpaceOutput::from_fem`] for JSON and CSV.
+///
+/// Refuses a result with non-finite numbers rather than write it.
+pub fn render_fem(
+    solution: &FemSolution,
+    problem: &SpaceProblem,
+    samples: usize,
+    format: OutputFormat,
+    comb: bool,
+) -> Result<String, Error> {
+    render_space_output(
+        &SpaceOutput::from_fem(solution, problem, samples),
+        &solution.curve,
+        samples,
+        format,
+        comb,
+    )
+}
+
+fn render_space_output<C: SpaceCurve>(
+    output: &SpaceOutput,
+    curve: &C,
+    samples: usize,
+    format: OutputFormat,
+    comb: bool,
+) -> Result<String, Error> {
     if !output.is_finite() {
         return Err(Error::Output(
             "the result has non-finite numbers; nothing written".into(),
@@ -97,7 +133,7 @@ pub fn render_space<C: SpaceCurve>(
         OutputFormat::Json => Ok(output.to_json()),
         OutputFormat::Csv => Ok(output.to_csv()),
         OutputFormat::Svg => to_svg_space(
-            &solution.curve,
+            curve,
             &SvgOptions {
                 comb,
                 comb_teeth: samples,

@@ -424,3 +424,35 @@ fn r6_torque_load_sign() {
         assert!(m < 0.2, "|M| = {m}");
     }
 }
+
+/// Where Newton fails from the default guess (Fig. 7 at torque 100), `fem::solve` continues in
+/// the torque from 0 and says so; the curve meets its end conditions.
+#[test]
+fn solve_continues_in_the_torque_where_newton_fails() {
+    let params = Params {
+        degree: 5,
+        elements: 24,
+        ..Params::default()
+    };
+    let p = fig7(0.6, 100.0, Energy::DES);
+    let sol = fem::solve(&p, &params).expect("continuation in the torque");
+    assert!(
+        sol.report
+            .notes
+            .iter()
+            .any(|n| n.contains("continuation in the torque")),
+        "{:?}",
+        sol.report.notes
+    );
+    let (a, b) = (sol.curve.eval(0.0), sol.curve.eval(sol.curve.length()));
+    assert!((a.point - DVec3::new(-0.6, 0.0, 0.0)).length() < 1e-9);
+    assert!((b.point - DVec3::new(0.6, 0.0, 0.0)).length() < 1e-9);
+    assert!(a.curvature() < 1e-8 && b.curvature() < 1e-8);
+    // inextensibility is weak (moments against the multiplier space): pointwise it holds to the
+    // discretisation error, 5.5e-6 here
+    assert!(
+        sol.max_stretch_error < 1e-4,
+        "stretch {}",
+        sol.max_stretch_error
+    );
+}

@@ -117,11 +117,43 @@ pub struct FemSolution {
     pub report: Report,
 }
 
-/// Solves `problem` from the default initial guess (see the module docs).
+/// Solves `problem` from the default initial guess (see the module docs); where Newton does not
+/// converge from it and there is a torque, by continuation in the torque from `mu = 0` (the
+/// torque-free curve), each step starting from the previous curve, in 8 equal steps, halving a
+/// step that fails (down to `mu / 256`). The notes say when continuation was used.
 pub fn solve(problem: &SpaceProblem, params: &Params) -> Result<FemSolution, Error> {
     check(problem, params)?;
-    let guess = default_guess(problem);
-    solve_with_guess(problem, params, &guess)
+    let direct = match solve_with_guess(problem, params, &default_guess(problem)) {
+        Err(e @ Error::Numerical { .. }) if problem.torque != 0.0 => e,
+        other => return other,
+    };
+    let mu = problem.torque;
+    let at = |t: f64| SpaceProblem {
+        torque: t,
+        ..*problem
+    };
+    let Ok(mut sol) = solve_with_guess(&at(0.0), params, &default_guess(problem)) else {
+        return Err(direct);
+    };
+    let (mut done, mut step, mut steps) = (0.0f64, 1.0 / 8.0, 0usize);
+    while done < 1.0 {
+        let next = (done + step).min(1.0);
+        let prev = sol.curve.clone();
+        match solve_with_guess(&at(mu * next), params, &|u| prev.point_at(u)) {
+            Ok(s) => {
+                sol = s;
+                done = next;
+                steps += 1;
+            }
+            Err(Error::Numerical { .. }) if step > 1.5 / 256.0 => step *= 0.5,
+            Err(e) => return Err(e),
+        }
+    }
+    sol.report.notes.push(format!(
+        "continuation in the torque from 0 in {steps} steps (Newton from the default guess did \
+         not converge at torque {mu})"
+    ));
+    Ok(sol)
 }
 
 fn check(problem: &SpaceProblem, params: &Params) -> Result<(), Error> {
