@@ -1750,8 +1750,9 @@ fn check_tension(p: &PlaneProblem, sol: &Sol) {
     assert!(err < 1e-9, "moment identity {err:e}");
 }
 
-/// A nearly taut arch (end angles +-0.1, chord 0.999 L): its chord answers the tension only at
-/// second order, so Newton and natural continuation stall and arclength continuation finds it.
+/// Nearly taut arches (end angles +-0.1 and +-0.2, chord 0.999 L): the chord answers the tension
+/// only at second order, so Newton and natural continuation stall; arclength continuation and
+/// the natural monotonicity test find them.
 /// Reference: scipy `solve_bvp` at tol 1e-8 (bench/RESULTS.md): Fx = 12444.2017, M0 = -166.731164,
 /// energy 4.23602; shooting from its start data meets the end point to 1.4e-12.
 #[test]
@@ -1772,6 +1773,20 @@ fn taut_arch_needs_arclength_continuation() {
         sol.moment0()
     );
     assert!((sol.energy - 4.23602).abs() < 1e-5, "{}", sol.energy);
+    // tauter (angles +-0.2, P L^4/beta = 3.2e6): only the natural monotonicity test gets there;
+    // solve_bvp (tol 1e-8): Fx = 3.218e6, M0 = -21416, energy 1072.6
+    let p = problem(
+        Energy::DES,
+        1.0,
+        1.0,
+        clamp([0.0, 0.0], 0.2, &[0.0]),
+        clamp([0.999, 0.0], -0.2, &[0.0]),
+    );
+    let sol = run(&p);
+    check_conditions(&p, &sol, 1e-10).unwrap();
+    assert!((sol.force[0] / 3.218e6 - 1.0).abs() < 2e-4, "{:?}", sol.force);
+    assert!((sol.moment0() / -21416.0 - 1.0).abs() < 1e-4, "{}", sol.moment0());
+    assert!((sol.energy - 1072.6).abs() < 0.1, "{}", sol.energy);
 }
 
 #[test]

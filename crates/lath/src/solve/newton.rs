@@ -52,10 +52,19 @@ pub(super) fn scaled_residual(sys: &System, z: &[f64]) -> f64 {
 /// Rows are weighted by [`row_scales`] (at the current iterate); convergence is a full Newton
 /// step at round-off size, or a residual that no step can reduce further while already at
 /// round-off.
-pub(super) fn newton(
+pub(super) fn newton(sys: &System, z: Vec<f64>, max_iter: usize) -> Result<Newton, (usize, f64)> {
+    newton_with(sys, z, max_iter, false)
+}
+
+/// [`newton`], with `monotone` also accepting a damped step by Deuflhard's natural monotonicity
+/// test (the simplified correction `-J^-1 r(z + alpha dz)` shrinks, in unknowns scaled by their
+/// size). It admits full steps far more often where the residual is a poor guide, as for nearly
+/// taut curves, but it also reaches far equilibria more easily: the search uses it last.
+pub(super) fn newton_with(
     sys: &System,
     mut z: Vec<f64>,
     max_iter: usize,
+    monotone: bool,
 ) -> Result<Newton, (usize, f64)> {
     let lay = sys.layout();
     let nz = lay.len();
@@ -86,8 +95,12 @@ pub(super) fn newton(
         }
         let a = Mat::<f64>::from_fn(nz, nz, |i, j| jac[i * nz + j]);
         let b = Mat::<f64>::from_fn(nz, 1, |i, _| -r[i]);
-        let dx = a.partial_piv_lu().solve(&b);
+        let lu = a.partial_piv_lu();
+        let dx = lu.solve(&b);
         let dz: Vec<f64> = (0..nz).map(|i| dx[(i, 0)]).collect();
+        let zs: Vec<f64> = z.iter().map(|v| 1.0 / (1.0 + v.abs())).collect();
+        let level = |d: &[f64]| norm(&d.iter().zip(&zs).map(|(d, s)| d * s).collect::<Vec<_>>());
+        let dn = if monotone { level(&dz) } else { 0.0 };
         let znorm = 1.0 + max_abs(&z);
         if dz.iter().any(|v| !v.is_finite()) || max_abs(&dz) > 1e8 * znorm {
             return Err((iterations, rmax));
@@ -109,7 +122,13 @@ pub(super) fn newton(
             let zt: Vec<f64> = z.iter().zip(&dz).map(|(a, b)| a + alpha * b).collect();
             let rv = scaled(sys.eval(&zt, None), &w);
             let rt = norm(&rv);
-            if rt.is_finite() && rt <= (1.0 - 0.25 * alpha) * rn {
+            let natural = monotone && rt.is_finite() && {
+                let b = Mat::<f64>::from_fn(nz, 1, |i, _| -rv[i]);
+                let d = lu.solve(&b);
+                let bar: Vec<f64> = (0..nz).map(|i| d[(i, 0)]).collect();
+                level(&bar) <= (1.0 - 0.25 * alpha) * dn
+            };
+            if rt.is_finite() && (rt <= (1.0 - 0.25 * alpha) * rn || natural) {
                 z = zt;
                 // a full step to round-off: quadratic convergence makes another step pointless
                 let rmax = max_abs(&rv);

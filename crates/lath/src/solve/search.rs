@@ -3,7 +3,7 @@
 
 use super::arclength::arclength;
 use super::max_abs;
-use super::newton::{newton, Newton};
+use super::newton::{newton, newton_with, Newton};
 use super::system::{Cond, Kind, Layout, System};
 use super::variation::{is_variational, potential, second_variation, series};
 use crate::grid::Grid;
@@ -221,7 +221,10 @@ pub(super) fn attempt(
         ));
     }
     if candidates.is_empty() {
-        return None;
+        // last: Newton from the force-free curve with the natural monotonicity test
+        let z = count.take(newton_with(&sys, z_relaxed, max_it, true))?;
+        notes.push("found by Newton with the natural monotonicity test".into());
+        candidates.push(z);
     }
     let (best, stable) = choose(&sys, candidates, first_stable, variational);
     if variational && !stable {
