@@ -1784,8 +1784,16 @@ fn taut_arch_needs_arclength_continuation() {
     );
     let sol = run(&p);
     check_conditions(&p, &sol, 1e-10).unwrap();
-    assert!((sol.force[0] / 3.218e6 - 1.0).abs() < 2e-4, "{:?}", sol.force);
-    assert!((sol.moment0() / -21416.0 - 1.0).abs() < 1e-4, "{}", sol.moment0());
+    assert!(
+        (sol.force[0] / 3.218e6 - 1.0).abs() < 2e-4,
+        "{:?}",
+        sol.force
+    );
+    assert!(
+        (sol.moment0() / -21416.0 - 1.0).abs() < 1e-4,
+        "{}",
+        sol.moment0()
+    );
     assert!((sol.energy - 1072.6).abs() < 0.1, "{}", sol.energy);
 }
 
