@@ -1,10 +1,18 @@
 //! `lath`: curves of minimal higher-order strain energy from the command line.
 //!
 //! ```text
-//! lath solve FILE [--format json|csv|svg] [-o OUT] [--comb]   boundary value problem
-//! lath march FILE [--format json|csv|svg] [-o OUT] [--comb]   march from start data
+//! lath solve FILE [--format json|csv|svg|obj|dxf] [-o OUT] [--comb] [--chord-tolerance TOL]
+//! lath march FILE [--format json|csv|svg|obj|dxf] [-o OUT] [--comb] [--chord-tolerance TOL]
 //! lath batch FILE.jsonl [-o OUT]                              one JSON problem per line
 //! ```
+//!
+//! `solve` solves a boundary value problem, `march` marches from start data. Formats: JSON
+//! (the contract for other tools), CSV, SVG (fitted Beziers; a spatial curve's plan view),
+//! Wavefront OBJ and AutoCAD R12 DXF (the curve as a polyline, z = 0 for a plane curve). The
+//! sampled formats (JSON, CSV, OBJ, DXF) take the problem file's `samples` uniformly in arc
+//! length; with `--chord-tolerance TOL` (relative to the length) the samples are refined by
+//! bisection until the curve's midpoint on every chord is within `TOL * L` of it (at least
+//! `samples` vertices, at most 100000: more is bad input). SVG takes no chord tolerance.
 //!
 //! `lath march` takes plane (2-vector) or spatial (3-vector) problems; a spatial curve's SVG
 //! is its plan view. `lath solve` takes plane problems (the spectral solver) and spatial ones
@@ -25,11 +33,11 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use anyhow::Context as _;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use lath::fem::FemSolution;
 use lath_io::{
-    AnyMarch, AnySolve, Method, Output, OutputFormat, ProblemInput, SpaceOutput, SpaceSolveInput,
+    AnyMarch, AnySolve, Method, Output, OutputFormat, ProblemInput, Sampling, SpaceOutput,
+    SpaceSolveInput,
 };
 use rayon::prelude::*;
 
@@ -67,12 +75,24 @@ struct RunArgs {
     #[arg(long, value_enum)]
     format: Option<Format>,
     /// Write to this file (atomically; - for standard output); its extension (.json, .csv,
-    /// .svg) chooses the format unless --format is given.
+    /// .svg, .obj, .dxf) chooses the format unless --format is given.
     #[arg(short, long, value_name = "OUT")]
     output: Option<PathBuf>,
     /// Draw a curvature comb (SVG only).
     #[arg(long)]
     comb: bool,
+    /// Adaptive sampling (JSON, CSV, OBJ, DXF): bisect the samples until the curve's midpoint
+    /// on every chord is within TOL times the length of it (at most 100000 vertices).
+    #[arg(long, value_name = "TOL", allow_negative_numbers = true, value_parser = chord_tolerance)]
+    chord_tolerance: Option<f64>,
+}
+
+/// A chord tolerance: a positive finite number.
+fn chord_tolerance(s: &str) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|e| format!("{e}"))?;
+    lath_io::check_chord_tolerance(v)
+        .map_err(|_| String::from("must be a positive finite number"))?;
+    Ok(v)
 }
 
 #[derive(Args)]
@@ -90,6 +110,8 @@ enum Format {
     Json,
     Csv,
     Svg,
+    Obj,
+    Dxf,
 }
 
 impl From<Format> for OutputFormat {
@@ -98,6 +120,8 @@ impl From<Format> for OutputFormat {
             Format::Json => OutputFormat::Json,
             Format::Csv => OutputFormat::Csv,
             Format::Svg => OutputFormat::Svg,
+            Format::Obj => OutputFormat::Obj,
+            Format::Dxf => OutputFormat::Dxf,
         }
     }
 }
@@ -182,8 +206,8 @@ fn output_format(args: &RunArgs) -> anyhow::Result<OutputFormat> {
         (None, Some(out)) => OutputFormat::from_path(out).ok_or_else(|| {
             bad(
                 out,
-                "cannot tell the output format from the extension: name it *.json, *.csv or \
-                 *.svg, or give --format",
+                "cannot tell the output format from the extension: name it *.json, *.csv, \
+                 *.svg, *.obj or *.dxf, or give --format",
             )
         })?,
         (None, None) => OutputFormat::Json,
@@ -193,23 +217,45 @@ fn output_format(args: &RunArgs) -> anyhow::Result<OutputFormat> {
             "--comb: only SVG output has a curvature comb".into(),
         )));
     }
+    if args.chord_tolerance.is_some() && format == OutputFormat::Svg {
+        return Err(anyhow::Error::new(BadInput(
+            "--chord-tolerance: SVG output is fitted to the curve, not sampled".into(),
+        )));
+    }
     Ok(format)
+}
+
+/// A rendering error for `file`: a chord tolerance that needs too many vertices is bad input.
+fn render_error(file: &Path, e: lath_io::Error) -> anyhow::Error {
+    match e {
+        lath_io::Error::Input { key, reason } if key == "chord_tolerance" => {
+            anyhow::Error::new(BadInput(format!("--chord-tolerance: {reason}")))
+        }
+        other => anyhow::Error::new(other)
+            .context(format!("{}: cannot render the result", file.display())),
+    }
 }
 
 fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
     let format = output_format(args)?;
     let file = &args.file;
+    let sampling = |samples| Sampling {
+        samples,
+        chord_tolerance: args.chord_tolerance,
+    };
     let text = match method {
         Method::Solve | Method::Fem => {
             match lath_io::read_any_solve(file).map_err(|e| read_error(file, e))? {
                 AnySolve::Plane(input) => {
                     let sol = lath::solve(&input.problem, &input.params())
                         .map_err(|e| core_error(file, Method::Solve, e))?;
-                    lath_io::render(&sol, Method::Solve, input.samples, format, args.comb)
+                    let sampling = sampling(input.samples);
+                    lath_io::render_sampled(&sol, Method::Solve, &sampling, format, args.comb)
                 }
                 AnySolve::Space(input) => {
                     let sol = solve_space(&input).map_err(|e| core_error(file, Method::Fem, e))?;
-                    lath_io::render_fem(&sol, &input.problem, input.samples, format, args.comb)
+                    let sampling = sampling(input.samples);
+                    lath_io::render_fem_sampled(&sol, &input.problem, &sampling, format, args.comb)
                 }
             }
         }
@@ -217,16 +263,17 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
             AnyMarch::Plane(input) => {
                 let sol = lath::march(&input.problem, &input.params())
                     .map_err(|e| core_error(file, method, e))?;
-                lath_io::render(&sol, method, input.samples, format, args.comb)
+                lath_io::render_sampled(&sol, method, &sampling(input.samples), format, args.comb)
             }
             AnyMarch::Space(input) => {
                 let sol = lath::space::march(&input.problem, &input.params())
                     .map_err(|e| core_error(file, method, e))?;
-                lath_io::render_space(&sol, method, input.samples, format, args.comb)
+                let sampling = sampling(input.samples);
+                lath_io::render_space_sampled(&sol, method, &sampling, format, args.comb)
             }
         },
     }
-    .with_context(|| format!("{}: cannot render the result", file.display()))?;
+    .map_err(|e| render_error(file, e))?;
     emit(args.output.as_deref(), text.as_bytes())?;
     Ok(ExitCode::SUCCESS)
 }

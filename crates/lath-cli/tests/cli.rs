@@ -1406,3 +1406,168 @@ fn batch_takes_3d_solve_lines() {
         .unwrap()
         .starts_with("solver.method: the spatial spectral solver is not available yet"));
 }
+
+// ---------------------------------------------------------------------------------------------
+// OBJ and DXF polylines, adaptive sampling.
+
+/// The `v` lines of an OBJ file, and the indices of its one `l` line.
+fn obj_vertices(text: &str) -> (Vec<[f64; 3]>, Vec<usize>) {
+    let mut v = Vec::new();
+    let mut l = Vec::new();
+    for line in text.lines() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                let xyz: Vec<f64> = words.map(|w| w.parse().unwrap()).collect();
+                v.push([xyz[0], xyz[1], xyz[2]]);
+            }
+            Some("l") => l.extend(words.map(|w| w.parse::<usize>().unwrap())),
+            _ => assert!(line.starts_with('#') || line.is_empty(), "{line}"),
+        }
+    }
+    (v, l)
+}
+
+fn write_to(dir: &Path, command: &str, problem: &Path, name: &str, extra: &[&str]) -> String {
+    let out = dir.join(name);
+    let mut args: Vec<&OsStr> = vec![command.as_ref(), problem.as_os_str()];
+    args.extend(extra.iter().map(OsStr::new));
+    args.push("-o".as_ref());
+    args.push(out.as_os_str());
+    let r = run(args);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.stdout, "", "-o writes nothing to stdout");
+    std::fs::read_to_string(&out).unwrap()
+}
+
+/// Needs lath::march and lath::solve.
+#[test]
+fn obj_and_dxf_by_extension_are_written_atomically() {
+    let dir = tempfile::tempdir().unwrap();
+    let spiral = example("march-spiral.toml");
+    let obj = write_to(dir.path(), "march", &spiral, "out.obj", &[]);
+    let (v, l) = obj_vertices(&obj);
+    assert!(obj.starts_with("# lath curve: energy des, length 1.0, "));
+    assert_eq!(l, (1..=v.len()).collect::<Vec<_>>());
+    let end = v.last().unwrap();
+    assert!((end[0] - R1_END[0]).abs() < 1e-8 && (end[1] - R1_END[1]).abs() < 1e-8);
+    assert!(v.iter().all(|p| p[2] == 0.0));
+    let dxf = write_to(dir.path(), "march", &spiral, "out.dxf", &[]);
+    assert!(dxf.contains("$ACADVER\n  1\nAC1009\n"));
+    assert!(dxf.contains("  0\nPOLYLINE\n") && dxf.trim_end().ends_with("EOF"));
+    assert_eq!(dxf.matches("  0\nVERTEX\n").count(), v.len());
+    // The same vertices: JSON's points.
+    let j = json(&write_to(dir.path(), "march", &spiral, "out.json", &[]));
+    assert_eq!(j["point"].as_array().unwrap().len(), v.len());
+    // A spatial march and a finite element solve.
+    let space = write_to(
+        dir.path(),
+        "march",
+        &example("space-r6.toml"),
+        "r6.obj",
+        &[],
+    );
+    let (v, _) = obj_vertices(&space);
+    let end = v.last().unwrap();
+    let want = [0.28111919, 0.80339854, 0.21063946];
+    assert!((0..3).all(|k| (end[k] - want[k]).abs() < 1e-6), "{end:?}");
+    let fig7 = write_to(
+        dir.path(),
+        "solve",
+        &example("space-fig7.toml"),
+        "fig7.dxf",
+        &[],
+    );
+    assert!(fig7.contains("  0\nVERTEX\n"));
+    // Overwriting is atomic and leaves no temporary files; --format wins over the extension.
+    let obj = write_to(
+        dir.path(),
+        "march",
+        &spiral,
+        "out.obj",
+        &["--format", "obj"],
+    );
+    assert!(obj.starts_with("# lath curve"));
+    assert_eq!(
+        entries(dir.path()),
+        vec!["fig7.dxf", "out.dxf", "out.json", "out.obj", "r6.obj"]
+    );
+}
+
+/// Needs lath::march.
+#[test]
+fn chord_tolerance_refines_every_sampled_format() {
+    let dir = tempfile::tempdir().unwrap();
+    let problem = example("space-r6.toml");
+    let uniform = json(&write_to(dir.path(), "march", &problem, "u.json", &[]));
+    let tol = ["--chord-tolerance", "1e-6"];
+    let fine = json(&write_to(dir.path(), "march", &problem, "f.json", &tol));
+    let n = fine["s"].as_array().unwrap().len();
+    assert!(n > uniform["s"].as_array().unwrap().len(), "{n}");
+    let csv = write_to(dir.path(), "march", &problem, "f.csv", &tol);
+    assert_eq!(csv.lines().count(), n + 1);
+    let (v, _) = obj_vertices(&write_to(dir.path(), "march", &problem, "f.obj", &tol));
+    assert_eq!(v.len(), n);
+    for (p, q) in v.iter().zip(fine["point"].as_array().unwrap()) {
+        assert!((0..3).all(|k| p[k] == f(&q[k])));
+    }
+    let dxf = write_to(dir.path(), "march", &problem, "f.dxf", &tol);
+    assert_eq!(dxf.matches("  0\nVERTEX\n").count(), n);
+}
+
+#[test]
+fn bad_chord_tolerance_exits_2_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.obj");
+    let problem = example("march-spiral.toml");
+    for bad in ["0", "-1", "-0.5", "NaN", "nan", "inf", "x", ""] {
+        for form in [
+            vec!["--chord-tolerance".to_string(), bad.to_string()],
+            vec![format!("--chord-tolerance={bad}")],
+        ] {
+            let mut args: Vec<&OsStr> = vec!["march".as_ref(), problem.as_os_str()];
+            args.extend(form.iter().map(OsStr::new));
+            args.push("-o".as_ref());
+            args.push(out.as_os_str());
+            let r = run(args);
+            assert_eq!(r.code, 2, "{bad}: {}", r.stderr);
+            assert_eq!(r.stdout, "");
+            assert!(
+                r.stderr.contains("--chord-tolerance"),
+                "{bad}: {}",
+                r.stderr
+            );
+        }
+    }
+    // SVG is fitted, not sampled; a tolerance beyond the vertex cap is bad input too.
+    let r = run([
+        OsStr::new("march"),
+        problem.as_os_str(),
+        "--format".as_ref(),
+        "svg".as_ref(),
+        "--chord-tolerance".as_ref(),
+        "1e-3".as_ref(),
+    ]);
+    assert_eq!(r.code, 2);
+    assert!(
+        r.stderr.starts_with("lath: --chord-tolerance: "),
+        "{}",
+        r.stderr
+    );
+    let r = run([
+        OsStr::new("march"),
+        problem.as_os_str(),
+        "--chord-tolerance".as_ref(),
+        "1e-15".as_ref(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+    assert!(
+        r.stderr.starts_with("lath: --chord-tolerance: "),
+        "{}",
+        r.stderr
+    );
+    assert!(entries(dir.path()).is_empty());
+}

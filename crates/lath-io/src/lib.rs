@@ -9,6 +9,10 @@
 //! - [`output`]: a solution as data ([`Output`], 3D [`SpaceOutput`], also of the finite
 //!   element solver: [`SpaceOutput::from_fem`]), written as JSON (the contract for other
 //!   tools) or CSV.
+//! - [`mod@sampling`]: uniform samples, or adaptive ones to a chord tolerance ([`Sampling`]),
+//!   for every sampled format.
+//! - [`cad`]: the curve as a polyline, Wavefront OBJ ([`to_obj`]) or AutoCAD R12 DXF
+//!   ([`to_dxf`]).
 //! - [`svg`]: the curve (a 3D curve's plan view) drawn as fitted cubic Beziers, optionally
 //!   with a curvature comb.
 //! - [`mod@write`]: choosing a format ([`OutputFormat`], [`render`]) and atomic file writes
@@ -40,12 +44,15 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+pub mod cad;
 mod error;
 pub mod output;
 pub mod problem;
+pub mod sampling;
 pub mod svg;
 pub mod write;
 
+pub use cad::{to_dxf, to_obj};
 pub use error::Error;
 pub use output::{fem_space_solution, Method, Output, SpaceOutput};
 pub use problem::{
@@ -54,8 +61,12 @@ pub use problem::{
     AnySolve, InputFormat, MarchInput, ProblemInput, SolveInput, SpaceMarchInput, SpaceSolveInput,
     DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_ELEMENTS, MAX_SAMPLES,
 };
+pub use sampling::{check_chord_tolerance, Sampling, MAX_ADAPTIVE_VERTICES};
 pub use svg::{fit_curve, to_svg, to_svg_space, FitCurve, SvgOptions};
-pub use write::{render, render_fem, render_space, write_atomic, write_stdout, OutputFormat};
+pub use write::{
+    render, render_fem, render_fem_sampled, render_sampled, render_space, render_space_sampled,
+    write_atomic, write_stdout, OutputFormat,
+};
 
 #[cfg(test)]
 mod tests;

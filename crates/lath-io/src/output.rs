@@ -1,12 +1,16 @@
 //! The result of a solve or march as data: JSON (the contract for other tools) and CSV.
 //!
+//! Samples are uniform in arc length (`samples` of the problem file), or adaptive where a
+//! chord tolerance is given ([`crate::Sampling`]: [`Output::at`], [`SpaceOutput::at`] with its
+//! arc lengths).
+//!
 //! A plane curve is an [`Output`], a spatial one a [`SpaceOutput`]; their JSON differs in the
 //! per-sample keys (and `point` has 2 or 3 components), so a reader can tell them apart by
 //! the presence of `torque`.
 
 use lath::fem::{FemCurve, FemSolution};
-use lath::space::{SpaceCurve, SpaceProblem, SpaceSolution};
-use lath::{PlaneCurve, Solution};
+use lath::space::{SpaceCurve, SpaceProblem, SpaceSolution, SpaceState};
+use lath::{PlaneCurve, PlaneState, Solution};
 use serde::{Deserialize, Serialize};
 
 /// Which computation produced a result.
@@ -32,7 +36,8 @@ impl Method {
     }
 }
 
-/// A computed curve as data, sampled uniformly in arc length (both ends included).
+/// A computed curve as data, sampled uniformly in arc length (both ends included), or at the
+/// adaptive arc lengths of a chord tolerance ([`crate::Sampling`]).
 ///
 /// Serialised to JSON with exactly these keys, which other tools rely on. Non-finite numbers
 /// (which a converged solution does not have) are written as `null` and read back as NaN.
@@ -93,7 +98,21 @@ impl Output {
     /// Samples `solution` at `samples` points uniform in arc length (`samples >= 2`; fewer
     /// are taken as 2).
     pub fn new<C: PlaneCurve>(solution: &Solution<C>, method: Method, samples: usize) -> Self {
-        let states = solution.curve.samples(samples.max(2));
+        Self::from_states(solution, method, &solution.curve.samples(samples.max(2)))
+    }
+
+    /// Samples `solution` at the arc lengths `s` (in order; for example the adaptive ones of
+    /// [`crate::Sampling::plane_positions`]).
+    pub fn at<C: PlaneCurve>(solution: &Solution<C>, method: Method, s: &[f64]) -> Self {
+        let states: Vec<PlaneState> = s.iter().map(|&s| solution.curve.eval(s)).collect();
+        Self::from_states(solution, method, &states)
+    }
+
+    fn from_states<C: PlaneCurve>(
+        solution: &Solution<C>,
+        method: Method,
+        states: &[PlaneState],
+    ) -> Self {
         let r = &solution.report;
         Output {
             length: solution.curve.length(),
@@ -181,7 +200,8 @@ impl Output {
 /// `kappa` of the samples.
 pub const TORSION_CUTOFF: f64 = 1e-8;
 
-/// A computed spatial curve as data, sampled uniformly in arc length (both ends included).
+/// A computed spatial curve as data, sampled uniformly in arc length (both ends included), or
+/// at the adaptive arc lengths of a chord tolerance ([`crate::Sampling`]).
 ///
 /// Serialised to JSON with exactly these keys, in this order (the contract for other tools).
 /// Vectors are `[x, y, z]`. `torsion` is `null` where it is undefined (`kappa` below
@@ -274,10 +294,32 @@ impl SpaceOutput {
         out
     }
 
+    /// A finite element solution of `problem`, as [`SpaceOutput::from_fem`], sampled at the
+    /// arc lengths `s` (in order).
+    pub fn from_fem_at(solution: &FemSolution, problem: &SpaceProblem, s: &[f64]) -> Self {
+        let mut out = SpaceOutput::at(&fem_space_solution(solution, problem), Method::Fem, s);
+        out.max_stretch_error = Some(solution.max_stretch_error);
+        out
+    }
+
+    /// Samples `solution` at the arc lengths `s` (in order; for example the adaptive ones of
+    /// [`crate::Sampling::space_positions`]).
+    pub fn at<C: SpaceCurve>(solution: &SpaceSolution<C>, method: Method, s: &[f64]) -> Self {
+        let states: Vec<SpaceState> = s.iter().map(|&s| solution.curve.eval(s)).collect();
+        Self::from_states(solution, method, &states)
+    }
+
     /// Samples `solution` at `samples` points uniform in arc length (`samples >= 2`; fewer
     /// are taken as 2).
     pub fn new<C: SpaceCurve>(solution: &SpaceSolution<C>, method: Method, samples: usize) -> Self {
-        let states = solution.curve.samples(samples.max(2));
+        Self::from_states(solution, method, &solution.curve.samples(samples.max(2)))
+    }
+
+    fn from_states<C: SpaceCurve>(
+        solution: &SpaceSolution<C>,
+        method: Method,
+        states: &[SpaceState],
+    ) -> Self {
         let r = &solution.report;
         let kmax = states.iter().map(|st| st.curvature()).fold(0.0, f64::max);
         let cutoff = TORSION_CUTOFF * kmax;

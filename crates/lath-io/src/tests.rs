@@ -3,6 +3,7 @@
 use std::f64::consts::{PI, TAU};
 use std::path::Path;
 
+use lath::space::SpaceCurve;
 use lath::{Energy, PlaneCurve, PlaneState, Report, Solution, N_DERIV};
 
 use crate::*;
@@ -858,7 +859,11 @@ fn output_format_names() {
     assert_eq!(f("x.svg"), Some(OutputFormat::Svg));
     assert_eq!(f("x.txt"), None);
     assert_eq!(f("x"), None);
+    assert_eq!(f("x.obj"), Some(OutputFormat::Obj));
+    assert_eq!(f("dir/x.DXF"), Some(OutputFormat::Dxf));
     assert_eq!("SVG".parse::<OutputFormat>().unwrap(), OutputFormat::Svg);
+    assert_eq!("obj".parse::<OutputFormat>().unwrap(), OutputFormat::Obj);
+    assert_eq!("Dxf".parse::<OutputFormat>().unwrap(), OutputFormat::Dxf);
     assert_key(&"png".parse::<OutputFormat>().unwrap_err(), "format");
 }
 
@@ -1490,4 +1495,211 @@ fn fem_output_has_the_space_keys_and_the_stretch() {
     assert!(render_fem(&sol, &i.problem, 5, OutputFormat::Svg, false)
         .unwrap()
         .contains("<path"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// OBJ and DXF polylines, adaptive sampling.
+
+/// The vertices of an OBJ polyline, read back: every `v` line, and the `l` line's indices.
+fn read_obj(text: &str) -> Vec<[f64; 3]> {
+    let mut vertices = Vec::new();
+    let mut line = None;
+    for l in text.lines() {
+        let mut words = l.split_whitespace();
+        match words.next() {
+            Some("v") => {
+                let v: Vec<f64> = words.map(|w| w.parse().unwrap()).collect();
+                assert_eq!(v.len(), 3, "{l}");
+                vertices.push([v[0], v[1], v[2]]);
+            }
+            Some("l") => {
+                assert!(line.is_none(), "one polyline");
+                line = Some(
+                    words
+                        .map(|w| w.parse::<usize>().unwrap())
+                        .collect::<Vec<_>>(),
+                );
+            }
+            Some(w) if w.starts_with('#') => {}
+            None => {}
+            Some(other) => panic!("unexpected OBJ line `{other}`"),
+        }
+    }
+    let line = line.expect("an l line");
+    assert_eq!(line, (1..=vertices.len()).collect::<Vec<_>>());
+    line.iter().map(|&i| vertices[i - 1]).collect()
+}
+
+/// The vertices of the one 3D polyline of a DXF file, read back by the `dxf` crate.
+fn read_dxf(text: &str) -> Vec<[f64; 3]> {
+    let drawing = dxf::Drawing::load(&mut text.as_bytes()).expect("a readable DXF");
+    assert_eq!(drawing.header.version, dxf::enums::AcadVersion::R12);
+    let entities: Vec<&dxf::entities::Entity> = drawing.entities().collect();
+    assert_eq!(entities.len(), 1);
+    assert_eq!(entities[0].common.layer, "0");
+    let dxf::entities::EntityType::Polyline(poly) = &entities[0].specific else {
+        panic!("not a POLYLINE: {:?}", entities[0].specific);
+    };
+    assert!(poly.is_3d_polyline());
+    poly.vertices()
+        .map(|v| {
+            assert!(v.is_3d_polyline_vertex());
+            [v.location.x, v.location.y, v.location.z]
+        })
+        .collect()
+}
+
+#[track_caller]
+fn assert_same_points(got: &[[f64; 3]], want: &[[f64; 3]], scale: f64) {
+    assert_eq!(got.len(), want.len());
+    for (g, w) in got.iter().zip(want) {
+        for k in 0..3 {
+            assert!(
+                (g[k] - w[k]).abs() <= 1e-12 * scale,
+                "{g:?} vs {w:?} (scale {scale})"
+            );
+        }
+    }
+}
+
+fn plane_points(out: &Output) -> Vec<[f64; 3]> {
+    out.point.iter().map(|p| [p[0], p[1], 0.0]).collect()
+}
+
+#[test]
+fn obj_and_dxf_read_back_to_the_plane_samples() {
+    let sol = solution(Clothoid::r1());
+    let want = plane_points(&Output::new(&sol, Method::Solve, 21));
+    let obj = render(&sol, Method::Solve, 21, OutputFormat::Obj, false).unwrap();
+    assert!(obj.starts_with("# lath curve: energy des, length 1.0, 21 samples\n"));
+    assert_same_points(&read_obj(&obj), &want, 1.0);
+    let dxf = render(&sol, Method::Solve, 21, OutputFormat::Dxf, false).unwrap();
+    assert!(dxf.contains("$ACADVER\n  1\nAC1009\n") && dxf.ends_with("  0\nEOF\n"));
+    assert!(dxf.contains("  0\nSEQEND\n"));
+    assert_same_points(&read_dxf(&dxf), &want, 1.0);
+}
+
+#[test]
+fn obj_and_dxf_read_back_to_the_space_samples() {
+    let sol = march_space(R6_TOML);
+    let want = SpaceOutput::new(&sol, Method::March, 33).point;
+    let obj = render_space(&sol, Method::March, 33, OutputFormat::Obj, false).unwrap();
+    assert!(obj.starts_with("# lath curve: energy des, length 2.0, 33 samples\n"));
+    assert_same_points(&read_obj(&obj), &want, 2.0);
+    let dxf = render_space(&sol, Method::March, 33, OutputFormat::Dxf, false).unwrap();
+    assert_same_points(&read_dxf(&dxf), &want, 2.0);
+    assert!(render_space(&sol, Method::March, 33, OutputFormat::Obj, false).is_ok());
+}
+
+#[test]
+fn obj_and_dxf_refuse_non_finite_results() {
+    for format in [OutputFormat::Obj, OutputFormat::Dxf] {
+        let e = render(&solution(Broken), Method::March, 5, format, false).unwrap_err();
+        assert!(!e.is_input());
+    }
+}
+
+/// The largest distance of the curve (`dense` points at arc lengths `s`) from the polyline
+/// through `points` at the arc lengths `at`, each point measured against the chord over it.
+fn polyline_deviation(at: &[f64], points: &[[f64; 3]], dense: &[(f64, [f64; 3])]) -> f64 {
+    let mut worst: f64 = 0.0;
+    for &(s, p) in dense {
+        let i = at.partition_point(|&a| a <= s).clamp(1, at.len() - 1);
+        worst = worst.max(sampling::chord_distance(p, points[i - 1], points[i]));
+    }
+    worst
+}
+
+#[test]
+fn adaptive_sampling_meets_the_chord_tolerance_in_the_plane() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/euler-spiral.toml"),
+    )
+    .unwrap();
+    let input = parse_solve(&text, InputFormat::Toml).unwrap();
+    let sol = lath::solve(&input.problem, &input.params()).unwrap();
+    let length = sol.curve.length();
+    let tol = 1e-5;
+    let sampling = Sampling::adaptive(input.samples, tol);
+    let json = render_sampled(&sol, Method::Solve, &sampling, OutputFormat::Json, false).unwrap();
+    let out: Output = serde_json::from_str(&json).unwrap();
+    assert!(out.s.len() > input.samples, "refined: {}", out.s.len());
+    assert!(out.s.windows(2).all(|w| w[0] < w[1]));
+    assert_eq!((out.s[0], *out.s.last().unwrap()), (0.0, length));
+    let points = plane_points(&out);
+    let dense: Vec<(f64, [f64; 3])> = (0..=20_000)
+        .map(|i| {
+            let s = length * i as f64 / 20_000.0;
+            let p = sol.curve.eval(s).point;
+            (s, [p[0], p[1], 0.0])
+        })
+        .collect();
+    let worst = polyline_deviation(&out.s, &points, &dense);
+    assert!(worst < 1.5 * tol * length, "{worst:e}");
+    // Every sampled format takes the same vertices.
+    let obj = render_sampled(&sol, Method::Solve, &sampling, OutputFormat::Obj, false).unwrap();
+    assert_same_points(&read_obj(&obj), &points, length);
+    let dxf = render_sampled(&sol, Method::Solve, &sampling, OutputFormat::Dxf, false).unwrap();
+    assert_same_points(&read_dxf(&dxf), &points, length);
+    let csv = render_sampled(&sol, Method::Solve, &sampling, OutputFormat::Csv, false).unwrap();
+    assert_eq!(csv.lines().count(), out.s.len() + 1);
+}
+
+#[test]
+fn adaptive_sampling_meets_the_chord_tolerance_in_space() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/space-r6.toml"),
+    )
+    .unwrap();
+    let sol = march_space(&text);
+    let length = sol.curve.length();
+    let tol = 1e-6;
+    let sampling = Sampling::adaptive(11, tol);
+    let json =
+        render_space_sampled(&sol, Method::March, &sampling, OutputFormat::Json, false).unwrap();
+    let out: SpaceOutput = serde_json::from_str(&json).unwrap();
+    assert!(out.s.len() > 11, "refined: {}", out.s.len());
+    assert!(out.s.windows(2).all(|w| w[0] < w[1]));
+    let dense: Vec<(f64, [f64; 3])> = (0..=20_000)
+        .map(|i| {
+            let s = length * i as f64 / 20_000.0;
+            (s, sol.curve.eval(s).point.to_array())
+        })
+        .collect();
+    let worst = polyline_deviation(&out.s, &out.point, &dense);
+    assert!(worst < 1.5 * tol * length, "{worst:e}");
+    let dxf =
+        render_space_sampled(&sol, Method::March, &sampling, OutputFormat::Dxf, false).unwrap();
+    assert_same_points(&read_dxf(&dxf), &out.point, length);
+    let obj =
+        render_space_sampled(&sol, Method::March, &sampling, OutputFormat::Obj, false).unwrap();
+    assert_same_points(&read_obj(&obj), &out.point, length);
+}
+
+#[test]
+fn adaptive_sampling_keeps_the_uniform_samples_and_its_limits() {
+    let curve = Clothoid::r1();
+    // A loose tolerance keeps the uniform samples exactly.
+    let s = Sampling::adaptive(11, 0.5).plane_positions(&curve).unwrap();
+    assert_eq!(s, Sampling::uniform(11).plane_positions(&curve).unwrap());
+    // A tight one keeps them among its own.
+    let fine = Sampling::adaptive(11, 1e-4)
+        .plane_positions(&curve)
+        .unwrap();
+    assert!(fine.len() > 11 && s.iter().all(|v| fine.contains(v)));
+    for bad in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let e = Sampling::adaptive(11, bad)
+            .plane_positions(&curve)
+            .unwrap_err();
+        assert_key(&e, "chord_tolerance");
+    }
+    // Too fine for the vertex cap.
+    let e = Sampling::adaptive(11, 1e-14)
+        .plane_positions(&curve)
+        .unwrap_err();
+    assert_key(&e, "chord_tolerance");
+    let e = Sampling::adaptive(MAX_ADAPTIVE_VERTICES + 1, 0.1)
+        .positions(1.0, |s| [s, 0.0, 0.0])
+        .unwrap_err();
+    assert_key(&e, "chord_tolerance");
 }

@@ -8,7 +8,9 @@ use lath::fem::FemSolution;
 use lath::space::{SpaceCurve, SpaceProblem, SpaceSolution};
 use lath::{PlaneCurve, Solution};
 
+use crate::cad::{to_dxf, to_obj};
 use crate::output::{Method, Output, SpaceOutput};
+use crate::sampling::Sampling;
 use crate::svg::{to_svg, to_svg_space, SvgOptions};
 use crate::Error;
 
@@ -21,10 +23,15 @@ pub enum OutputFormat {
     Csv,
     /// [`to_svg`].
     Svg,
+    /// [`to_obj`]: Wavefront OBJ, the curve as a polyline.
+    Obj,
+    /// [`to_dxf`]: AutoCAD R12 ASCII DXF, the curve as a 3D polyline.
+    Dxf,
 }
 
 impl OutputFormat {
-    /// The format for a file name: `.json`, `.csv` or `.svg` (any case), else `None`.
+    /// The format for a file name: `.json`, `.csv`, `.svg`, `.obj` or `.dxf` (any case), else
+    /// `None`.
     pub fn from_path(path: &Path) -> Option<Self> {
         path.extension()?.to_str()?.parse().ok()
     }
@@ -32,22 +39,24 @@ impl OutputFormat {
 
 impl FromStr for OutputFormat {
     type Err = Error;
-    /// `json`, `csv` or `svg` (any case).
+    /// `json`, `csv`, `svg`, `obj` or `dxf` (any case).
     fn from_str(s: &str) -> Result<Self, Error> {
         match s.to_ascii_lowercase().as_str() {
             "json" => Ok(OutputFormat::Json),
             "csv" => Ok(OutputFormat::Csv),
             "svg" => Ok(OutputFormat::Svg),
+            "obj" => Ok(OutputFormat::Obj),
+            "dxf" => Ok(OutputFormat::Dxf),
             _ => Err(Error::input(
                 "format",
-                format!("unknown output format `{s}`: expected json, csv or svg"),
+                format!("unknown output format `{s}`: expected json, csv, svg, obj or dxf"),
             )),
         }
     }
 }
 
-/// Renders a solution in `format`, with `samples` samples (JSON, CSV; and the teeth of the
-/// SVG's curvature comb when `comb` is set).
+/// Renders a solution in `format`, with `samples` samples (JSON, CSV, OBJ, DXF; and the
+/// teeth of the SVG's curvature comb when `comb` is set).
 ///
 /// Refuses a result with non-finite numbers rather than write it.
 pub fn render<C: PlaneCurve>(
@@ -57,20 +66,44 @@ pub fn render<C: PlaneCurve>(
     format: OutputFormat,
     comb: bool,
 ) -> Result<String, Error> {
-    let output = Output::new(solution, method, samples);
+    render_sampled(solution, method, &Sampling::uniform(samples), format, comb)
+}
+
+/// Renders a solution in `format`, as [`render`] does, sampled as `sampling` says: uniformly,
+/// or adaptively to a chord tolerance, for JSON, CSV, OBJ and DXF alike. The SVG's Beziers
+/// are fitted to the curve itself; its comb has `sampling.samples` teeth.
+///
+/// Refuses a result with non-finite numbers rather than write it; an input error for
+/// `chord_tolerance` if the tolerance is not positive or needs too many vertices.
+pub fn render_sampled<C: PlaneCurve>(
+    solution: &Solution<C>,
+    method: Method,
+    sampling: &Sampling,
+    format: OutputFormat,
+    comb: bool,
+) -> Result<String, Error> {
+    let output = if format == OutputFormat::Svg {
+        Output::new(solution, method, sampling.samples)
+    } else {
+        let s = sampling.plane_positions(&solution.curve)?;
+        Output::at(solution, method, &s)
+    };
     if !output.is_finite() {
         return Err(Error::Output(
             "the result has non-finite numbers; nothing written".into(),
         ));
     }
+    let points = || -> Vec<[f64; 3]> { output.point.iter().map(|p| [p[0], p[1], 0.0]).collect() };
     match format {
         OutputFormat::Json => Ok(output.to_json()),
         OutputFormat::Csv => Ok(output.to_csv()),
+        OutputFormat::Obj => Ok(to_obj(&output.energy_kind, output.length, &points())),
+        OutputFormat::Dxf => Ok(to_dxf(&points())),
         OutputFormat::Svg => to_svg(
             &solution.curve,
             &SvgOptions {
                 comb,
-                comb_teeth: samples,
+                comb_teeth: sampling.samples,
                 ..SvgOptions::default()
             },
         ),
@@ -78,7 +111,7 @@ pub fn render<C: PlaneCurve>(
 }
 
 /// Renders a spatial solution in `format`, as [`render`] does: [`SpaceOutput`] as JSON or
-/// CSV, or the plan view as SVG ([`to_svg_space`]).
+/// CSV, the polyline as OBJ or DXF, or the plan view as SVG ([`to_svg_space`]).
 ///
 /// Refuses a result with non-finite numbers rather than write it.
 pub fn render_space<C: SpaceCurve>(
@@ -88,13 +121,28 @@ pub fn render_space<C: SpaceCurve>(
     format: OutputFormat,
     comb: bool,
 ) -> Result<String, Error> {
-    render_space_output(
-        &SpaceOutput::new(solution, method, samples),
-        &solution.curve,
-        samples,
-        format,
-        comb,
-    )
+    render_space_sampled(solution, method, &Sampling::uniform(samples), format, comb)
+}
+
+/// Renders a spatial solution in `format`, as [`render_space`] does, sampled as `sampling`
+/// says (as in [`render_sampled`]).
+pub fn render_space_sampled<C: SpaceCurve>(
+    solution: &SpaceSolution<C>,
+    method: Method,
+    sampling: &Sampling,
+    format: OutputFormat,
+    comb: bool,
+) -> Result<String, Error> {
+    let output = if format == OutputFormat::Svg {
+        SpaceOutput::new(solution, method, sampling.samples)
+    } else {
+        SpaceOutput::at(
+            solution,
+            method,
+            &sampling.space_positions(&solution.curve)?,
+        )
+    };
+    render_space_output(&output, &solution.curve, sampling.samples, format, comb)
 }
 
 /// Renders a finite element solution of `problem` in `format`, as [`render_space`] does, with
@@ -108,13 +156,25 @@ pub fn render_fem(
     format: OutputFormat,
     comb: bool,
 ) -> Result<String, Error> {
-    render_space_output(
-        &SpaceOutput::from_fem(solution, problem, samples),
-        &solution.curve,
-        samples,
-        format,
-        comb,
-    )
+    render_fem_sampled(solution, problem, &Sampling::uniform(samples), format, comb)
+}
+
+/// Renders a finite element solution of `problem` in `format`, as [`render_fem`] does,
+/// sampled as `sampling` says (as in [`render_sampled`]).
+pub fn render_fem_sampled(
+    solution: &FemSolution,
+    problem: &SpaceProblem,
+    sampling: &Sampling,
+    format: OutputFormat,
+    comb: bool,
+) -> Result<String, Error> {
+    let output = if format == OutputFormat::Svg {
+        SpaceOutput::from_fem(solution, problem, sampling.samples)
+    } else {
+        let s = sampling.space_positions(&solution.curve)?;
+        SpaceOutput::from_fem_at(solution, problem, &s)
+    };
+    render_space_output(&output, &solution.curve, sampling.samples, format, comb)
 }
 
 fn render_space_output<C: SpaceCurve>(
@@ -132,6 +192,8 @@ fn render_space_output<C: SpaceCurve>(
     match format {
         OutputFormat::Json => Ok(output.to_json()),
         OutputFormat::Csv => Ok(output.to_csv()),
+        OutputFormat::Obj => Ok(to_obj(&output.energy_kind, output.length, &output.point)),
+        OutputFormat::Dxf => Ok(to_dxf(&output.point)),
         OutputFormat::Svg => to_svg_space(
             curve,
             &SvgOptions {
