@@ -483,7 +483,7 @@ mod tests {
         x[..ctrl.len()].copy_from_slice(&ctrl);
         let mut jac = vec![0.0; n * n];
         let ev = sys.eval(&x, Some(&mut jac));
-        eprintln!("energy of the fitted exact curve {}", ev.energy);
+        assert!(ev.energy.is_finite());
         let mut worst = 0.0f64;
         for j in 0..n {
             let h = 1e-6;
@@ -495,10 +495,7 @@ mod tests {
             for i in 0..n {
                 let fd = (rp[i] - rm[i]) / (2.0 * h);
                 let d = (fd - jac[i * n + j]).abs() / (1.0 + fd.abs());
-                if d > worst {
-                    worst = d;
-                    eprintln!("i {i} j {j} fd {fd} jac {}", jac[i * n + j]);
-                }
+                worst = worst.max(d);
             }
         }
         // gradient of the energy against the residual rows (no multipliers, no torque)
