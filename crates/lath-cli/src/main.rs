@@ -29,6 +29,7 @@
 #![forbid(unsafe_code)]
 
 use std::fmt;
+use std::io::IsTerminal;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -349,8 +350,21 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         .filter(|(_, l)| !l.trim().is_empty())
         .map(|(i, l)| (i + 1, l))
         .collect();
-    let results: Vec<Result<String, String>> =
-        lines.par_iter().map(|(_, l)| batch_line(l)).collect();
+    // A progress bar on standard error when it is a terminal; nothing otherwise.
+    let progress = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(lines.len() as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let results: Vec<Result<String, String>> = lines
+        .par_iter()
+        .map(|(_, l)| {
+            let r = batch_line(l);
+            progress.inc(1);
+            r
+        })
+        .collect();
+    progress.finish_and_clear();
     let mut out = String::new();
     let mut failed = 0;
     for ((n, _), r) in lines.iter().zip(results) {
