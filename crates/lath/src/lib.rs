@@ -23,6 +23,13 @@
 //!   ([`MarchProblem`]) with an explicit high-order Runge-Kutta method.
 //!
 //! Both return a [`Solution`] whose curve implements [`PlaneCurve`].
+//!
+//! In space ([`space`]), curves are described in a natural (parallel transport) frame, which
+//! stays defined where `kappa = 0`:
+//! - [`space::march`]: the spatial equilibrium equations from complete start data, with the
+//!   constant torque `mu`;
+//! - [`fem`]: the paper's finite element method, uniform B-splines of degree 3 to 5 on the
+//!   curve, inextensibility by Lagrange multipliers, Newton on the KKT system.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
