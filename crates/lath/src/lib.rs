@@ -17,16 +17,16 @@
 //! and `M(s) = M(0) - (r(s) - r(0)) x F`. For order `n`, `M = (-1)^n beta d^(2n) kappa/ds^(2n)`.
 //!
 //! Two ways to compute a plane curve:
-//! - [`solve`]: the two-point boundary value problem ([`PlaneProblem`]) by Chebyshev spectral
+//! - [`solve`](fn@solve): the two-point boundary value problem ([`PlaneProblem`]) by Chebyshev spectral
 //!   collocation in integral form, the unknown force and moment found in the same Newton solve;
-//! - [`march`]: integration of the equilibrium equations from complete start data
+//! - [`march`](fn@march): integration of the equilibrium equations from complete start data
 //!   ([`MarchProblem`]) with an explicit high-order Runge-Kutta method.
 //!
 //! Both return a [`Solution`] whose curve implements [`PlaneCurve`].
 //!
 //! In space ([`space`]), curves are described in a natural (parallel transport) frame, which
 //! stays defined where `kappa = 0`:
-//! - [`space::march`]: the spatial equilibrium equations from complete start data, with the
+//! - [`space::march`](mod@space::march): the spatial equilibrium equations from complete start data, with the
 //!   constant torque `mu`;
 //! - [`fem`]: the paper's finite element method, uniform B-splines of degree 3 to 5 on the
 //!   curve, inextensibility by Lagrange multipliers, Newton on the KKT system.
