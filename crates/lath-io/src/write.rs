@@ -88,11 +88,7 @@ pub fn render_sampled<C: PlaneCurve>(
         let s = sampling.plane_positions(&solution.curve)?;
         Output::at(solution, method, &s)
     };
-    if !output.is_finite() {
-        return Err(Error::Output(
-            "the result has non-finite numbers; nothing written".into(),
-        ));
-    }
+    finite(output.is_finite())?;
     let points = || -> Vec<[f64; 3]> { output.point.iter().map(|p| [p[0], p[1], 0.0]).collect() };
     match format {
         OutputFormat::Json => Ok(output.to_json()),
@@ -184,11 +180,7 @@ fn render_space_output<C: SpaceCurve>(
     format: OutputFormat,
     comb: bool,
 ) -> Result<String, Error> {
-    if !output.is_finite() {
-        return Err(Error::Output(
-            "the result has non-finite numbers; nothing written".into(),
-        ));
-    }
+    finite(output.is_finite())?;
     match format {
         OutputFormat::Json => Ok(output.to_json()),
         OutputFormat::Csv => Ok(output.to_csv()),
@@ -202,6 +194,17 @@ fn render_space_output<C: SpaceCurve>(
                 ..SvgOptions::default()
             },
         ),
+    }
+}
+
+/// A result with non-finite numbers is refused rather than written.
+fn finite(is_finite: bool) -> Result<(), Error> {
+    if is_finite {
+        Ok(())
+    } else {
+        Err(Error::Output(
+            "the result has non-finite numbers; nothing written".into(),
+        ))
     }
 }
 

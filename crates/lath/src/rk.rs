@@ -408,6 +408,34 @@ pub(crate) fn tolerance(tol: f64) -> Result<f64, crate::Error> {
     }
 }
 
+/// The nondimensional scaling of a march of order `n` over length `l` with stiffness `beta`:
+/// `L^-k` for `k <= N_DERIV` (derivatives) and the load scale `L^(2n+1) / beta`; a numerical
+/// error where they over- or underflow.
+pub(crate) fn scaling(
+    l: f64,
+    beta: f64,
+    n: usize,
+) -> Result<([f64; crate::N_DERIV + 1], f64), crate::Error> {
+    let mut inv_pow = [0.0; crate::N_DERIV + 1];
+    for (k, p) in inv_pow.iter_mut().enumerate() {
+        *p = l.powi(-(k as i32));
+    }
+    let scale = l.powi(2 * n as i32 + 1) / beta;
+    if scale.is_normal() && inv_pow.iter().all(|p| p.is_normal()) {
+        Ok((inv_pow, scale))
+    } else {
+        Err(crate::Error::Numerical {
+            reason: format!(
+                "length {l} and stiffness {beta} are out of range for the nondimensional \
+                 scaling (L^{} / beta = {scale:e})",
+                2 * n + 1
+            ),
+            iterations: 0,
+            residual: 0.0,
+        })
+    }
+}
+
 /// A failed [`integrate`]: why, and how far it got.
 pub(crate) struct Stopped {
     /// Why.

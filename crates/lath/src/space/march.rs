@@ -515,22 +515,8 @@ pub fn march(
     let energy = problem.energy;
     let n = order(energy);
     let (l, beta) = (problem.length, problem.stiffness);
-    let mut inv_pow = [0.0; N_DERIV + 1];
-    for (k, p) in inv_pow.iter_mut().enumerate() {
-        *p = l.powi(-(k as i32));
-    }
-    let scale = l.powi(2 * n as i32 + 1) / beta;
-    if !(scale.is_normal() && inv_pow.iter().all(|p| p.is_normal())) {
-        return Err(numerical(
-            format!(
-                "length {l} and stiffness {beta} are out of range for the nondimensional \
-                 scaling (L^{} / beta = {scale:e})",
-                2 * n + 1
-            ),
-            0,
-            0.0,
-        ));
-    }
+    // L^-k for the derivatives, and the load scale L^(2n+1) / beta
+    let (inv_pow, scale) = rk::scaling(l, beta, n)?;
     let scaled = |v: DVec3, factor: f64| {
         DVec3::from_array(
             v.to_array()
