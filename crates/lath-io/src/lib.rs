@@ -15,6 +15,8 @@
 //!   ([`to_dxf`]).
 //! - [`svg`]: the curve (a 3D curve's plan view) drawn as fitted cubic Beziers, optionally
 //!   with a curvature comb.
+//! - [`plot`]: figures (panels of curves and profiles, with axes and legends) as SVG or
+//!   PNG, and the figures of `lath plot` ([`plot::curve_figure`], [`plot::space_figure`]).
 //! - [`mod@write`]: choosing a format ([`OutputFormat`], [`render`]) and atomic file writes
 //!   ([`write_atomic`]).
 //!
@@ -47,6 +49,7 @@
 pub mod cad;
 mod error;
 pub mod output;
+pub mod plot;
 pub mod problem;
 pub mod sampling;
 pub mod svg;

@@ -1,0 +1,569 @@
+//! The figures of `lath plot`: a result's curve (or, in 3D, its plan, elevation and
+//! isometric views) with an optional curvature comb, and its profiles against arc length.
+
+use super::figure::{Color, Figure, Line, Markers, Panel, Segments};
+use super::PlotError;
+use crate::output::{Output, SpaceOutput};
+
+/// What `lath plot` draws besides the curve, and how large.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlotOptions {
+    /// Draw a curvature comb on the curve views: teeth along the normal, on the convex side
+    /// (away from the centre of curvature; in 3D along `-K`), of length `scale * kappa` with
+    /// the largest tooth 15% of the curve's extent, the tips joined by the comb's outline.
+    pub comb: bool,
+    /// Most teeth of the comb (at least 2): every sample if there are no more, else samples
+    /// evenly spread over them.
+    pub comb_teeth: usize,
+    /// Size of each panel in pixels.
+    pub panel_size: (u32, u32),
+}
+
+impl Default for PlotOptions {
+    fn default() -> Self {
+        PlotOptions {
+            comb: false,
+            comb_teeth: 101,
+            panel_size: (480, 360),
+        }
+    }
+}
+
+/// The largest comb tooth as a fraction of the curve's extent.
+pub const COMB_FRACTION: f64 = 0.15;
+
+/// A number for a caption: 6 significant digits, scientific notation outside `[1e-3, 1e5)`,
+/// `n/a` if not finite.
+fn num(v: f64) -> String {
+    if !v.is_finite() {
+        return "n/a".into();
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-3..1e5).contains(&a) {
+        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        };
+        s.replace('-', "\u{2212}")
+    } else {
+        format!("{v:.4e}").replace('-', "\u{2212}")
+    }
+}
+
+fn vector(v: &[f64]) -> String {
+    let parts: Vec<String> = v.iter().map(|&x| num(x)).collect();
+    format!("({})", parts.join(", "))
+}
+
+/// Checks that every series has as many values as `s`, and that there are at least 2.
+fn check_lengths(n: usize, series: &[(&str, usize)]) -> Result<(), PlotError> {
+    if n < 2 {
+        return Err(PlotError::Invalid(format!(
+            "s: a plot needs at least 2 samples, the result has {n}"
+        )));
+    }
+    for (name, len) in series {
+        if *len != n {
+            return Err(PlotError::Invalid(format!(
+                "{name}: {len} values for {n} samples of s"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The first non-finite value of the named series, as `name[i]`.
+fn first_non_finite<'a>(
+    series: impl IntoIterator<Item = (&'a str, Vec<f64>)>,
+) -> Result<(), PlotError> {
+    for (name, values) in series {
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(PlotError::NonFinite {
+                panel: "data".into(),
+                what: format!("{name}[{i}]"),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Indices of at most `m` samples of `n`, evenly spread, both ends included.
+fn comb_indices(n: usize, m: usize) -> Vec<usize> {
+    let m = m.clamp(2, n.max(2)).min(n);
+    if m == n {
+        return (0..n).collect();
+    }
+    (0..m)
+        .map(|k| ((k as f64) * (n - 1) as f64 / (m - 1) as f64).round() as usize)
+        .collect()
+}
+
+/// Where a series changes sign between samples, by linear interpolation: the parameters
+/// `i + t` (`t` in `[0, 1)`) of the crossings.
+fn sign_changes(values: &[f64]) -> Vec<(usize, f64)> {
+    let kmax = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // Round-off about zero is no inflection.
+    let tiny = 1e-9 * kmax;
+    let mut out = Vec::new();
+    let mut last: Option<(usize, f64)> = None;
+    for (i, &v) in values.iter().enumerate() {
+        if v.abs() <= tiny {
+            continue;
+        }
+        if let Some((j, u)) = last {
+            if u.signum() != v.signum() {
+                // The crossing between samples j and i (adjacent unless zeros lie between).
+                let t = u / (u - v);
+                let at = j as f64 + t * (i - j) as f64;
+                out.push((at.floor() as usize, at.fract()));
+            }
+        }
+        last = Some((i, v));
+    }
+    out
+}
+
+fn lerp2(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
+    [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+}
+
+/// A profile panel: `values` against `s`, with the zero line.
+fn profile(title: &str, y_label: &str, s: &[f64], values: &[f64], color: Color) -> Panel {
+    let mut panel = Panel::new(title, "arc length s", y_label);
+    panel.lines.push(zero_line(s));
+    let mut line = Line::new(s.iter().zip(values).map(|(&s, &v)| [s, v]).collect(), color);
+    line.width = 2.0;
+    panel.lines.push(line);
+    panel
+}
+
+fn zero_line(s: &[f64]) -> Line {
+    let mut zero = Line::new(vec![[s[0], 0.0], [s[s.len() - 1], 0.0]], Color::GREY);
+    zero.width = 1.0;
+    zero
+}
+
+fn extent(points: impl Iterator<Item = [f64; 2]>) -> f64 {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in points {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    (hi[0] - lo[0]).max(hi[1] - lo[1]).max(0.0)
+}
+
+/// The figure of a plane result: the curve (equal scales; its start marked, inflections
+/// where `kappa` changes sign, and with `options.comb` the curvature comb), and the profiles
+/// of `kappa`, `kappa'` and the moment `M` against arc length. The title names the method and
+/// energy; the caption gives the convergence report, energy, force and `M(0)`.
+///
+/// Fails on series of different lengths, fewer than 2 samples, or non-finite data (the
+/// report's residual and error estimate may be unknown: they are printed `n/a`).
+pub fn curve_figure(out: &Output, options: PlotOptions) -> Result<Figure, PlotError> {
+    let n = out.s.len();
+    check_lengths(
+        n,
+        &[
+            ("point", out.point.len()),
+            ("tangent", out.tangent.len()),
+            ("angle", out.angle.len()),
+            ("curvature", out.curvature.len()),
+            ("curvature_rate", out.curvature_rate.len()),
+            ("moment", out.moment.len()),
+        ],
+    )?;
+    first_non_finite([
+        ("length", vec![out.length]),
+        ("s", out.s.clone()),
+        ("point", out.point.iter().flatten().copied().collect()),
+        ("tangent", out.tangent.iter().flatten().copied().collect()),
+        ("curvature", out.curvature.clone()),
+        ("curvature_rate", out.curvature_rate.clone()),
+        ("moment", out.moment.clone()),
+    ])?;
+
+    let mut curve = Panel::new("curve", "x", "y");
+    curve.equal_aspect = true;
+    curve.legend = true;
+    if options.comb {
+        let size = extent(out.point.iter().copied());
+        let size = if size > 0.0 { size } else { out.length };
+        let kmax = out.curvature.iter().fold(0.0f64, |m, k| m.max(k.abs()));
+        if kmax > 0.0 {
+            let scale = COMB_FRACTION * size / kmax;
+            let mut teeth = Vec::new();
+            for i in comb_indices(n, options.comb_teeth) {
+                let p = out.point[i];
+                let [tx, ty] = out.tangent[i];
+                // The left normal (-ty, tx) points to the centre of curvature where kappa > 0.
+                let d = scale * out.curvature[i];
+                teeth.push([p, [p[0] + ty * d, p[1] - tx * d]]);
+            }
+            let mut outline = Line::new(teeth.iter().map(|t| t[1]).collect(), Color::RED);
+            outline.width = 1.0;
+            curve.lines.push(outline);
+            curve.segments.push(
+                Segments::new(teeth, Color::RED).with_label(format!("comb: {} κ", num(scale))),
+            );
+        }
+    }
+    let mut line = Line::new(out.point.clone(), Color::BLACK).with_label("curve");
+    line.width = 2.0;
+    curve.lines.push(line);
+    curve
+        .markers
+        .push(Markers::new(vec![out.point[0]], Color::GREEN).with_label("start, s = 0"));
+
+    let mut kappa = profile("curvature κ", "κ", &out.s, &out.curvature, Color::BLUE);
+    let inflections = sign_changes(&out.curvature);
+    if !inflections.is_empty() {
+        let at = |i: usize, t: f64| {
+            let j = (i + 1).min(n - 1);
+            (
+                lerp2(out.point[i], out.point[j], t),
+                out.s[i] + t * (out.s[j] - out.s[i]),
+            )
+        };
+        let (points, s): (Vec<[f64; 2]>, Vec<f64>) =
+            inflections.iter().map(|&(i, t)| at(i, t)).unzip();
+        curve
+            .markers
+            .push(Markers::new(points, Color::ORANGE).with_label("inflection, κ = 0"));
+        kappa.markers.push(Markers::new(
+            s.iter().map(|&s| [s, 0.0]).collect(),
+            Color::ORANGE,
+        ));
+    }
+    let rate = profile(
+        "curvature rate κ′",
+        "κ′ = dκ/ds",
+        &out.s,
+        &out.curvature_rate,
+        Color::BLUE,
+    );
+    let moment = profile("moment M", "M", &out.s, &out.moment, Color::RED);
+
+    let mut caption = vec![
+        report_line(
+            out.converged,
+            out.iterations,
+            out.residual,
+            out.error_estimate,
+            out.nodes,
+        ),
+        format!(
+            "energy {}, stiffness β = {}, force F = {}, moment M(0) = {}",
+            num(out.energy),
+            num(out.stiffness),
+            vector(&out.force),
+            num(out.moment0)
+        ),
+    ];
+    caption.extend(out.notes.iter().take(4).map(|n| format!("note: {n}")));
+    Ok(Figure {
+        title: Some(format!(
+            "lath {}: {} energy, L = {}, {} samples",
+            out.method.name(),
+            out.energy_kind,
+            num(out.length),
+            n
+        )),
+        caption,
+        panels: vec![curve, kappa, rate, moment],
+        columns: 2,
+        panel_size: options.panel_size,
+    })
+}
+
+fn report_line(
+    converged: bool,
+    iterations: usize,
+    residual: f64,
+    error_estimate: f64,
+    nodes: usize,
+) -> String {
+    format!(
+        "converged: {}, iterations {iterations}, residual {}, error estimate {}, nodes {nodes}",
+        if converged { "yes" } else { "NO" },
+        num(residual),
+        num(error_estimate)
+    )
+}
+
+/// A view of a spatial curve: the plane coordinates of a point.
+type Projection = fn([f64; 3]) -> [f64; 2];
+
+const SQRT2: f64 = std::f64::consts::SQRT_2;
+
+/// The isometric view from `(1, -1, 1)`: `u = (x + y)/√2`, `v = (2z - x + y)/√6` (z up, x
+/// to the lower right, y to the upper right).
+fn isometric(p: [f64; 3]) -> [f64; 2] {
+    [
+        (p[0] + p[1]) / SQRT2,
+        (2.0 * p[2] - p[0] + p[1]) / 6f64.sqrt(),
+    ]
+}
+
+/// The figure of a spatial result: plan (`x`, `y`), elevation (`x`, `z`) and isometric views
+/// (equal scales; start marked; with `options.comb` the comb of `-K` projected), and the
+/// profiles of `kappa`, `kappa'`, `tau` (broken where it is undefined), `kappa tau` and the
+/// moment's components and magnitude against arc length. Title and caption as
+/// [`curve_figure`]'s, with the torque.
+pub fn space_figure(out: &SpaceOutput, options: PlotOptions) -> Result<Figure, PlotError> {
+    let n = out.s.len();
+    check_lengths(
+        n,
+        &[
+            ("point", out.point.len()),
+            ("tangent", out.tangent.len()),
+            ("curvature", out.curvature.len()),
+            ("curvature_vector", out.curvature_vector.len()),
+            ("curvature_rate", out.curvature_rate.len()),
+            ("torsion", out.torsion.len()),
+            ("curvature_torsion", out.curvature_torsion.len()),
+            ("moment", out.moment.len()),
+        ],
+    )?;
+    first_non_finite([
+        ("length", vec![out.length]),
+        ("s", out.s.clone()),
+        ("point", out.point.iter().flatten().copied().collect()),
+        ("curvature", out.curvature.clone()),
+        (
+            "curvature_vector",
+            out.curvature_vector.iter().flatten().copied().collect(),
+        ),
+        ("curvature_rate", out.curvature_rate.clone()),
+        ("torsion", out.torsion.iter().flatten().copied().collect()),
+        ("curvature_torsion", out.curvature_torsion.clone()),
+        ("moment", out.moment.iter().flatten().copied().collect()),
+    ])?;
+
+    // The comb in space: teeth from r to r - scale K.
+    let teeth: Vec<[[f64; 3]; 2]> = if options.comb {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for p in &out.point {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let size = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+        let size = if size > 0.0 { size } else { out.length };
+        let kmax = out.curvature.iter().fold(0.0f64, |m, &k| m.max(k));
+        if kmax > 0.0 {
+            let scale = COMB_FRACTION * size / kmax;
+            comb_indices(n, options.comb_teeth)
+                .into_iter()
+                .map(|i| {
+                    let (p, k) = (out.point[i], out.curvature_vector[i]);
+                    [p, [0, 1, 2].map(|c| p[c] - scale * k[c])]
+                })
+                .collect()
+        } else {
+            Vec::new()
+        }
+    } else {
+        Vec::new()
+    };
+
+    let view = |title: &str, x: &str, y: &str, project: Projection| {
+        let mut panel = Panel::new(title, x, y);
+        panel.equal_aspect = true;
+        if !teeth.is_empty() {
+            let tips: Vec<[f64; 2]> = teeth.iter().map(|t| project(t[1])).collect();
+            let mut outline = Line::new(tips, Color::RED);
+            outline.width = 1.0;
+            panel.lines.push(outline);
+            panel.segments.push(Segments::new(
+                teeth
+                    .iter()
+                    .map(|t| [project(t[0]), project(t[1])])
+                    .collect(),
+                Color::RED,
+            ));
+        }
+        let mut line = Line::new(
+            out.point.iter().map(|&p| project(p)).collect(),
+            Color::BLACK,
+        );
+        line.width = 2.0;
+        panel.lines.push(line);
+        panel
+            .markers
+            .push(Markers::new(vec![project(out.point[0])], Color::GREEN));
+        panel
+    };
+    let plan = view("plan (from +z)", "x", "y", |p| [p[0], p[1]]);
+    let elevation = view("elevation (from −y)", "x", "z", |p| [p[0], p[2]]);
+    let mut iso = view(
+        "isometric (from (1, −1, 1))",
+        "u = (x + y)/√2",
+        "v = (2z − x + y)/√6",
+        isometric,
+    );
+    // An axis triad at the lower corner of the curve's bounding box.
+    {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for p in &out.point {
+            for k in 0..3 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        let size = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+        let size = if size > 0.0 { size } else { out.length };
+        let arm = 0.2 * size;
+        let o = isometric(lo);
+        for (k, (name, color)) in [("x", Color::RED), ("y", Color::GREEN), ("z", Color::BLUE)]
+            .into_iter()
+            .enumerate()
+        {
+            let mut tip = lo;
+            tip[k] += arm;
+            let mut axis = Segments::new(vec![[o, isometric(tip)]], color).with_label(name);
+            axis.width = 2.0;
+            iso.segments.push(axis);
+        }
+        iso.legend = true;
+    }
+
+    let kappa = profile("curvature κ", "κ", &out.s, &out.curvature, Color::BLUE);
+    let rate = profile(
+        "curvature rate κ′",
+        "κ′ = dκ/ds",
+        &out.s,
+        &out.curvature_rate,
+        Color::BLUE,
+    );
+    let mut torsion = Panel::new("torsion τ (none where κ = 0)", "arc length s", "τ");
+    torsion.lines.push(zero_line(&out.s));
+    let mut run: Vec<[f64; 2]> = Vec::new();
+    for (i, tau) in out.torsion.iter().enumerate() {
+        match tau {
+            Some(t) => run.push([out.s[i], *t]),
+            None => {
+                if !run.is_empty() {
+                    torsion.lines.push(torsion_line(std::mem::take(&mut run)));
+                }
+            }
+        }
+    }
+    if !run.is_empty() {
+        torsion.lines.push(torsion_line(run));
+    }
+    let kt = profile("κτ", "κτ", &out.s, &out.curvature_torsion, Color::BLUE);
+    let mut moment = Panel::new("moment M", "arc length s", "M");
+    moment.legend = true;
+    moment.lines.push(zero_line(&out.s));
+    for (k, (name, color)) in [
+        ("Mx", Color::RED),
+        ("My", Color::GREEN),
+        ("Mz", Color::BLUE),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let points = out
+            .s
+            .iter()
+            .zip(&out.moment)
+            .map(|(&s, m)| [s, m[k]])
+            .collect();
+        let mut line = Line::new(points, color).with_label(name);
+        line.width = 2.0;
+        moment.lines.push(line);
+    }
+    let magnitude = out
+        .s
+        .iter()
+        .zip(&out.moment)
+        .map(|(&s, m)| [s, (m[0] * m[0] + m[1] * m[1] + m[2] * m[2]).sqrt()])
+        .collect();
+    let mut line = Line::new(magnitude, Color::BLACK).with_label("|M|");
+    line.dashed = true;
+    moment.lines.push(line);
+
+    let mut caption = vec![
+        report_line(
+            out.converged,
+            out.iterations,
+            out.residual,
+            out.error_estimate,
+            out.nodes,
+        ),
+        format!(
+            "energy {}, stiffness β = {}, force F = {}, torque μ = {}, moment M(0) = {}",
+            num(out.energy),
+            num(out.stiffness),
+            vector(&out.force),
+            num(out.torque),
+            vector(&out.moment0)
+        ),
+    ];
+    if let Some(e) = out.max_stretch_error {
+        caption.push(format!("largest stretch error {}", num(e)));
+    }
+    caption.extend(out.notes.iter().take(4).map(|n| format!("note: {n}")));
+    Ok(Figure {
+        title: Some(format!(
+            "lath {}: {} energy, L = {}, {} samples (3D)",
+            out.method.name(),
+            out.energy_kind,
+            num(out.length),
+            n
+        )),
+        caption,
+        panels: vec![plan, elevation, iso, kappa, rate, torsion, kt, moment],
+        columns: 3,
+        panel_size: options.panel_size,
+    })
+}
+
+fn torsion_line(points: Vec<[f64; 2]>) -> Line {
+    let mut line = Line::new(points, Color::BLUE);
+    line.width = 2.0;
+    line
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sign_changes_interpolate_and_ignore_round_off() {
+        assert_eq!(sign_changes(&[1.0, -1.0]), vec![(0, 0.5)]);
+        assert_eq!(sign_changes(&[1.0, 0.0, -3.0]), vec![(0, 0.5)]);
+        assert_eq!(sign_changes(&[1.0, 1e-18, -1e-18, 2.0]), vec![]);
+        assert_eq!(
+            sign_changes(&[3.0, -1.0, -1.0, 1.0]),
+            vec![(0, 0.75), (2, 0.5)]
+        );
+    }
+
+    #[test]
+    fn comb_indices_spread_over_the_samples() {
+        assert_eq!(comb_indices(5, 101), vec![0, 1, 2, 3, 4]);
+        assert_eq!(comb_indices(201, 3), vec![0, 100, 200]);
+        assert_eq!(comb_indices(3, 0), vec![0, 2]);
+    }
+
+    #[test]
+    fn caption_numbers() {
+        assert_eq!(num(5407.92016402), "5407.92");
+        assert_eq!(num(-0.34594732), "\u{2212}0.345947");
+        assert_eq!(num(1e-12), "1.0000e\u{2212}12");
+        assert_eq!(num(f64::NAN), "n/a");
+        assert_eq!(num(1.0), "1");
+    }
+}
