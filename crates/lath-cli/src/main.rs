@@ -4,6 +4,7 @@
 //! lath solve FILE [--format json|csv|svg|obj|dxf] [-o OUT] [--comb] [--chord-tolerance TOL]
 //! lath march FILE [--format json|csv|svg|obj|dxf] [-o OUT] [--comb] [--chord-tolerance TOL]
 //! lath batch FILE.jsonl [-o OUT]                              one JSON problem per line
+//! lath plot FILE [-o OUT.svg|OUT.png] [--comb]                 a figure of a result
 //! ```
 //!
 //! `solve` solves a boundary value problem, `march` marches from start data. Formats: JSON
@@ -22,6 +23,12 @@
 //! with `method = "fem"`, `error_estimate = null` and `max_stretch_error`. Where Newton does
 //! not converge from the solver's default guess and there is a torque, `lath solve` continues
 //! in the torque from 0 (noted in the output).
+//!
+//! `lath plot` draws a result (a JSON output of `lath solve`/`lath march`, plane or 3D) or a
+//! problem file (solved or marched first, as `lath batch` decides): the curve (3D: plan,
+//! elevation and isometric views), with `--comb` its curvature comb, and the profiles of
+//! kappa, kappa', tau (3D) and the moment against arc length (`lath_io::plot`). SVG by default
+//! and on standard output without `-o`; PNG for `-o *.png`.
 //!
 //! Exit status: 0 success; 1 the computation failed (no curve is printed) or an output could
 //! not be written, or in a batch any line failed; 2 bad input, with one line
@@ -66,6 +73,23 @@ enum Command {
     March(RunArgs),
     /// Solve or march one JSON problem per line; one JSON result per line, in order.
     Batch(BatchArgs),
+    /// Draw a result or a problem's solution: the curve (3D: plan, elevation, isometric) and
+    /// its kappa, kappa', tau and moment against arc length, as SVG or PNG.
+    Plot(PlotArgs),
+}
+
+#[derive(Args)]
+struct PlotArgs {
+    /// A JSON result of `lath solve`/`lath march` (plane or 3D), or a problem file (.toml or
+    /// .json; solved or marched first); - for JSON on standard input.
+    file: PathBuf,
+    /// Write to this file (atomically): *.svg or *.png; without it (or -), SVG on standard
+    /// output.
+    #[arg(short, long, value_name = "OUT")]
+    output: Option<PathBuf>,
+    /// Draw the curvature comb on the curve views.
+    #[arg(long)]
+    comb: bool,
 }
 
 #[derive(Args)]
@@ -170,6 +194,7 @@ fn main() -> ExitCode {
         Command::Solve(args) => run(&args, Method::Solve),
         Command::March(args) => run(&args, Method::March),
         Command::Batch(args) => batch(&args),
+        Command::Plot(args) => plot(&args),
     };
     match result {
         Ok(code) => code,
@@ -391,4 +416,106 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     } else {
         Ok(ExitCode::SUCCESS)
     }
+}
+
+/// An image format of `lath plot`.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum PlotFormat {
+    Svg,
+    Png,
+}
+
+fn plot(args: &PlotArgs) -> anyhow::Result<ExitCode> {
+    use lath_io::plot::{curve_figure, space_figure, PlotOptions};
+    use lath_io::AnyOutput;
+
+    let format =
+        match args.output.as_deref().filter(|p| p.as_os_str() != "-") {
+            None => PlotFormat::Svg,
+            Some(out) => {
+                let ext = out
+                    .extension()
+                    .and_then(|e| e.to_str())
+                    .map(str::to_ascii_lowercase);
+                match ext.as_deref() {
+                    Some("svg") => PlotFormat::Svg,
+                    Some("png") => PlotFormat::Png,
+                    _ => return Err(bad(
+                        out,
+                        "cannot tell the image format from the extension: name it *.svg or *.png",
+                    )),
+                }
+            }
+        };
+    let file = &args.file;
+    let text = lath_io::read_text(file).map_err(|e| read_error(file, e))?;
+    let input_format = lath_io::InputFormat::from_path(file).map_err(|e| read_error(file, e))?;
+    // A result from a file: its faults are bad input. A computed one: they are failures.
+    let (output, from_file) =
+        if input_format == lath_io::InputFormat::Json && lath_io::looks_like_output(&text) {
+            let output = lath_io::parse_output(&text).map_err(|e| read_error(file, e))?;
+            if !output.is_finite() {
+                return Err(bad(
+                    file,
+                    "the result has non-finite numbers (null): nothing to plot",
+                ));
+            }
+            (output, true)
+        } else {
+            let input = lath_io::parse_any(&text, input_format).map_err(|e| read_error(file, e))?;
+            (compute(file, input)?, false)
+        };
+    let options = PlotOptions {
+        comb: args.comb,
+        ..PlotOptions::default()
+    };
+    let figure = match &output {
+        AnyOutput::Plane(o) => curve_figure(o, options),
+        AnyOutput::Space(o) => space_figure(o, options),
+    };
+    let drawn = figure.and_then(|f| match format {
+        PlotFormat::Svg => f.to_svg().map(String::into_bytes),
+        PlotFormat::Png => f.to_png(),
+    });
+    let bytes = match drawn {
+        Ok(bytes) => bytes,
+        Err(e) if from_file => return Err(bad(file, e)),
+        Err(e) => anyhow::bail!("{}: cannot plot the result: {e}", file.display()),
+    };
+    emit(args.output.as_deref(), &bytes)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Solves or marches a problem as `lath solve` or `lath march` would, with the problem's
+/// samples; a result with non-finite numbers is a failure.
+fn compute(file: &Path, input: ProblemInput) -> anyhow::Result<lath_io::AnyOutput> {
+    use lath_io::AnyOutput;
+    let output = match input {
+        ProblemInput::Solve(i) => {
+            let sol = lath::solve(&i.problem, &i.params())
+                .map_err(|e| core_error(file, Method::Solve, e))?;
+            AnyOutput::Plane(Output::new(&sol, Method::Solve, i.samples))
+        }
+        ProblemInput::March(i) => {
+            let sol = lath::march(&i.problem, &i.params())
+                .map_err(|e| core_error(file, Method::March, e))?;
+            AnyOutput::Plane(Output::new(&sol, Method::March, i.samples))
+        }
+        ProblemInput::SpaceSolve(i) => {
+            let sol = solve_space(&i).map_err(|e| core_error(file, Method::Fem, e))?;
+            AnyOutput::Space(SpaceOutput::from_fem(&sol, &i.problem, i.samples))
+        }
+        ProblemInput::SpaceMarch(i) => {
+            let sol = lath::space::march(&i.problem, &i.params())
+                .map_err(|e| core_error(file, Method::March, e))?;
+            AnyOutput::Space(SpaceOutput::new(&sol, Method::March, i.samples))
+        }
+    };
+    if !output.is_finite() {
+        anyhow::bail!(
+            "{}: the result has non-finite numbers; nothing plotted",
+            file.display()
+        );
+    }
+    Ok(output)
 }

@@ -9,6 +9,7 @@
 //! - [`output`]: a solution as data ([`Output`], 3D [`SpaceOutput`], also of the finite
 //!   element solver: [`SpaceOutput::from_fem`]), written as JSON (the contract for other
 //!   tools) or CSV.
+//! - [`result_file`]: a JSON result read back ([`parse_output`], [`AnyOutput`]).
 //! - [`mod@sampling`]: uniform samples, or adaptive ones to a chord tolerance ([`Sampling`]),
 //!   for every sampled format.
 //! - [`cad`]: the curve as a polyline, Wavefront OBJ ([`to_obj`]) or AutoCAD R12 DXF
@@ -51,6 +52,7 @@ mod error;
 pub mod output;
 pub mod plot;
 pub mod problem;
+pub mod result_file;
 pub mod sampling;
 pub mod svg;
 pub mod write;
@@ -64,6 +66,7 @@ pub use problem::{
     AnySolve, InputFormat, MarchInput, ProblemInput, SolveInput, SpaceMarchInput, SpaceSolveInput,
     DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_ELEMENTS, MAX_SAMPLES,
 };
+pub use result_file::{looks_like_output, parse_output, AnyOutput};
 pub use sampling::{check_chord_tolerance, Sampling, MAX_ADAPTIVE_VERTICES};
 pub use svg::{fit_curve, to_svg, to_svg_space, FitCurve, SvgOptions};
 pub use write::{
