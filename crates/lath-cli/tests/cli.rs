@@ -1571,3 +1571,165 @@ fn bad_chord_tolerance_exits_2_naming_it() {
     );
     assert!(entries(dir.path()).is_empty());
 }
+
+// ---------------------------------------------------------------------------------------------
+// lath plot.
+
+#[test]
+fn plot_of_a_problem_file_is_svg_on_stdout() {
+    // needs lath::solve
+    let file = example("buckled.toml");
+    let r = run([OsStr::new("plot"), file.as_os_str(), OsStr::new("--comb")]);
+    assert_eq!(r.code, 0, "stderr: {}", r.stderr);
+    assert_eq!(r.stderr, "");
+    assert!(r.stdout.starts_with("<svg "), "{}", &r.stdout[..100]);
+    assert!(r.stdout.trim_end().ends_with("</svg>"));
+    for panel in ["curve", "curvature κ", "curvature rate κ′", "moment M"] {
+        assert!(
+            r.stdout.contains(&format!("\n{panel}\n")),
+            "no panel {panel}"
+        );
+    }
+    assert!(r
+        .stdout
+        .contains("lath solve: des energy, L = 1, 201 samples"));
+    assert!(r.stdout.contains("comb: "));
+}
+
+#[test]
+fn plot_of_json_outputs_plane_and_3d_writes_png_and_svg_files() {
+    // needs lath::solve and lath::march
+    let dir = tempfile::tempdir().unwrap();
+    let plane = dir.path().join("arch.json");
+    let r = run([
+        OsStr::new("solve"),
+        example("buckled.toml").as_os_str(),
+        OsStr::new("-o"),
+        plane.as_os_str(),
+    ]);
+    assert_eq!(r.code, 0, "stderr: {}", r.stderr);
+    let png = dir.path().join("arch.PNG");
+    let r = run([
+        OsStr::new("plot"),
+        plane.as_os_str(),
+        OsStr::new("-o"),
+        png.as_os_str(),
+        OsStr::new("--comb"),
+    ]);
+    assert_eq!(r.code, 0, "stderr: {}", r.stderr);
+    assert_eq!(r.stdout, "");
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    // The IHDR chunk: width and height, big-endian (2 columns of 480, 2 rows of 360 and
+    // the title and caption bands).
+    let width = u32::from_be_bytes(bytes[16..20].try_into().unwrap());
+    let height = u32::from_be_bytes(bytes[20..24].try_into().unwrap());
+    assert_eq!(width, 960);
+    assert!(height > 720 && height < 900, "{height}");
+
+    let space = dir.path().join("helix.json");
+    let r = run([
+        OsStr::new("march"),
+        example("space-helix.toml").as_os_str(),
+        OsStr::new("-o"),
+        space.as_os_str(),
+    ]);
+    assert_eq!(r.code, 0, "stderr: {}", r.stderr);
+    let svg = dir.path().join("helix.svg");
+    let r = run([
+        OsStr::new("plot"),
+        space.as_os_str(),
+        OsStr::new("-o"),
+        svg.as_os_str(),
+    ]);
+    assert_eq!(r.code, 0, "stderr: {}", r.stderr);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for panel in [
+        "plan (from +z)",
+        "elevation (from −y)",
+        "isometric (from (1, −1, 1))",
+        "torsion τ (none where κ = 0)",
+    ] {
+        assert!(text.contains(&format!("\n{panel}\n")), "no panel {panel}");
+    }
+    assert!(text.contains("lath march: des energy, L = 3"));
+    assert_eq!(
+        entries(dir.path()),
+        ["arch.PNG", "arch.json", "helix.json", "helix.svg"]
+    );
+}
+
+#[test]
+fn plot_of_bad_input_exits_2_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("plot.svg");
+    std::fs::write(&out, "keep").unwrap();
+
+    // A result with a null (non-finite) sample: named by its key.
+    let result = dir.path().join("result.json");
+    std::fs::write(
+        &result,
+        r#"{"length": 1, "s": [0, null], "point": [[0, 0], [1, 0]]}"#,
+    )
+    .unwrap();
+    let r = run([
+        OsStr::new("plot"),
+        result.as_os_str(),
+        OsStr::new("-o"),
+        out.as_os_str(),
+    ]);
+    assert_bad_input(
+        &r,
+        &result.display().to_string(),
+        "s[1]: invalid type: null",
+    );
+
+    // A result missing a key.
+    std::fs::write(&result, r#"{"s": [0, 1]}"#).unwrap();
+    let r = run([OsStr::new("plot"), result.as_os_str()]);
+    assert_bad_input(
+        &r,
+        &result.display().to_string(),
+        "output: missing field `length`",
+    );
+
+    // A bad problem file: its key.
+    let problem = dir.path().join("bad.toml");
+    std::fs::write(
+        &problem,
+        "length = -1\n[start]\npoint = [0, 0]\nangle = 0\n",
+    )
+    .unwrap();
+    let r = run([
+        OsStr::new("plot"),
+        problem.as_os_str(),
+        OsStr::new("-o"),
+        out.as_os_str(),
+    ]);
+    assert_eq!(r.code, 2, "stderr: {}", r.stderr);
+    assert!(r.stderr.contains("length"), "{}", r.stderr);
+    assert_eq!(r.stderr.lines().count(), 1);
+
+    // An image format it cannot tell.
+    let pdf = dir.path().join("plot.pdf");
+    let r = run([
+        OsStr::new("plot"),
+        example("buckled.toml").as_os_str(),
+        OsStr::new("-o"),
+        pdf.as_os_str(),
+    ]);
+    assert_bad_input(
+        &r,
+        &pdf.display().to_string(),
+        "cannot tell the image format from the extension",
+    );
+
+    // A missing file.
+    let missing = dir.path().join("missing.json");
+    let r = run([OsStr::new("plot"), missing.as_os_str()]);
+    assert_bad_input(&r, &missing.display().to_string(), "cannot read");
+
+    // Nothing was written, and the old output is untouched.
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep");
+    assert_eq!(entries(dir.path()), ["bad.toml", "plot.svg", "result.json"]);
+}
