@@ -228,6 +228,20 @@ fn downsample(drawn: &[u8], (w, h): (usize, usize), k: usize) -> Vec<u8> {
     out
 }
 
+/// Refuses axes that cannot be drawn (plotters would not finish laying out their ticks).
+fn drawable(panel: &Panel, x: Range, y: Range) -> Result<(), PlotError> {
+    for (axis, r) in [("x", x), ("y", y)] {
+        if !r.drawable() {
+            return Err(PlotError::Invalid(format!(
+                "panel `{}`: cannot draw the {axis} axis from {:e} to {:e} (a span between \
+                 1e-250 and 1e250, at least 1e-12 of the magnitude)",
+                panel.title, r.lo, r.hi
+            )));
+        }
+    }
+    Ok(())
+}
+
 fn draw_panel<DB: DrawingBackend>(
     panel: &Panel,
     area: &DrawingArea<DB, Shift>,
@@ -243,6 +257,7 @@ fn draw_panel<DB: DrawingBackend>(
     };
     // The y tick labels' room: the widest of a few likely labels, plus the rotated axis label.
     let (x0, y0) = ranges(panel, (1, 1));
+    drawable(panel, x0, y0)?;
     let tick_font = TextStyle::from((FAMILY, TICK_SIZE * sc).into_font());
     let fmt_probe = tick_formatter(y0);
     let widest = [y0.lo, y0.hi, 0.5 * (y0.lo + y0.hi), y0.lo + 0.1 * y0.span()]
@@ -269,6 +284,7 @@ fn draw_panel<DB: DrawingBackend>(
     // Build once to measure the plot area, then again with the ranges for it.
     let plot_px = build(x0, y0)?.plotting_area().dim_in_pixel();
     let (x, y) = ranges(panel, plot_px);
+    drawable(panel, x, y)?;
     let mut chart = build(x, y)?;
 
     let fx = tick_formatter(x);

@@ -148,7 +148,10 @@ fn space_figure_has_three_views_and_the_profiles() {
         assert!(texts.iter().any(|t| t == title), "no panel `{title}`");
     }
     for label in ["Mx", "My", "Mz", "|M|", "x", "y", "z"] {
-        assert!(texts.iter().any(|t| t == label), "no legend entry `{label}`");
+        assert!(
+            texts.iter().any(|t| t == label),
+            "no legend entry `{label}`"
+        );
     }
     // Three views of the curve, each through every sample.
     let black = polylines(&doc, &hex(Color::BLACK));
@@ -271,7 +274,10 @@ fn non_finite_data_is_an_error_not_a_panic() {
     let mut out = buckled();
     out.curvature[3] = f64::NAN;
     let err = curve_figure(&out, comb()).unwrap_err();
-    assert_eq!(err.to_string(), "panel `data`: non-finite data in curvature[3]");
+    assert_eq!(
+        err.to_string(),
+        "panel `data`: non-finite data in curvature[3]"
+    );
     let mut out = helix();
     out.moment[7][2] = f64::INFINITY;
     assert!(matches!(
@@ -337,8 +343,40 @@ fn results_read_back_from_json_plot_alike() {
     assert_eq!(back, crate::AnyOutput::Space(space));
     assert!(crate::looks_like_output(&out.to_json()));
     assert!(!crate::looks_like_output("{\"length\": 1, \"start\": {}}"));
-    let bad = out.to_json().replacen("\"s\": [\n    0.0", "\"s\": [\n    \"zero\"", 1);
+    let bad = out
+        .to_json()
+        .replacen("\"s\": [\n    0.0", "\"s\": [\n    \"zero\"", 1);
     let err = crate::parse_output(&bad).unwrap_err();
     assert!(err.is_input());
     assert!(err.to_string().starts_with("s[0]: invalid type"), "{err}");
+}
+
+#[test]
+fn extreme_ranges_draw_or_fail_cleanly() {
+    // Spans too large or too small for plotters' ticks are refused (they did not finish).
+    let cases: &[&[[f64; 2]]] = &[
+        &[[-1e308, 0.0], [1e308, 1.0]],
+        &[[0.0, 1e-300], [1.0, 2e-300]],
+        &[[0.0, 5e-324], [1.0, 0.0]],
+        &[[1e15, 1.0], [1e15 + 1.0, 1.0]],
+        &[[0.0, 0.0], [0.0, 0.0]],
+        &[[1e200, -1e200], [1e200, 1e200]],
+    ];
+    for (i, points) in cases.iter().enumerate() {
+        for equal_aspect in [false, true] {
+            let mut panel = Panel::new("extreme", "x", "y");
+            panel.equal_aspect = equal_aspect;
+            panel.lines.push(Line::new(points.to_vec(), Color::BLACK));
+            let figure = Figure {
+                panels: vec![panel],
+                ..Figure::default()
+            };
+            match figure.to_svg() {
+                Ok(svg) => {
+                    roxmltree::Document::parse(&svg).unwrap();
+                }
+                Err(e) => assert!(matches!(e, PlotError::Invalid(_)), "case {i}: {e}"),
+            }
+        }
+    }
 }

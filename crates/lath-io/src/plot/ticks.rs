@@ -55,6 +55,18 @@ impl Range {
         }
     }
 
+    /// Whether axes over this range can be drawn and labelled: finite ends, a span of at
+    /// least `1e-12` of the magnitude and within `[1e-250, 1e250]`.
+    pub fn drawable(&self) -> bool {
+        let span = self.hi - self.lo;
+        let mag = self.lo.abs().max(self.hi.abs());
+        self.lo.is_finite()
+            && self.hi.is_finite()
+            && span.is_finite()
+            && span >= 1e-12 * mag
+            && (1e-250..=1e250).contains(&span)
+    }
+
     /// The range widened about its middle to `span` (never narrowed).
     pub fn with_span(&self, span: f64) -> Range {
         if span <= self.span() {
