@@ -163,7 +163,8 @@ fn extent(points: impl Iterator<Item = [f64; 2]>) -> f64 {
 /// The figure of a plane result: the curve (equal scales; its start marked, inflections
 /// where `kappa` changes sign, and with `options.comb` the curvature comb), and the profiles
 /// of `kappa`, `kappa'` and the moment `M` against arc length. The title names the method and
-/// energy; the caption gives the convergence report, energy, force and `M(0)`.
+/// energy (and says NOT CONVERGED where the result did not meet its conditions); the caption
+/// gives the convergence report, energy, force and `M(0)`.
 ///
 /// Fails on series of different lengths, fewer than 2 samples, or non-finite data (the
 /// report's residual and error estimate may be unknown: they are printed `n/a`).
@@ -270,17 +271,27 @@ pub fn curve_figure(out: &Output, options: PlotOptions) -> Result<Figure, PlotEr
     caption.extend(out.notes.iter().take(4).map(|n| format!("note: {n}")));
     Ok(Figure {
         title: Some(format!(
-            "lath {}: {} energy, L = {}, {} samples",
+            "lath {}: {} energy, L = {}, {} samples{}",
             out.method.name(),
             out.energy_kind,
             num(out.length),
-            n
+            n,
+            not_converged(out.converged)
         )),
         caption,
         panels: vec![curve, kappa, rate, moment],
         columns: 2,
         panel_size: options.panel_size,
     })
+}
+
+/// A warning for the title of a result that did not meet its conditions.
+fn not_converged(converged: bool) -> &'static str {
+    if converged {
+        ""
+    } else {
+        " \u{2014} NOT CONVERGED"
+    }
 }
 
 fn report_line(
@@ -517,11 +528,12 @@ pub fn space_figure(out: &SpaceOutput, options: PlotOptions) -> Result<Figure, P
     caption.extend(out.notes.iter().take(4).map(|n| format!("note: {n}")));
     Ok(Figure {
         title: Some(format!(
-            "lath {}: {} energy, L = {}, {} samples (3D)",
+            "lath {}: {} energy, L = {}, {} samples (3D){}",
             out.method.name(),
             out.energy_kind,
             num(out.length),
-            n
+            n,
+            not_converged(out.converged)
         )),
         caption,
         panels: vec![plan, elevation, iso, kappa, rate, torsion, kt, moment],

@@ -380,3 +380,17 @@ fn extreme_ranges_draw_or_fail_cleanly() {
         }
     }
 }
+
+#[test]
+fn text_is_escaped_and_a_failed_result_says_so() {
+    let mut out = buckled();
+    out.converged = false;
+    out.notes = vec!["a <note> & more".into()];
+    let figure = curve_figure(&out, PlotOptions::default()).unwrap();
+    assert!(figure.title.as_deref().unwrap().ends_with("NOT CONVERGED"));
+    let svg = figure.to_svg().unwrap();
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let texts = texts(&doc);
+    assert!(texts.iter().any(|t| t == "note: a <note> & more"));
+    assert!(texts.iter().any(|t| t.starts_with("converged: NO")));
+}
