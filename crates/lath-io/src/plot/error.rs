@@ -4,7 +4,8 @@
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum PlotError {
-    /// A coordinate (or width, or size) is NaN or infinite.
+    /// A coordinate is NaN or infinite (or a width or size is not a number from 0 to
+    /// [`super::MAX_WIDTH`]).
     #[error("panel `{panel}`: non-finite data in {what}")]
     NonFinite {
         /// The panel's title.

@@ -118,6 +118,9 @@ impl Markers {
     }
 }
 
+/// The largest stroke width or marker radius, pixels.
+pub const MAX_WIDTH: f64 = 1000.0;
+
 /// One chart: axes with ticks and labels, and what is drawn in them.
 ///
 /// The axes' ranges are those of the data with a margin of 5% on each side (a range of
@@ -174,14 +177,14 @@ impl Panel {
     }
 
     /// Fails with [`PlotError::NonFinite`] naming the first series with a non-finite
-    /// coordinate, or a non-finite or negative width or size.
+    /// coordinate, or a width or size that is not a number from 0 to [`MAX_WIDTH`].
     pub fn check(&self) -> Result<(), PlotError> {
         let fault = |what: String| PlotError::NonFinite {
             panel: self.title.clone(),
             what,
         };
         let finite = |p: &[f64; 2]| p[0].is_finite() && p[1].is_finite();
-        let good_size = |w: f64| w.is_finite() && w >= 0.0;
+        let good_size = |w: f64| (0.0..=MAX_WIDTH).contains(&w);
         for (i, l) in self.lines.iter().enumerate() {
             if let Some(j) = l.points.iter().position(|p| !finite(p)) {
                 return Err(fault(format!("line {i}, point {j}")));

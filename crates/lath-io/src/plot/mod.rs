@@ -34,4 +34,4 @@ mod tests;
 
 pub use curve::{curve_figure, space_figure, PlotOptions};
 pub use error::PlotError;
-pub use figure::{Color, Figure, Line, Markers, Panel, Segments};
+pub use figure::{Color, Figure, Line, Markers, Panel, Segments, MAX_WIDTH};

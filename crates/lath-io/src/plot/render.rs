@@ -18,8 +18,8 @@ const CAPTION_LINE: u32 = 18;
 /// Smallest and largest side of a panel, pixels.
 const PANEL_MIN: u32 = 120;
 const PANEL_MAX: u32 = 4000;
-/// Largest figure, pixels (a PNG's RGB buffer is three bytes a pixel).
-const MAX_PIXELS: u64 = 40_000_000;
+/// Largest figure, pixels (a PNG is drawn at twice the size, three bytes a pixel).
+const MAX_PIXELS: u64 = 10_000_000;
 
 /// Font sizes: figure title, panel title, axis labels, tick labels, caption and legend.
 const FIGURE_TITLE_SIZE: f64 = 20.0;

@@ -270,6 +270,15 @@ fn non_finite_data_is_an_error_not_a_panic() {
         ..Figure::default()
     };
     assert!(matches!(figure.to_svg(), Err(PlotError::NonFinite { .. })));
+    let mut panel = Panel::new("huge markers", "x", "y");
+    let mut markers = Markers::new(vec![[0.0, 0.0]], Color::RED);
+    markers.size = 1e12;
+    panel.markers.push(markers);
+    let figure = Figure {
+        panels: vec![panel],
+        ..Figure::default()
+    };
+    assert!(matches!(figure.to_png(), Err(PlotError::NonFinite { .. })));
 
     let mut out = buckled();
     out.curvature[3] = f64::NAN;
