@@ -38,9 +38,9 @@ fn stroke(width: f64, scale: u32) -> u32 {
 }
 
 /// Drawing pixels per display pixel: plotters draws at whole-pixel coordinates, so the SVG
-/// is drawn 4 times larger (its coordinates are then quarter pixels, in a view box of the
-/// drawing's size shown at the figure's size) and the PNG twice as large and then averaged
-/// 2 by 2 (anti-aliasing).
+/// is drawn 4 times larger in a group scaled by 1/4 (its user units are the figure's pixels,
+/// its coordinates quarter pixels) and the PNG twice as large and then averaged 2 by 2
+/// (anti-aliasing).
 const SVG_SCALE: u32 = 4;
 const PNG_SCALE: u32 = 2;
 
@@ -110,12 +110,20 @@ impl Figure {
             self.draw_on(&root, SVG_SCALE)?;
             root.present().map_err(backend)?;
         }
-        // Shown at the figure's size: the view box stays that of the drawing.
-        let drawn = format!("<svg width=\"{dw}\" height=\"{dh}\"");
-        if !svg.starts_with(&drawn) {
-            return Err(PlotError::Backend("unexpected SVG header".into()));
-        }
-        Ok(svg.replacen(&drawn, &format!("<svg width=\"{w}\" height=\"{h}\""), 1))
+        // User units are the figure's pixels: the drawing goes in a group scaled down.
+        let header = format!(
+            "<svg width=\"{dw}\" height=\"{dh}\" viewBox=\"0 0 {dw} {dh}\" \
+             xmlns=\"http://www.w3.org/2000/svg\">\n"
+        );
+        let body = svg
+            .strip_prefix(&header)
+            .and_then(|rest| rest.trim_end().strip_suffix("</svg>"))
+            .ok_or_else(|| PlotError::Backend("unexpected SVG from plotters".into()))?;
+        Ok(format!(
+            "<svg width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" \
+             xmlns=\"http://www.w3.org/2000/svg\">\n<g transform=\"scale({})\">\n{body}</g>\n</svg>\n",
+            1.0 / f64::from(SVG_SCALE)
+        ))
     }
 
     /// The figure as a PNG image (8-bit RGB), its text drawn with the bundled font.
