@@ -69,6 +69,11 @@ fn plane_figure_svg_has_the_panels_the_curve_and_the_comb() {
     let (w, h) = figure.size().unwrap();
     assert_eq!(root.attribute("width"), Some(w.to_string().as_str()));
     assert_eq!(root.attribute("height"), Some(h.to_string().as_str()));
+    // User units are pixels.
+    assert_eq!(
+        root.attribute("viewBox"),
+        Some(format!("0 0 {w} {h}").as_str())
+    );
     let texts = texts(&doc);
     for title in ["curve", "curvature κ", "curvature rate κ′", "moment M"] {
         assert!(texts.iter().any(|t| t == title), "no panel `{title}`");
