@@ -46,6 +46,7 @@
 
 pub mod cad;
 mod error;
+pub mod figures;
 pub mod output;
 pub mod problem;
 pub mod sampling;

@@ -1,0 +1,142 @@
+//! The paper's figures, recomputed (SPEC §5).
+//!
+//! One module per figure; each computes its data with the library's solvers (no shape is
+//! drawn by hand) and returns a data struct with its caption lines, which print every
+//! parameter the paper leaves open and the deviations measured:
+//!
+//! - [`fig1`]: the truss analogy, a pin-jointed truss solved exactly beside the Euler spiral
+//!   it approximates;
+//! - [`fig3`] to [`fig6`]: families of curves marched by [`lath::march`] (constant moment;
+//!   forces along one line; compression; tension), Fig. 6's symmetric red curve found by
+//!   [`lath::solve`];
+//! - [`fig7`], [`fig8`]: the 3D curve under a torque by the paper's finite elements
+//!   ([`lath::fem`]), plan, elevation and curvature vectors; its curvature for DES and DES-alt
+//!   against the quartic `k_max (1 - s^2)^2`.
+
+pub mod fig1;
+pub mod fig3;
+pub mod fig4;
+pub mod fig5;
+pub mod fig6;
+pub mod fig7;
+pub mod fig8;
+
+use lath::march::{MarchCurve, Params as MarchParams};
+use lath::{Energy, Error, MarchProblem, PlaneCurve, N_DERIV};
+
+/// A numerical failure of a figure computation.
+pub(crate) fn numerical(reason: &str, iterations: usize, residual: f64) -> Error {
+    Error::Numerical {
+        reason: reason.into(),
+        iterations,
+        residual,
+    }
+}
+
+/// `n` values uniform on `[a, b]`, both ends included (`n >= 2`).
+pub(crate) fn spread(a: f64, b: f64, n: usize) -> impl Iterator<Item = f64> {
+    (0..n).map(move |i| a + (b - a) * i as f64 / (n - 1) as f64)
+}
+
+/// The least-squares slope of `log deviation` against `log N`, negated: the observed order of
+/// the deviation in `h = L / N`.
+pub(crate) fn observed_order(study: &[(usize, f64)]) -> f64 {
+    let xs: Vec<f64> = study.iter().map(|(n, _)| (*n as f64).ln()).collect();
+    let ys: Vec<f64> = study.iter().map(|(_, e)| e.ln()).collect();
+    let n = xs.len() as f64;
+    let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    -sxy / sxx
+}
+
+/// The march tolerance of the figures.
+pub(crate) const MARCH_TOLERANCE: f64 = 1e-11;
+
+/// Marches a DES curve (`beta = 1`) from `point` at `angle` with curvature `kappa` and rate
+/// `rate`, under the constant internal force `force` and the start moment `moment`.
+pub(crate) fn march_des(
+    length: f64,
+    point: [f64; 2],
+    angle: f64,
+    kappa: [f64; 2],
+    force: [f64; 2],
+    moment: f64,
+) -> Result<MarchCurve, Error> {
+    let mut curvature = [0.0; N_DERIV];
+    curvature[0] = kappa[0];
+    curvature[1] = kappa[1];
+    let problem = MarchProblem {
+        length,
+        stiffness: 1.0,
+        energy: Energy::DES,
+        point,
+        angle,
+        curvature,
+        force,
+        moment,
+    };
+    let params = MarchParams {
+        tolerance: MARCH_TOLERANCE,
+    };
+    Ok(lath::march(&problem, &params)?.curve)
+}
+
+/// `n` points of `curve`, uniform in arc length.
+pub(crate) fn points(curve: &impl PlaneCurve, n: usize) -> Vec<[f64; 2]> {
+    curve.samples(n).iter().map(|s| s.point).collect()
+}
+
+/// A curve marched both ways from a point: `back` is the part before it, reversed (it runs
+/// from the point backwards), `ahead` the part after it.
+#[derive(Clone, Debug)]
+pub struct TwoWay {
+    /// The part marched backwards from the start point (reversed direction).
+    pub back: MarchCurve,
+    /// The part marched forwards.
+    pub ahead: MarchCurve,
+}
+
+impl TwoWay {
+    /// Marches both ways from `point` at `angle`, `kappa = (kappa, kappa')` there, force `force`
+    /// and moment `moment` (SPEC §1 conventions for the forward direction): `ahead` for
+    /// `length_ahead`, `back` for `length_back` along the reversed curve, whose angle is
+    /// `angle + pi`, curvature `-kappa`, rate `kappa'`, force `-F` and moment `-M` (the
+    /// parts before and beyond a cut swap).
+    pub fn march(
+        point: [f64; 2],
+        angle: f64,
+        kappa: [f64; 2],
+        force: [f64; 2],
+        moment: f64,
+        length_back: f64,
+        length_ahead: f64,
+    ) -> Result<TwoWay, Error> {
+        let ahead = march_des(length_ahead, point, angle, kappa, force, moment)?;
+        let back = march_des(
+            length_back,
+            point,
+            angle + std::f64::consts::PI,
+            [-kappa[0], kappa[1]],
+            [-force[0], -force[1]],
+            -moment,
+        )?;
+        Ok(TwoWay { back, ahead })
+    }
+
+    /// The whole curve as one polyline from the back end to the front end, `n` points a part.
+    pub fn polyline(&self, n: usize) -> Vec<[f64; 2]> {
+        let mut out = points(&self.back, n);
+        out.reverse();
+        out.pop();
+        out.extend(points(&self.ahead, n));
+        out
+    }
+}
+
+/// A circle of radius `r` about `c`, `n` points, closed.
+pub(crate) fn circle(c: [f64; 2], r: f64, n: usize) -> Vec<[f64; 2]> {
+    spread(0.0, std::f64::consts::TAU, n)
+        .map(|t| [c[0] + r * t.cos(), c[1] + r * t.sin()])
+        .collect()
+}
