@@ -4,6 +4,7 @@
 //! lath solve FILE [--format json|csv|svg|obj|dxf] [-o OUT] [--comb] [--chord-tolerance TOL]
 //! lath march FILE [--format json|csv|svg|obj|dxf] [-o OUT] [--comb] [--chord-tolerance TOL]
 //! lath batch FILE.jsonl [-o OUT]                              one JSON problem per line
+//! lath figures --out DIR [--format svg|png]                   the paper's figures, recomputed
 //! ```
 //!
 //! `solve` solves a boundary value problem, `march` marches from start data. Formats: JSON
@@ -22,6 +23,10 @@
 //! with `method = "fem"`, `error_estimate = null` and `max_stretch_error`. Where Newton does
 //! not converge from the solver's default guess and there is a torque, `lath solve` continues
 //! in the torque from 0 (noted in the output).
+//!
+//! `lath figures` computes the paper's Figs. 1 and 3-8 (`lath_io::figures`) and writes them to
+//! `DIR` (created if missing) as `fig1.svg`, `fig3.svg` ... `fig8.svg` (or `.png`), each file
+//! atomically; a progress bar is drawn on standard error only when it is a terminal.
 //!
 //! Exit status: 0 success; 1 the computation failed (no curve is printed) or an output could
 //! not be written, or in a batch any line failed; 2 bad input, with one line
@@ -66,6 +71,25 @@ enum Command {
     March(RunArgs),
     /// Solve or march one JSON problem per line; one JSON result per line, in order.
     Batch(BatchArgs),
+    /// Recompute the paper's figures (Figs. 1, 3-8) and write them to a directory as
+    /// fig1.svg, fig3.svg ... fig8.svg.
+    Figures(FiguresArgs),
+}
+
+#[derive(Args)]
+struct FiguresArgs {
+    /// The directory to write the figures to (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Image format.
+    #[arg(long, value_enum, default_value_t = ImageFormat::Svg)]
+    format: ImageFormat,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ImageFormat {
+    Svg,
+    Png,
 }
 
 #[derive(Args)]
@@ -170,6 +194,7 @@ fn main() -> ExitCode {
         Command::Solve(args) => run(&args, Method::Solve),
         Command::March(args) => run(&args, Method::March),
         Command::Batch(args) => batch(&args),
+        Command::Figures(args) => figures(&args),
     };
     match result {
         Ok(code) => code,
@@ -351,11 +376,7 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         .map(|(i, l)| (i + 1, l))
         .collect();
     // A progress bar on standard error when it is a terminal; nothing otherwise.
-    let progress = if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(lines.len() as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let progress = progress_bar(lines.len());
     let results: Vec<Result<String, String>> = lines
         .par_iter()
         .map(|(_, l)| {
@@ -391,4 +412,45 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     } else {
         Ok(ExitCode::SUCCESS)
     }
+}
+
+/// The progress bar of a long run: drawn on standard error when it is a terminal, else hidden.
+fn progress_bar(len: usize) -> indicatif::ProgressBar {
+    if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(len as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+fn figures(args: &FiguresArgs) -> anyhow::Result<ExitCode> {
+    let dir = &args.out;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| bad(dir, format_args!("cannot create the directory: {e}")))?;
+    let (png, ext) = match args.format {
+        ImageFormat::Svg => (false, "svg"),
+        ImageFormat::Png => (true, "png"),
+    };
+    let names = lath_io::figures::NAMES;
+    let progress = progress_bar(names.len());
+    for name in names {
+        progress.set_message(name);
+        let result = lath_io::figures::build(name)
+            .and_then(|figure| lath_io::figures::render(name, &figure, png));
+        let bytes = match result {
+            Ok(b) => b,
+            Err(e) => {
+                progress.finish_and_clear();
+                return Err(anyhow::anyhow!("figures: {e}"));
+            }
+        };
+        let path = dir.join(format!("{name}.{ext}"));
+        if let Err(e) = lath_io::write_atomic(&path, &bytes) {
+            progress.finish_and_clear();
+            return Err(anyhow::anyhow!("cannot write: {e}"));
+        }
+        progress.inc(1);
+    }
+    progress.finish_and_clear();
+    Ok(ExitCode::SUCCESS)
 }

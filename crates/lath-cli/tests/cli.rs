@@ -1571,3 +1571,103 @@ fn bad_chord_tolerance_exits_2_naming_it() {
     );
     assert!(entries(dir.path()).is_empty());
 }
+
+// ---------------------------------------------------------------------------------------------
+// lath figures
+
+const FIGURES: [&str; 7] = ["fig1", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8"];
+
+#[test]
+fn figures_writes_every_figure_as_well_formed_svg() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("new").join("figures");
+    let r = run([OsStr::new("figures"), OsStr::new("--out"), out.as_os_str()]);
+    assert_eq!(r.code, 0, "stderr: {}", r.stderr);
+    // standard error is not a terminal here: no progress bar, nothing else either
+    assert_eq!(r.stderr, "");
+    assert_eq!(r.stdout, "");
+    let want: Vec<String> = FIGURES.iter().map(|n| format!("{n}.svg")).collect();
+    assert_eq!(
+        entries(&out),
+        want,
+        "exactly the figures, no temporary files"
+    );
+    for name in FIGURES {
+        let text = std::fs::read_to_string(out.join(format!("{name}.svg"))).unwrap();
+        let doc = roxmltree::Document::parse(&text)
+            .unwrap_or_else(|e| panic!("{name}.svg is not XML: {e}"));
+        let root = doc.root_element();
+        assert_eq!(root.tag_name().name(), "svg", "{name}");
+        for attr in ["width", "height"] {
+            let v: f64 = root
+                .attribute(attr)
+                .unwrap_or_else(|| panic!("{name}: no {attr}"))
+                .trim_end_matches("px")
+                .parse()
+                .unwrap();
+            assert!(v > 100.0, "{name}: {attr} {v}");
+        }
+        // the title and a caption with the parameters are drawn as text
+        let number = name.trim_start_matches("fig");
+        let texts: String = doc
+            .descendants()
+            .filter(|n| n.is_text())
+            .filter_map(|n| n.text())
+            .collect::<Vec<_>>()
+            .join(" ");
+        assert!(
+            texts.contains(&format!("Fig. {number}.")),
+            "{name}: {texts}"
+        );
+        // many drawn elements: the curves are there
+        let drawn = doc
+            .descendants()
+            .filter(|n| matches!(n.tag_name().name(), "polyline" | "path" | "line" | "circle"))
+            .count();
+        assert!(drawn > 20, "{name}: {drawn} drawn elements");
+    }
+    let fig6 = std::fs::read_to_string(out.join("fig6.svg")).unwrap();
+    assert!(
+        fig6.contains("secant"),
+        "Fig. 6's caption says how its red curve was found"
+    );
+}
+
+#[test]
+fn figures_as_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = run([
+        OsStr::new("figures"),
+        OsStr::new("--out"),
+        dir.path().as_os_str(),
+        OsStr::new("--format"),
+        OsStr::new("png"),
+    ]);
+    assert_eq!(r.code, 0, "stderr: {}", r.stderr);
+    assert_eq!(r.stderr, "");
+    let want: Vec<String> = FIGURES.iter().map(|n| format!("{n}.png")).collect();
+    assert_eq!(entries(dir.path()), want);
+    for name in FIGURES {
+        let file = std::fs::File::open(dir.path().join(format!("{name}.png"))).unwrap();
+        let reader = png::Decoder::new(std::io::BufReader::new(file))
+            .read_info()
+            .unwrap_or_else(|e| panic!("{name}.png: {e}"));
+        let info = reader.info();
+        assert!(info.width > 100 && info.height > 100, "{name}");
+    }
+}
+
+#[test]
+fn figures_into_an_impossible_directory_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("plain");
+    std::fs::write(&file, "not a directory").unwrap();
+    let out = file.join("figures");
+    let r = run([OsStr::new("figures"), OsStr::new("--out"), out.as_os_str()]);
+    assert_bad_input(
+        &r,
+        &out.display().to_string(),
+        "cannot create the directory: ",
+    );
+    assert_eq!(entries(dir.path()), vec!["plain".to_string()]);
+}

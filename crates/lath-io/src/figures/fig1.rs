@@ -42,10 +42,11 @@
 //! but for non-linearity caused by the finite angle change" is this effect; the caption states
 //! its size.
 
+use crate::plot::{Color, Figure, Panel};
 use lath::march::Params as MarchParams;
 use lath::{Energy, Error, MarchProblem, PlaneCurve, N_DERIV};
 
-use super::{numerical, spread};
+use super::{figure, line, markers, numerical, segments, spread, view};
 
 /// Parameters of Fig. 1.
 #[derive(Clone, Debug, PartialEq)]
@@ -58,7 +59,7 @@ pub struct Params {
     pub half_height: f64,
     /// Curvatures `(kappa0, kappa1)` at `s = 0` and `s = L` of the target Euler spiral.
     pub spiral: [f64; 2],
-    /// Curvature of the target circle (the bottom truss).
+    /// Curvature of the target circle (the right-hand truss).
     pub circle: f64,
     /// Diamond counts of the convergence study (the caption's table).
     pub study: Vec<usize>,
@@ -470,7 +471,7 @@ impl Fig1 {
                 p.diamonds, p.length, p.half_height
             ),
             format!(
-                "Middle: Euler spiral kappa = {} + {} s/L; bottom: circle kappa = {} (dashed: \
+                "Middle: Euler spiral kappa = {} + {} s/L; right: circle kappa = {} (dashed: \
                  the continuous curves, lath::march with no load). Largest pin distance from \
                  them: {:.2e} L and {:.2e} L; as the diamonds shrink (N = {}) it falls at order \
                  {:.2} in h.",
@@ -494,6 +495,70 @@ impl Fig1 {
                 table(&self.exact_study)
             ),
         ]
+    }
+}
+
+/// A panel of one truss, with the continuous curve it approximates.
+fn truss_panel(title: &str, t: &Truss, curve: Option<(&[[f64; 2]], &str)>) -> Panel {
+    let mut p = view(title);
+    p.segments.push(segments(
+        t.elastic_members(),
+        Color::GREY,
+        1.0,
+        Some("elastic members"),
+    ));
+    p.segments.push(segments(
+        t.thick_members(),
+        Color::BLACK,
+        2.0,
+        Some("inextensible members"),
+    ));
+    p.segments.push(segments(
+        t.end_members(),
+        Color::RED,
+        2.0,
+        Some("end members"),
+    ));
+    p.markers
+        .push(markers(t.pins.clone(), Color::BLACK, 2.0, None));
+    if let Some((c, label)) = curve {
+        p.lines
+            .push(line(c.to_vec(), Color::BLUE, 1.5, true, Some(label.into())));
+    }
+    p.legend = curve.is_some();
+    p
+}
+
+impl Fig1 {
+    /// The figure: the unbent truss, the truss bent into an Euler spiral and into a circle.
+    pub fn figure(&self) -> Figure {
+        let mut spiral = truss_panel(
+            "bent: Euler spiral",
+            &self.spiral.truss,
+            Some((&self.spiral.spiral, "Euler spiral")),
+        );
+        spiral.lines.push(line(
+            self.exact[0].truss.pins.clone(),
+            Color::ORANGE,
+            1.0,
+            false,
+            Some("exact member lengths".into()),
+        ));
+        let mut circle = truss_panel(
+            "bent: circle",
+            &self.circle.truss,
+            Some((&self.circle.spiral, "circle")),
+        );
+        // the legend of the middle panel says it all, and would hide the circle's end
+        circle.legend = false;
+        let panels = vec![truss_panel("unbent", &self.straight, None), spiral, circle];
+        figure(
+            "Fig. 1. Truss forming Euler spiral",
+            self.caption(),
+            panels,
+            3,
+            (460, 460),
+        )
     }
 }
 

@@ -10,7 +10,8 @@
 use lath::march::MarchCurve;
 use lath::Error;
 
-use super::{circle, march_des, points};
+use super::{circle, figure, line, march_des, markers, points, view, PALETTE};
+use crate::plot::{Color, Figure};
 
 /// Parameters of Fig. 3 (`beta = 1`).
 #[derive(Clone, Debug, PartialEq)]
@@ -112,5 +113,43 @@ impl Fig3 {
     /// Each curve as `n` points.
     pub fn polylines(&self, n: usize) -> Vec<Vec<[f64; 2]>> {
         self.curves.iter().map(|c| points(&c.curve, n)).collect()
+    }
+}
+
+impl Fig3 {
+    /// The figure: the curves and the circle.
+    pub fn figure(&self) -> Figure {
+        let mut p = view("constant moment");
+        p.lines.push(line(
+            self.circle.clone(),
+            Color::GREY,
+            1.0,
+            true,
+            Some(format!("circle R = {}", self.params.radius)),
+        ));
+        for (i, (c, pts)) in self.curves.iter().zip(self.polylines(601)).enumerate() {
+            let side = if c.left { "left" } else { "right" };
+            p.lines.push(line(
+                pts,
+                PALETTE[i % PALETTE.len()],
+                1.5,
+                false,
+                Some(format!("M0 = {} ({side})", c.moment)),
+            ));
+        }
+        p.markers.push(markers(
+            vec![[0.0, self.params.radius]],
+            Color::BLACK,
+            3.0,
+            Some("start"),
+        ));
+        p.legend = true;
+        figure(
+            "Fig. 3. Deformed Euler spirals with different values of constant applied moment",
+            self.caption(),
+            vec![p],
+            1,
+            (900, 700),
+        )
     }
 }

@@ -9,7 +9,8 @@
 use lath::march::MarchCurve;
 use lath::Error;
 
-use super::{circle, march_des, points};
+use super::{circle, figure, line, march_des, markers, points, view, PALETTE};
+use crate::plot::{Color, Figure};
 
 /// Parameters of Fig. 4 (`beta = 1`).
 #[derive(Clone, Debug, PartialEq)]
@@ -102,5 +103,53 @@ impl Fig4 {
     /// Each curve as `n` points.
     pub fn polylines(&self, n: usize) -> Vec<Vec<[f64; 2]>> {
         self.curves.iter().map(|c| points(&c.curve, n)).collect()
+    }
+}
+
+impl Fig4 {
+    /// The figure: the curves, the circle and the line of action.
+    pub fn figure(&self) -> Figure {
+        let mut p = view("forces along one line of action");
+        let curves = self.polylines(601);
+        let (lo, hi) = curves
+            .iter()
+            .flatten()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+                (a.min(q[0]), b.max(q[0]))
+            });
+        let y = self.params.line;
+        p.lines.push(line(
+            vec![[lo, y], [hi, y]],
+            Color::GREY,
+            1.0,
+            true,
+            Some("line of action".into()),
+        ));
+        p.lines
+            .push(line(self.circle.clone(), Color::GREY, 1.0, false, None));
+        for (i, (c, pts)) in self.curves.iter().zip(curves).enumerate() {
+            p.lines.push(line(
+                pts,
+                PALETTE[i % PALETTE.len()],
+                1.5,
+                false,
+                Some(format!("Fx = {}", c.force)),
+            ));
+        }
+        p.markers.push(markers(
+            vec![[0.0, self.params.radius]],
+            Color::BLACK,
+            3.0,
+            Some("start"),
+        ));
+        p.legend = true;
+        figure(
+            "Fig. 4. Deformed Euler spirals of the same length with different forces along one \
+             line of action",
+            self.caption(),
+            vec![p],
+            1,
+            (900, 700),
+        )
     }
 }

@@ -9,7 +9,8 @@
 
 use lath::Error;
 
-use super::{circle, spread, TwoWay};
+use super::{circle, figure, line, markers, spread, view, TwoWay};
+use crate::plot::{Color, Figure, Panel};
 
 /// Parameters of Fig. 5 (`beta = 1`).
 #[derive(Clone, Debug, PartialEq)]
@@ -81,6 +82,33 @@ impl Star {
     }
 }
 
+impl Star {
+    /// Draws the star into `p`: the line of action across the curves' extent, the curves in
+    /// `color`, the common point.
+    pub fn draw(&self, p: &mut Panel, color: Color, n: usize) {
+        let curves: Vec<Vec<[f64; 2]>> = self.curves.iter().map(|(_, c)| c.polyline(n)).collect();
+        let (lo, hi) = curves
+            .iter()
+            .flatten()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+                (a.min(q[0]), b.max(q[0]))
+            });
+        p.lines.push(line(
+            vec![[lo, self.line], [hi, self.line]],
+            Color::GREY,
+            1.0,
+            true,
+            Some("line of action".into()),
+        ));
+        for (i, c) in curves.into_iter().enumerate() {
+            let label = (i == 0).then(|| "marched both ways".to_string());
+            p.lines.push(line(c, color, 1.5, false, label));
+        }
+        p.markers
+            .push(markers(vec![self.point], Color::BLACK, 2.5, None));
+    }
+}
+
 /// The data of Fig. 5.
 #[derive(Clone, Debug)]
 pub struct Fig5 {
@@ -134,5 +162,24 @@ impl Fig5 {
                 p.count, -p.spread, p.spread
             ),
         ]
+    }
+}
+
+impl Fig5 {
+    /// The figure.
+    pub fn figure(&self) -> Figure {
+        let mut p = view("compression");
+        self.star.draw(&mut p, Color::BLACK, 301);
+        p.lines
+            .push(line(self.circle.clone(), Color::RED, 1.0, false, None));
+        p.legend = true;
+        figure(
+            "Fig. 5. Deformed Euler spirals with the same compressive force along one line of \
+             action",
+            self.caption(),
+            vec![p],
+            1,
+            (900, 600),
+        )
     }
 }

@@ -24,7 +24,8 @@ use lath::solve::{ChebCurve, Params as SolveParams};
 use lath::{End, Energy, Error, PlaneCurve, PlaneProblem, Solution, N_DERIV};
 
 use super::fig5::Star;
-use super::{circle, march_des, numerical, points};
+use super::{circle, figure, line, march_des, markers, numerical, points, view};
+use crate::plot::{Color, Figure};
 use lath::march::MarchCurve;
 
 /// Parameters of Fig. 6 (`beta = 1`).
@@ -295,5 +296,55 @@ impl Fig6 {
                 self.star.line
             ),
         ]
+    }
+}
+
+impl Fig6 {
+    /// The figure: the family with the red curve, and the red curve alone with its axis of
+    /// symmetry and its two points with `kappa = kappa' = 0`.
+    pub fn figure(&self) -> Figure {
+        let red = self.red.polyline(201);
+        let zeros = self.red.zeros().to_vec();
+        let mut family = view("tension: the family through P1");
+        self.star.draw(&mut family, Color::GREY, 301);
+        family
+            .lines
+            .push(line(self.circle.clone(), Color::BLACK, 1.0, false, None));
+        family.lines.push(line(
+            red.clone(),
+            Color::RED,
+            2.0,
+            false,
+            Some("symmetric (solved)".into()),
+        ));
+        family.legend = true;
+        let mut alone = view("the symmetric curve");
+        let (lo, hi) = red
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+                (a.min(q[1]), b.max(q[1]))
+            });
+        alone.lines.push(line(
+            vec![[0.0, lo], [0.0, hi]],
+            Color::GREY,
+            1.0,
+            true,
+            Some("axis of symmetry".into()),
+        ));
+        alone.lines.push(line(red, Color::RED, 2.0, false, None));
+        alone.markers.push(markers(
+            zeros,
+            Color::BLACK,
+            4.0,
+            Some("kappa = kappa' = 0"),
+        ));
+        alone.legend = true;
+        figure(
+            "Fig. 6. Deformed Euler spirals with the same tensile force along one line of action",
+            self.caption(),
+            vec![family, alone],
+            2,
+            (560, 560),
+        )
     }
 }

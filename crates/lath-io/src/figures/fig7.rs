@@ -9,6 +9,8 @@
 //! lifts the plane arch out of its plane: the curve is symmetric in plan (`x -> -x`) and
 //! antisymmetric in elevation. The curvature vectors `K = T'` are drawn along the curve.
 
+use super::{figure, line, segments, view};
+use crate::plot::{Color, Figure, Panel};
 use lath::fem::{FemSolution, Params as FemParams};
 use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
 use lath::{Energy, Error};
@@ -182,5 +184,43 @@ impl Fig7 {
                 s.max_stretch_error
             ),
         ]
+    }
+}
+
+impl Fig7 {
+    /// The figure: plan (top) and elevation (bottom) with the curvature vectors.
+    pub fn figure(&self) -> Figure {
+        let pts = self.points(401);
+        let vecs = self.vectors();
+        let panel = |title: &str, vertical: &str, pick: fn(DVec3) -> [f64; 2]| -> Panel {
+            let mut p = view(title);
+            p.y_label = vertical.into();
+            p.lines.push(line(
+                pts.iter().map(|&q| pick(q)).collect(),
+                Color::BLACK,
+                2.0,
+                false,
+                Some("curve".into()),
+            ));
+            p.segments.push(segments(
+                vecs.iter().map(|v| [pick(v[0]), pick(v[1])]).collect(),
+                Color::RED,
+                1.0,
+                Some("curvature vectors"),
+            ));
+            p.legend = true;
+            p
+        };
+        figure(
+            "Fig. 7. Deformed Euler spiral in three dimensions, curvature vectors, plan and \
+             elevation",
+            self.caption(),
+            vec![
+                panel("plan", "y", |q| [q.x, q.y]),
+                panel("elevation", "z", |q| [q.x, q.z]),
+            ],
+            1,
+            (800, 420),
+        )
     }
 }

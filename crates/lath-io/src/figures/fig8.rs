@@ -11,6 +11,8 @@ use lath::space::SpaceCurve;
 use lath::{Energy, Error};
 
 use super::fig7::{self, Params};
+use super::{figure, line};
+use crate::plot::{Color, Figure, Panel};
 
 /// Curvature samples of one solution.
 #[derive(Clone, Debug)]
@@ -119,5 +121,41 @@ impl Fig8 {
                 100.0 * self.alt.deviation
             ),
         ]
+    }
+}
+
+impl Fig8 {
+    /// The figure.
+    pub fn figure(&self) -> Figure {
+        let mut p = Panel::new("curvature", "s (scaled to [-1, 1])", "kappa");
+        p.lines.push(line(
+            self.quartic(),
+            Color::BLUE,
+            1.5,
+            true,
+            Some("k_max (1 - s^2)^2".into()),
+        ));
+        p.lines.push(line(
+            self.des.kappa.clone(),
+            Color::BLACK,
+            2.0,
+            false,
+            Some("DES, X.X".into()),
+        ));
+        p.lines.push(line(
+            self.alt.kappa.clone(),
+            Color::RED,
+            2.0,
+            false,
+            Some("DES-alt, T''.T''".into()),
+        ));
+        p.legend = true;
+        figure(
+            "Fig. 8. Curvature against arc length, X.X (black) and T''.T'' (red)",
+            self.caption(),
+            vec![p],
+            1,
+            (800, 500),
+        )
     }
 }

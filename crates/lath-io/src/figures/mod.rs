@@ -21,6 +21,7 @@ pub mod fig6;
 pub mod fig7;
 pub mod fig8;
 
+use crate::plot::{Color, Figure, Line, Markers, Panel, PlotError, Segments};
 use lath::march::{MarchCurve, Params as MarchParams};
 use lath::{Energy, Error, MarchProblem, PlaneCurve, N_DERIV};
 
@@ -139,4 +140,183 @@ pub(crate) fn circle(c: [f64; 2], r: f64, n: usize) -> Vec<[f64; 2]> {
     spread(0.0, std::f64::consts::TAU, n)
         .map(|t| [c[0] + r * t.cos(), c[1] + r * t.sin()])
         .collect()
+}
+
+/// The figures `lath figures` writes, in order.
+pub const NAMES: [&str; 7] = ["fig1", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8"];
+
+/// Why a figure could not be made.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum FigureError {
+    /// The name is not one of [`NAMES`].
+    #[error("unknown figure `{0}`: expected one of fig1, fig3, fig4, fig5, fig6, fig7, fig8")]
+    Unknown(String),
+    /// A computation failed.
+    #[error("{name}: {source}")]
+    Compute {
+        /// The figure.
+        name: String,
+        /// The failure.
+        #[source]
+        source: Error,
+    },
+    /// Drawing failed.
+    #[error("{name}: {source}")]
+    Plot {
+        /// The figure.
+        name: String,
+        /// The failure.
+        #[source]
+        source: PlotError,
+    },
+}
+
+/// Computes the figure `name` (one of [`NAMES`]) with its default parameters.
+pub fn build(name: &str) -> Result<Figure, FigureError> {
+    let compute = |e: Error| FigureError::Compute {
+        name: name.into(),
+        source: e,
+    };
+    Ok(match name {
+        "fig1" => fig1::compute(&fig1::Params::default())
+            .map_err(compute)?
+            .figure(),
+        "fig3" => fig3::compute(&fig3::Params::default())
+            .map_err(compute)?
+            .figure(),
+        "fig4" => fig4::compute(&fig4::Params::default())
+            .map_err(compute)?
+            .figure(),
+        "fig5" => fig5::compute(&fig5::Params::default())
+            .map_err(compute)?
+            .figure(),
+        "fig6" => fig6::compute(&fig6::Params::default())
+            .map_err(compute)?
+            .figure(),
+        "fig7" => fig7::compute(&fig7::Params::default())
+            .map_err(compute)?
+            .figure(),
+        "fig8" => fig8::compute(&fig7::Params::default())
+            .map_err(compute)?
+            .figure(),
+        other => return Err(FigureError::Unknown(other.into())),
+    })
+}
+
+/// Every figure of [`NAMES`], computed with its default parameters.
+pub fn all() -> Result<Vec<(&'static str, Figure)>, FigureError> {
+    NAMES.iter().map(|&n| build(n).map(|f| (n, f))).collect()
+}
+
+/// Draws the figure `name` as SVG (`png == false`) or PNG.
+pub fn render(name: &str, figure: &Figure, png: bool) -> Result<Vec<u8>, FigureError> {
+    let plot = |e: PlotError| FigureError::Plot {
+        name: name.into(),
+        source: e,
+    };
+    if png {
+        figure.to_png().map_err(plot)
+    } else {
+        figure.to_svg().map(String::into_bytes).map_err(plot)
+    }
+}
+
+/// Colours for the members of a family, in turn.
+pub(crate) const PALETTE: [Color; 6] = [
+    Color::BLACK,
+    Color::BLUE,
+    Color::RED,
+    Color::GREEN,
+    Color::ORANGE,
+    Color::GREY,
+];
+
+/// A polyline of `width` pixels, optionally dashed and labelled.
+pub(crate) fn line(
+    points: Vec<[f64; 2]>,
+    color: Color,
+    width: f64,
+    dashed: bool,
+    label: Option<String>,
+) -> Line {
+    let mut l = Line::new(points, color);
+    l.width = width;
+    l.dashed = dashed;
+    l.label = label;
+    l
+}
+
+/// Segments of `width` pixels, optionally labelled.
+pub(crate) fn segments(
+    segs: Vec<[[f64; 2]; 2]>,
+    color: Color,
+    width: f64,
+    label: Option<&str>,
+) -> Segments {
+    let mut s = Segments::new(segs, color);
+    s.width = width;
+    s.label = label.map(String::from);
+    s
+}
+
+/// Markers of radius `size` pixels, optionally labelled.
+pub(crate) fn markers(
+    points: Vec<[f64; 2]>,
+    color: Color,
+    size: f64,
+    label: Option<&str>,
+) -> Markers {
+    let mut m = Markers::new(points, color);
+    m.size = size;
+    m.label = label.map(String::from);
+    m
+}
+
+/// An equal-aspect panel of a plane curve view.
+pub(crate) fn view(title: &str) -> Panel {
+    let mut p = Panel::new(title, "x", "y");
+    p.equal_aspect = true;
+    p
+}
+
+/// Each line broken at spaces into lines of at most `width` characters (a longer word stays
+/// whole); continuation lines are indented by two spaces.
+pub(crate) fn wrap(lines: &[String], width: usize) -> Vec<String> {
+    let mut out = Vec::new();
+    for l in lines {
+        let mut cur = String::new();
+        for word in l.split_whitespace() {
+            if !cur.is_empty() && cur.chars().count() + 1 + word.chars().count() > width {
+                out.push(std::mem::take(&mut cur));
+                cur.push_str("  ");
+            } else if !cur.is_empty() && !cur.ends_with("  ") {
+                cur.push(' ');
+            }
+            cur.push_str(word);
+        }
+        if !cur.is_empty() {
+            out.push(cur);
+        }
+    }
+    out
+}
+
+/// A figure of `panels` in `columns`, panels `size` pixels.
+pub(crate) fn figure(
+    title: &str,
+    caption: Vec<String>,
+    panels: Vec<Panel>,
+    columns: usize,
+    size: (u32, u32),
+) -> Figure {
+    // about 6.3 pixels a character in the caption font
+    let chars = (columns as f64 * size.0 as f64 / 6.3) as usize;
+    Figure {
+        title: Some(title.into()),
+        caption: wrap(&caption, chars),
+        panels,
+        columns,
+        panel_size: size,
+    }
 }
