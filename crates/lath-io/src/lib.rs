@@ -17,6 +17,9 @@
 //!   with a curvature comb.
 //! - [`plot`]: figures (panels of curves and profiles, with axes and legends) as SVG or
 //!   PNG, and the figures of `lath plot` ([`plot::curve_figure`], [`plot::space_figure`]).
+//! - [`figures`]: the paper's Figs. 1 and 3-8 recomputed with the library's solvers, each a
+//!   data struct with its caption and a [`plot::Figure`] (`lath figures`; [`figures::build`],
+//!   [`figures::all`]).
 //! - [`mod@write`]: choosing a format ([`OutputFormat`], [`render`]) and atomic file writes
 //!   ([`write_atomic`]).
 //!

@@ -28,8 +28,8 @@
 //! the angle changes `c_j` linear in `j` ([`Model::Linear`]); the diamonds are then placed with
 //! exact geometry. As the diamonds shrink the pins approach the continuous spiral at `O(h^2)`:
 //! the deviation is the largest distance of a pin `p_j` from the spiral's point at `s = j h`
-//! (the spiral marched by [`lath::march`] with no load, started at the first pin with the first
-//! diamond along the chord of its first `h`), relative to `L`.
+//! (the spiral marched by [`lath::march`](fn@lath::march) with no load, started at the first
+//! pin with the first diamond along the chord of its first `h`), relative to `L`.
 //!
 //! [`Model::Exact`] instead minimises the exact elastic energy `U = sum (l - l0)^2 / 2` over
 //! the free angle changes `c_2 .. c_(N-2)`, with the member lengths evaluated without any

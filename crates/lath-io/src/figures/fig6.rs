@@ -4,7 +4,7 @@
 //!
 //! A curve symmetric about a vertical line with a point `P1` where `kappa = kappa' = 0` has a
 //! mirror point `P2` with the same property. The part between them is posed as a plane boundary
-//! value problem ([`lath::solve`]) with mirror-symmetric data: `P1 = (-c/2, 0)`,
+//! value problem ([`lath::solve`](fn@lath::solve)) with mirror-symmetric data: `P1 = (-c/2, 0)`,
 //! `P2 = (c/2, 0)`, length `L`, angles `theta` at `P1` and `2 pi k - theta` at `P2` (the mirror
 //! image, `k` full turns), `kappa = 0` at both; the force and moment are unknowns of the solve,
 //! and by the symmetry of the data the force comes out horizontal. The angle `theta` is then
@@ -17,8 +17,8 @@
 //!
 //! As in Fig. 5 ([`super::fig5`]), with the red curve's force (tension) and line of action: all
 //! curves pass through `P1` (small circle) with `kappa = kappa' = 0`, in directions
-//! `theta + delta`, marched both ways by [`lath::march`]; `delta = 0` is the red curve, whose
-//! march is compared with the solve. Beyond `P1` and `P2` the red curve continues by marching.
+//! `theta + delta`, marched both ways by [`lath::march`](fn@lath::march); `delta = 0` is the
+//! red curve, whose march is compared with the solve. Beyond `P1` and `P2` the red curve continues by marching.
 
 use lath::solve::{ChebCurve, Params as SolveParams};
 use lath::{End, Energy, Error, PlaneCurve, PlaneProblem, Solution, N_DERIV};

@@ -6,9 +6,9 @@
 //!
 //! - [`fig1`]: the truss analogy, a pin-jointed truss solved exactly beside the Euler spiral
 //!   it approximates;
-//! - [`fig3`] to [`fig6`]: families of curves marched by [`lath::march`] (constant moment;
-//!   forces along one line; compression; tension), Fig. 6's symmetric red curve found by
-//!   [`lath::solve`];
+//! - [`fig3`] to [`fig6`]: families of curves marched by [`lath::march`](fn@lath::march)
+//!   (constant moment; forces along one line; compression; tension), Fig. 6's symmetric red
+//!   curve found by [`lath::solve`](fn@lath::solve);
 //! - [`fig7`], [`fig8`]: the 3D curve under a torque by the paper's finite elements
 //!   ([`lath::fem`]), plan, elevation and curvature vectors; its curvature for DES and DES-alt
 //!   against the quartic `k_max (1 - s^2)^2`.
