@@ -38,9 +38,11 @@
 //! are mirror images, so the energy per diamond is `alpha^2 (c_(i+1) - c_i)^2 + Q^2`, where `Q`,
 //! the second-order shortening of a lacing member under uniform bending (`Q ~ c^2`), is of the
 //! same order in `h` as the first term: the exact truss does not tend to the Euler spiral but
-//! to a curve with an extra `kappa^4` energy, as DES-alt has. The paper's "exactly circular
-//! but for non-linearity caused by the finite angle change" is this effect; the caption states
-//! its size.
+//! to a curve with an extra `kappa^4` energy, as DES-alt has (the shortening is about
+//! `(1 + 2 (d/h)^2) / (d/h) * kappa^2 / kappa'` times the first-order stretch, whatever `h`).
+//! The paper attributes the departure from the circle to the "non-linearity caused by the
+//! finite angle change"; in this truss that non-linearity does not vanish as the diamonds
+//! shrink. The caption states its size.
 
 use crate::plot::{Color, Figure, Panel};
 use lath::march::Params as MarchParams;

@@ -320,3 +320,23 @@ pub(crate) fn figure(
         panel_size: size,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_breaks_at_spaces_and_indents() {
+        let lines = vec!["aaa bbb ccc dddddddddd e".to_string(), "x".to_string()];
+        let w = wrap(&lines, 8);
+        assert_eq!(w, ["aaa bbb", "  ccc", "  dddddddddd", "  e", "x"]);
+        for l in &w[..1] {
+            assert!(l.len() <= 8);
+        }
+    }
+
+    #[test]
+    fn unknown_figure_is_an_error() {
+        assert!(matches!(build("fig2"), Err(FigureError::Unknown(_))));
+    }
+}
