@@ -84,13 +84,14 @@ impl Star {
 }
 
 impl Star {
-    /// Draws the star into `p`: the line of action across the curves' extent, the curves in
-    /// `color`, the common point.
-    pub fn draw(&self, p: &mut Panel, color: Color, n: usize) {
+    /// Draws the star into `p`: the line of action across the curves' extent (widened to
+    /// include `also`), the curves in `color`, the common point.
+    pub fn draw(&self, p: &mut Panel, color: Color, n: usize, also: &[[f64; 2]]) {
         let curves: Vec<Vec<[f64; 2]>> = self.curves.iter().map(|(_, c)| c.polyline(n)).collect();
         let (lo, hi) = curves
             .iter()
             .flatten()
+            .chain(also)
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
                 (a.min(q[0]), b.max(q[0]))
             });
@@ -170,7 +171,7 @@ impl Fig5 {
     /// The figure.
     pub fn figure(&self) -> Figure {
         let mut p = view("compression");
-        self.star.draw(&mut p, Color::BLACK, 301);
+        self.star.draw(&mut p, Color::BLACK, 301, &[]);
         p.lines
             .push(line(self.circle.clone(), Color::RED, 1.0, false, None));
         p.legend = true;

@@ -306,7 +306,7 @@ impl Fig6 {
         let red = self.red.polyline(201);
         let zeros = self.red.zeros().to_vec();
         let mut family = view("tension: the family through P1");
-        self.star.draw(&mut family, Color::GREY, 301);
+        self.star.draw(&mut family, Color::GREY, 301, &red);
         family
             .lines
             .push(line(self.circle.clone(), Color::BLACK, 1.0, false, None));
