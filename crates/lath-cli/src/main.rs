@@ -458,6 +458,10 @@ fn figures(args: &FiguresArgs) -> anyhow::Result<ExitCode> {
     };
     let names = lath_io::figures::NAMES;
     let progress = progress_bar(names.len());
+    // the figure in hand beside the bar
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{wide_bar} {pos}/{len} {msg}") {
+        progress.set_style(style);
+    }
     for name in names {
         progress.set_message(name);
         let result = lath_io::figures::build(name)
