@@ -4,7 +4,8 @@
 //! lath solve FILE [--format json|csv|svg|obj|dxf] [-o OUT] [--comb] [--chord-tolerance TOL]
 //! lath march FILE [--format json|csv|svg|obj|dxf] [-o OUT] [--comb] [--chord-tolerance TOL]
 //! lath batch FILE.jsonl [-o OUT]                              one JSON problem per line
-//! lath plot FILE [-o OUT.svg|OUT.png] [--comb]                 a figure of a result
+//! lath figures --out DIR [--format svg|png]                   the paper's figures, recomputed
+//! lath plot FILE [-o OUT.svg|OUT.png] [--comb]                a figure of a result
 //! ```
 //!
 //! `solve` solves a boundary value problem, `march` marches from start data. Formats: JSON
@@ -23,6 +24,10 @@
 //! with `method = "fem"`, `error_estimate = null` and `max_stretch_error`. Where Newton does
 //! not converge from the solver's default guess and there is a torque, `lath solve` continues
 //! in the torque from 0 (noted in the output).
+//!
+//! `lath figures` computes the paper's Figs. 1 and 3-8 (`lath_io::figures`) and writes them to
+//! `DIR` (created if missing) as `fig1.svg`, `fig3.svg` ... `fig8.svg` (or `.png`), each file
+//! atomically; a progress bar is drawn on standard error only when it is a terminal.
 //!
 //! `lath plot` draws a result (a JSON output of `lath solve`/`lath march`, plane or 3D) or a
 //! problem file (solved or marched first, as `lath batch` decides): the curve (3D: plan,
@@ -73,9 +78,28 @@ enum Command {
     March(RunArgs),
     /// Solve or march one JSON problem per line; one JSON result per line, in order.
     Batch(BatchArgs),
+    /// Recompute the paper's figures (Figs. 1, 3-8) and write them to a directory as
+    /// fig1.svg, fig3.svg ... fig8.svg.
+    Figures(FiguresArgs),
     /// Draw a result or a problem's solution: the curve (3D: plan, elevation, isometric) and
     /// its kappa, kappa', tau and moment against arc length, as SVG or PNG.
     Plot(PlotArgs),
+}
+
+#[derive(Args)]
+struct FiguresArgs {
+    /// The directory to write the figures to (created if missing).
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Image format.
+    #[arg(long, value_enum, default_value_t = ImageFormat::Svg)]
+    format: ImageFormat,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ImageFormat {
+    Svg,
+    Png,
 }
 
 #[derive(Args)]
@@ -194,6 +218,7 @@ fn main() -> ExitCode {
         Command::Solve(args) => run(&args, Method::Solve),
         Command::March(args) => run(&args, Method::March),
         Command::Batch(args) => batch(&args),
+        Command::Figures(args) => figures(&args),
         Command::Plot(args) => plot(&args),
     };
     match result {
@@ -376,11 +401,7 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         .map(|(i, l)| (i + 1, l))
         .collect();
     // A progress bar on standard error when it is a terminal; nothing otherwise.
-    let progress = if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(lines.len() as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
+    let progress = progress_bar(lines.len());
     let results: Vec<Result<String, String>> = lines
         .par_iter()
         .map(|(_, l)| {
@@ -416,6 +437,51 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     } else {
         Ok(ExitCode::SUCCESS)
     }
+}
+
+/// The progress bar of a long run: drawn on standard error when it is a terminal, else hidden.
+fn progress_bar(len: usize) -> indicatif::ProgressBar {
+    if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(len as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+fn figures(args: &FiguresArgs) -> anyhow::Result<ExitCode> {
+    let dir = &args.out;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| bad(dir, format_args!("cannot create the directory: {e}")))?;
+    let (png, ext) = match args.format {
+        ImageFormat::Svg => (false, "svg"),
+        ImageFormat::Png => (true, "png"),
+    };
+    let names = lath_io::figures::NAMES;
+    let progress = progress_bar(names.len());
+    // the figure in hand beside the bar
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{wide_bar} {pos}/{len} {msg}") {
+        progress.set_style(style);
+    }
+    for name in names {
+        progress.set_message(name);
+        let result = lath_io::figures::build(name)
+            .and_then(|figure| lath_io::figures::render(name, &figure, png));
+        let bytes = match result {
+            Ok(b) => b,
+            Err(e) => {
+                progress.finish_and_clear();
+                return Err(anyhow::anyhow!("figures: {e}"));
+            }
+        };
+        let path = dir.join(format!("{name}.{ext}"));
+        if let Err(e) = lath_io::write_atomic(&path, &bytes) {
+            progress.finish_and_clear();
+            return Err(anyhow::anyhow!("cannot write: {e}"));
+        }
+        progress.inc(1);
+    }
+    progress.finish_and_clear();
+    Ok(ExitCode::SUCCESS)
 }
 
 /// An image format of `lath plot`.
