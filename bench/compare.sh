@@ -2,6 +2,7 @@
 # lath against scipy's solve_bvp on the same seeded random plane DES problems.
 #
 #   bench/compare.sh [--quick] [extra arguments for compare.py]
+#   bench/compare.sh --space [--quick] [extra arguments for compare3d.py]
 #
 # Creates (once) a virtual environment in bench/.venv with numpy and scipy from PyPI, builds
 # `lath` (lath-cli) and the bench_batch example in release mode, then runs bench/compare.py on
@@ -10,7 +11,12 @@
 # compression beyond the first buckling loads). Results go to bench/out/<family>/ (report.md,
 # summary.json, problems.jsonl, lath_batch.jsonl). See bench/RESULTS.md for the last run.
 #
-# --quick: 100 arc and 50 buckled problems, fewer repeats (a smoke test, a few minutes).
+# --space: the 3D comparison instead (bench/compare3d.py: lath::fem in-process through the
+# bench_space example and `lath batch`, against solve_bvp on the natural-frame equilibrium
+# ODE); results in bench/out/space/. N3 (default 40) random problems plus R5 and R6.
+#
+# --quick: 100 arc and 50 buckled problems, fewer repeats (a smoke test, a few minutes); with
+# --space, 6 random problems plus R5 and R6.
 # Environment: PYTHON (default python3) creates the venv; N (default 1000) problems in the
 # arc family, NB (default 300) in the buckled family.
 set -euo pipefail
@@ -23,10 +29,21 @@ n="${N:-1000}"
 nb="${NB:-300}"
 extra=()
 quick=0
+space=0
 for arg in "$@"; do
-    if [[ "$arg" == "--quick" ]]; then quick=1; else extra+=("$arg"); fi
+    if [[ "$arg" == "--quick" ]]; then
+        quick=1
+    elif [[ "$arg" == "--space" ]]; then
+        space=1
+    else
+        extra+=("$arg")
+    fi
 done
-if (( quick )); then
+n3="${N3:-40}"
+if (( quick && space )); then
+    n3=6
+    extra=(--batch-repeat 1 --inproc-repeat 2 "${extra[@]+"${extra[@]}"}")
+elif (( quick )); then
     n=100
     nb=50
     extra=(--batch-repeat 2 --inproc-repeat 2 "${extra[@]+"${extra[@]}"}")
@@ -48,10 +65,11 @@ fi
 (
     cd "$root"
     cargo build --release --quiet -p lath-cli
-    cargo build --release --quiet -p lath --example bench_batch
+    cargo build --release --quiet -p lath --example bench_batch --example bench_space
 )
 lath="$root/target/release/lath"
 example="$root/target/release/examples/bench_batch"
+example_space="$root/target/release/examples/bench_space"
 
 # --- record what was measured
 mkdir -p "$out"
@@ -70,6 +88,13 @@ mkdir -p "$out"
 } | tee "$out/machine.txt"
 
 # --- run
+if (( space )); then
+    echo
+    echo "=== space (-n $n3) ==="
+    "$venv/bin/python" "$here/compare3d.py" --lath "$lath" --example "$example_space" \
+        --out "$out/space" -n "$n3" "${extra[@]+"${extra[@]}"}"
+    exit 0
+fi
 for family in arc buckled; do
     echo
     if [[ "$family" == buckled ]]; then

@@ -19,7 +19,8 @@
 //! with `[solver] method = "fem"` (B-spline finite elements, `lath::fem`; `degree` 3, 4 or 5,
 //! default 3; `elements`, default 32; the torque as `[load] torque`); a spatial problem without
 //! it is bad input naming `solver.method`. The finite element result is the 3D march's output
-//! with `method = "fem"`, `error_estimate = null` and `max_stretch_error`. Where Newton does
+//! with `method = "fem"`, `max_stretch_error`, and as `error_estimate` the solver's Richardson
+//! estimate of the position error (a second solve on half the spans). Where Newton does
 //! not converge from the solver's default guess and there is a torque, `lath solve` continues
 //! in the torque from 0 (noted in the output).
 //!

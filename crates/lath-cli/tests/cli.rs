@@ -1245,7 +1245,9 @@ fn r1_in_3d_by_fem_matches_the_plane_solve() {
     assert_eq!(space["converged"], true);
     assert_eq!(space["energy_kind"], "des");
     assert_eq!(space["torque"], 0.0);
-    assert!(space["error_estimate"].is_null());
+    // Richardson from 16 spans: the true error is near 1.4e-11 (tests/fem.rs in lath)
+    let est = f(&space["error_estimate"]);
+    assert!(est > 1e-12 && est < 1e-10, "{est}");
     let stretch = f(&space["max_stretch_error"]);
     assert!(stretch < 1e-6, "{stretch}");
     assert_eq!(
@@ -1396,7 +1398,7 @@ fn batch_takes_3d_solve_lines() {
     assert_eq!(lines[0]["method"], "fem", "{}", lines[0]);
     assert_eq!(lines[0]["torque"], 5.0);
     assert_eq!(lines[0]["s"].as_array().unwrap().len(), 3);
-    assert!(lines[0]["error_estimate"].is_null());
+    assert!(f(&lines[0]["error_estimate"]) > 0.0);
     assert!(f(&lines[0]["max_stretch_error"]) < 1e-4);
     let p = last3(&lines[0], "point");
     assert!((p[0] - 0.6).abs() < 1e-12 && p[1].abs() < 1e-12 && p[2].abs() < 1e-12);

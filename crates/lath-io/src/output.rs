@@ -285,8 +285,9 @@ pub fn fem_space_solution(
 
 impl SpaceOutput {
     /// A finite element solution of `problem` ([`Method::Fem`]), sampled as [`SpaceOutput::new`]
-    /// does, with `max_stretch_error`. Its `error_estimate` is NaN (written `null`): the
-    /// finite element solver has no a-posteriori estimate.
+    /// does, with `max_stretch_error`. Its `error_estimate` is the solver's a-posteriori
+    /// (Richardson) estimate of the position error relative to `L`, NaN (written `null`) where
+    /// it was not computed.
     pub fn from_fem(solution: &FemSolution, problem: &SpaceProblem, samples: usize) -> Self {
         let mut out =
             SpaceOutput::new(&fem_space_solution(solution, problem), Method::Fem, samples);

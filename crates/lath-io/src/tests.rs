@@ -1477,13 +1477,15 @@ fn fem_output_has_the_space_keys_and_the_stretch() {
     let sol = lath::fem::solve(&i.problem, &i.params()).unwrap();
     let out = SpaceOutput::from_fem(&sol, &i.problem, i.samples);
     assert_eq!(out.method, Method::Fem);
-    assert!(out.error_estimate.is_nan());
+    // the Richardson estimate of lath::fem
+    assert_eq!(out.error_estimate, sol.report.error_estimate);
+    assert!(out.error_estimate > 0.0 && out.error_estimate < 1e-2);
     assert_eq!(out.max_stretch_error, Some(sol.max_stretch_error));
     assert!(out.is_finite());
     let json = render_fem(&sol, &i.problem, 5, OutputFormat::Json, false).unwrap();
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(v["method"], "fem");
-    assert!(v["error_estimate"].is_null());
+    assert!(v["error_estimate"].is_number());
     assert!(v["max_stretch_error"].is_number());
     let back: SpaceOutput = serde_json::from_str(&json).unwrap();
     assert_eq!(back.max_stretch_error, out.max_stretch_error);

@@ -262,11 +262,17 @@ fn fig7(a: f64, mu: f64, energy: Energy) -> SpaceProblem {
 
 /// Continuation in the torque from the plane curve (`mu = 0`).
 fn fig7_solve(a: f64, mu: f64, energy: Energy, params: &Params) -> FemSolution {
-    let mut sol = fem::solve(&fig7(a, 0.0, energy), params).expect("plane start");
+    // the error estimate (a second solve) only for the last step
+    let quiet = Params {
+        error_estimate: false,
+        ..*params
+    };
+    let mut sol = fem::solve(&fig7(a, 0.0, energy), &quiet).expect("plane start");
     let steps = 8;
     for i in 1..=steps {
         let prev = sol.curve.clone();
         let p = fig7(a, mu * i as f64 / steps as f64, energy);
+        let params = if i == steps { params } else { &quiet };
         sol = fem::solve_with_guess(&p, params, &|u| prev.point_at(u)).expect("continuation");
     }
     sol
@@ -455,4 +461,98 @@ fn solve_continues_in_the_torque_where_newton_fails() {
         "stretch {}",
         sol.max_stretch_error
     );
+}
+
+/// R5: the helix `r = (R cos ws, R sin ws, h w s)`, `kappa = 2`, `tau = 0.7`, `L = 3`, clamped
+/// to its own end data (no torque): the solution is the helix itself.
+fn r5_helix() -> (SpaceProblem, impl Fn(f64) -> DVec3) {
+    let (kappa, tau, l) = (2.0f64, 0.7f64, 3.0);
+    let w = kappa.hypot(tau);
+    let (r, h) = (kappa / (w * w), tau / (w * w));
+    let point = move |s: f64| DVec3::new(r * (w * s).cos(), r * (w * s).sin(), h * w * s);
+    let end = |s: f64| SpaceEnd {
+        point: Some(point(s)),
+        tangent: Some(DVec3::new(
+            -r * w * (w * s).sin(),
+            r * w * (w * s).cos(),
+            h * w,
+        )),
+        curvature: Some(DVec3::new(-(w * s).cos(), -(w * s).sin(), 0.0) * kappa),
+        ..Default::default()
+    };
+    let problem = SpaceProblem {
+        length: l,
+        stiffness: 1.0,
+        energy: Energy::DES,
+        start: end(0.0),
+        end: end(l),
+        torque: 0.0,
+    };
+    (problem, point)
+}
+
+/// A problem's name, the problem, its exact position `r(s)`, a degree and element counts.
+type Case<'a> = (
+    &'a str,
+    &'a SpaceProblem,
+    &'a dyn Fn(f64) -> DVec3,
+    usize,
+    Vec<usize>,
+);
+
+/// The a-posteriori estimate (Richardson from a second solve on half the spans) against the
+/// true position error relative to `L` on R1 (the Euler spiral, exact by the spectral plane
+/// solve) and the R5 helix (exact in closed form): within a factor 3 in the asymptotic range
+/// (measured 0.74-2.8).
+#[test]
+fn error_estimate_brackets_the_true_error() {
+    let (plane, r1) = r1();
+    let reference = lath::solve(&plane, &lath::solve::Params::default()).expect("plane solve");
+    let r1_exact = |s: f64| {
+        let p = reference.curve.eval(s).point;
+        DVec3::new(p[0], p[1], 0.0)
+    };
+    let (helix, helix_exact) = r5_helix();
+    let cases: [Case; 5] = [
+        ("R1", &r1, &r1_exact, 3, vec![16, 32, 64]),
+        ("R1", &r1, &r1_exact, 4, vec![8, 16, 32]),
+        ("R1", &r1, &r1_exact, 5, vec![8, 16, 32]),
+        ("R5", &helix, &helix_exact, 3, vec![16, 32, 64]),
+        ("R5", &helix, &helix_exact, 5, vec![8, 16, 32]),
+    ];
+    for (name, problem, exact, degree, es) in cases {
+        for e in es {
+            let l = problem.length;
+            let params = Params {
+                degree,
+                elements: e,
+                ..Params::default()
+            };
+            // Newton does not reach the helix (a full turn) from the default guess; start from
+            // the helix itself (the estimate's second solve starts from the solution anyway)
+            let sol = fem::solve_with_guess(problem, &params, &|u| exact(u * l)).expect("solve");
+            let truth = sol
+                .curve
+                .samples(201)
+                .iter()
+                .map(|st| st.point.distance(exact(st.s)))
+                .fold(0.0, f64::max)
+                / l;
+            let est = sol.report.error_estimate;
+            let ratio = est / truth;
+            println!(
+                "{name} degree {degree} E {e}: true {truth:.3e}, estimate {est:.3e}, ratio \
+                 {ratio:.2}"
+            );
+            assert!(
+                sol.report
+                    .notes
+                    .iter()
+                    .any(|n| n.starts_with("error estimate")),
+                "{:?}",
+                sol.report.notes
+            );
+            assert!((1.0 / 3.0..=3.0).contains(&ratio), "ratio {ratio}");
+        }
+    }
 }

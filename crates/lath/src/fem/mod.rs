@@ -56,15 +56,26 @@
 //! energy `O(h^6)` down to a round-off floor near `1e-13` in position (reached near 64 spans),
 //! `kappa'` `O(h^3)`, stretch `O(h^5)`. The Newton matrix has a condition number growing like
 //! `h^-6`, so the floor rises with the element count.
+//!
+//! **Error estimate** (`Report::error_estimate`, on by default, [`Params::error_estimate`]):
+//! Richardson extrapolation from one more solve on half the spans, started from the solution
+//! (usually 2-3 Newton iterations on a system of half the size): with the observed position
+//! order `q` ([`position_order`]: 2 cubic, 4 quartic, 6 quintic) and
+//! `d = max_s |r_E(s) - r_E/2(s)| / L`, the estimate is `d / (2^q - 1)`. On R1 and the R5 helix it
+//! lies within a factor 3 of the true error once both solves are in the asymptotic range
+//! (`tests/fem.rs`); it does not see the round-off floor, so below about `1e-12` it may
+//! underestimate.
 
 mod bspline;
 mod curve;
 mod dual;
 mod ends;
+mod estimate;
 mod geometry;
 mod system;
 
 pub use curve::FemCurve;
+pub use estimate::position_order;
 
 use crate::space::{DVec3, SpaceProblem};
 use crate::{Energy, Error, Report};
@@ -86,6 +97,10 @@ pub struct Params {
     pub tolerance: f64,
     /// Most Newton iterations.
     pub max_iterations: usize,
+    /// Whether to compute the a-posteriori position error estimate
+    /// ([`Report::error_estimate`], see the module docs): one more solve on half the spans,
+    /// started from the solution. When false the estimate is NaN.
+    pub error_estimate: bool,
 }
 
 impl Default for Params {
@@ -95,6 +110,7 @@ impl Default for Params {
             elements: 32,
             tolerance: 1e-12,
             max_iterations: 50,
+            error_estimate: true,
         }
     }
 }
@@ -112,18 +128,25 @@ pub struct FemSolution {
     pub force: DVec3,
     /// The worst `| |r'(u)|/L - 1 |` over 32 points per span.
     pub max_stretch_error: f64,
-    /// Diagnostics: `nodes` is the number of control points, `error_estimate` is NaN (no
-    /// a-posteriori estimate; compare two element counts).
+    /// Diagnostics: `nodes` is the number of control points, `error_estimate` the
+    /// a-posteriori estimate of the position error relative to `L` (module docs, "Error
+    /// estimate"; NaN where [`Params::error_estimate`] is off or the second solve failed).
     pub report: Report,
 }
 
 /// Solves `problem` from the default initial guess (see the module docs); where Newton does not
 /// converge from it and there is a torque, by continuation in the torque from `mu = 0` (the
 /// torque-free curve), each step starting from the previous curve, in 8 equal steps, halving a
-/// step that fails (down to `mu / 256`). The notes say when continuation was used.
+/// step that fails (down to `mu / 256`). The notes say when continuation was used. The error
+/// estimate (if [`Params::error_estimate`]) is computed once, for the final curve.
 pub fn solve(problem: &SpaceProblem, params: &Params) -> Result<FemSolution, Error> {
+    let sol = solve_continued(problem, params)?;
+    Ok(estimate::with_estimate(problem, params, sol))
+}
+
+fn solve_continued(problem: &SpaceProblem, params: &Params) -> Result<FemSolution, Error> {
     check(problem, params)?;
-    let direct = match solve_with_guess(problem, params, &default_guess(problem)) {
+    let direct = match solve_raw(problem, params, &default_guess(problem)) {
         Err(e @ Error::Numerical { .. }) if problem.torque != 0.0 => e,
         other => return other,
     };
@@ -132,14 +155,14 @@ pub fn solve(problem: &SpaceProblem, params: &Params) -> Result<FemSolution, Err
         torque: t,
         ..*problem
     };
-    let Ok(mut sol) = solve_with_guess(&at(0.0), params, &default_guess(problem)) else {
+    let Ok(mut sol) = solve_raw(&at(0.0), params, &default_guess(problem)) else {
         return Err(direct);
     };
     let (mut done, mut step, mut steps) = (0.0f64, 1.0 / 8.0, 0usize);
     while done < 1.0 {
         let next = (done + step).min(1.0);
         let prev = sol.curve.clone();
-        match solve_with_guess(&at(mu * next), params, &|u| prev.point_at(u)) {
+        match solve_raw(&at(mu * next), params, &|u| prev.point_at(u)) {
             Ok(s) => {
                 sol = s;
                 done = next;
@@ -320,8 +343,19 @@ fn fit(basis: &Basis, guess: &dyn Fn(f64) -> DVec3, l: f64) -> Vec<f64> {
 /// Solves `problem` from the initial guess `guess(u)`, a curve (positions in the problem's
 /// units) parametrised by `u in [0, 1]`, ideally with `|dr/du|` near `L`; it is fitted to the
 /// spline space by least squares. Useful for continuation: pass the previous solution's
-/// [`FemCurve::point_at`].
+/// [`FemCurve::point_at`] (and, in a chain of solves, turn [`Params::error_estimate`] off but
+/// for the last). The error estimate's second solve starts from this solution.
 pub fn solve_with_guess(
+    problem: &SpaceProblem,
+    params: &Params,
+    guess: &dyn Fn(f64) -> DVec3,
+) -> Result<FemSolution, Error> {
+    let sol = solve_raw(problem, params, guess)?;
+    Ok(estimate::with_estimate(problem, params, sol))
+}
+
+/// [`solve_with_guess`] without the error estimate (`error_estimate` NaN).
+fn solve_raw(
     problem: &SpaceProblem,
     params: &Params,
     guess: &dyn Fn(f64) -> DVec3,
