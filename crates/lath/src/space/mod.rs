@@ -8,8 +8,10 @@
 pub use glam::DVec3;
 
 pub mod march;
+pub mod solve;
 
 pub use march::{invariants, march, SpaceMarchCurve, SpaceMarchProblem};
+pub use solve::solve;
 
 /// The state of a spatial curve at arc length `s`.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,0 +1,369 @@
+//! The end conditions of a [`SpaceProblem`] resolved to scaled vector conditions, mirroring the
+//! plane's `PlaneProblem::resolve` (SPEC §4), and the gauges.
+//!
+//! At each end the rotational quantities form a chain of slots: slot 0 the tangent, slot
+//! `j + 1` the curvature derivative `k^(j)` (`j < 2n`; `K = k^(0)`, `X = k^(1)` as vectors
+//! `k1^(j) M1 + k2^(j) M2`), slot `2n + 1` the moment perpendicular to the tangent (for the
+//! elastica the curvature is the moment, `M_perp = beta T x K`, and takes that slot). Slot `i`
+//! and slot `2n + 1 - i` are conjugate (`i <= n`). A free pair takes its natural condition:
+//! the moment equals the applied one (default 0), or the conjugate derivative
+//! `k^(2n - 1 - j)` vanishes. Where both members of a pair are prescribed (the paper's
+//! non-variational mix of Fig. 7: tangent free, `K` and `X` prescribed), the first free pair is
+//! released instead, so the end moment is the reaction that makes `X` take its value.
+//!
+//! Each end therefore carries one vector condition of three rows (position or force) and
+//! `n + 1` of two rows; with the frame gauge and the quaternion norm this closes the count.
+
+use crate::problem::curvature_key;
+use crate::space::{DVec3, SpaceEnd, SpaceProblem};
+use crate::{Energy, Error};
+
+/// What a condition fixes, in scaled units (`L = beta = 1`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) enum Kind {
+    /// `r = p` (3 rows).
+    Point(DVec3),
+    /// The internal force `F = f` (3 rows).
+    Force(DVec3),
+    /// `e_j . T = 0` for the two `e_j` perpendicular to `t` (2 rows).
+    Tangent(DVec3),
+    /// The internal moment's part perpendicular to `T` equals that of `A` (2 rows).
+    Moment(DVec3),
+    /// `k^(j)_a = V . M_a`, `a = 1, 2`: the vector `k1^(j) M1 + k2^(j) M2` is the part of `V`
+    /// perpendicular to `T` (2 rows).
+    Deriv(usize, DVec3),
+}
+
+impl Kind {
+    pub(super) fn rows(&self) -> usize {
+        match self {
+            Kind::Point(_) | Kind::Force(_) => 3,
+            _ => 2,
+        }
+    }
+}
+
+/// A condition at one end.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Cond {
+    pub at_end: bool,
+    pub kind: Kind,
+}
+
+/// A rotation of the whole problem that leaves every datum unchanged: the axis through
+/// `center`, fixed by a gauge on the centroid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Axis {
+    pub center: DVec3,
+    pub axis: DVec3,
+}
+
+/// The resolved problem.
+#[derive(Clone, Debug, PartialEq)]
+pub(super) struct Resolved {
+    pub conds: Vec<Cond>,
+    /// A rotation symmetry to fix (scaled centre).
+    pub axis: Option<Axis>,
+    pub notes: Vec<String>,
+}
+
+/// Two unit vectors completing `t` to a right-handed orthonormal basis `(t, e1, e2)`.
+pub(super) fn perpendiculars(t: DVec3) -> [DVec3; 2] {
+    let t = t.normalize();
+    let a = if t.z.abs() < 0.9 { DVec3::Z } else { DVec3::X };
+    let e1 = a.cross(t).normalize();
+    [e1, t.cross(e1)]
+}
+
+fn finite(key: String, v: Option<DVec3>) -> Result<(), Error> {
+    match v {
+        Some(v) if !v.is_finite() => Err(Error::input(key, format!("must be finite, got {v}"))),
+        _ => Ok(()),
+    }
+}
+
+/// Relative size of the tangential part allowed in a prescribed curvature vector.
+const PERPENDICULAR: f64 = 1e-9;
+
+/// Resolves one end; `side` is -1 at the start (internal load = -applied) and +1 at the end.
+fn resolve_end(
+    e: &SpaceEnd,
+    name: &str,
+    energy: Energy,
+    l: f64,
+    beta: f64,
+    side: f64,
+    at_end: bool,
+) -> Result<Vec<Cond>, Error> {
+    let n = energy.order();
+    for (k, v) in [
+        ("point", e.point),
+        ("force", e.force),
+        ("tangent", e.tangent),
+        ("moment", e.moment),
+        ("curvature", e.curvature),
+        ("curvature_rate", e.curvature_rate),
+    ] {
+        finite(format!("{name}.{k}"), v)?;
+    }
+    let fscale = l.powi(2 * n as i32 + 2) / beta;
+    let mscale = l.powi(2 * n as i32 + 1) / beta;
+    let mut out = Vec::with_capacity(n + 2);
+    let c = |kind| Cond { at_end, kind };
+    out.push(match (e.point, e.force) {
+        (Some(_), Some(_)) => {
+            return Err(Error::input(
+                format!("{name}.force"),
+                "an applied force needs a free end: remove `point` or `force`",
+            ))
+        }
+        (Some(p), None) => c(Kind::Point(p / l)),
+        (None, f) => c(Kind::Force(f.unwrap_or(DVec3::ZERO) * (side * fscale))),
+    });
+    let tangent = match e.tangent {
+        Some(t) => {
+            let len = t.length();
+            if len.is_nan() || len <= 1e-300 {
+                return Err(Error::input(
+                    format!("{name}.tangent"),
+                    "must be a non-zero vector",
+                ));
+            }
+            Some(t / len)
+        }
+        None => None,
+    };
+    let top = 2 * n + 1;
+    let mut slots: Vec<Option<Kind>> = vec![None; top + 1];
+    let mut keys: Vec<String> = vec![String::new(); top + 1];
+    let mut put = |slot: usize, k: Kind, key: String| -> Result<(), Error> {
+        if slot > top {
+            return Err(Error::input(
+                key,
+                format!("order {n} takes curvature derivatives below {} only", 2 * n),
+            ));
+        }
+        if slots[slot].is_some() {
+            return Err(Error::input(
+                key,
+                format!(
+                    "over-determined: {} and this give the same condition",
+                    keys[slot]
+                ),
+            ));
+        }
+        slots[slot] = Some(k);
+        keys[slot] = key;
+        Ok(())
+    };
+    if let Some(t) = tangent {
+        put(0, Kind::Tangent(t), format!("{name}.tangent"))?;
+    }
+    if let Some(m) = e.moment {
+        put(
+            top,
+            Kind::Moment(m * (side * mscale)),
+            format!("{name}.moment"),
+        )?;
+    }
+    for (j, v) in [(0usize, e.curvature), (1, e.curvature_rate)] {
+        let Some(v) = v else { continue };
+        let key = curvature_key(name, j);
+        match tangent {
+            Some(t) => {
+                let along = v.dot(t);
+                if along.abs() > PERPENDICULAR * (v.length() + f64::MIN_POSITIVE) {
+                    return Err(Error::input(
+                        key,
+                        format!(
+                            "must be perpendicular to the tangent: its tangential part is \
+                             {along:e} of a vector of size {:e}",
+                            v.length()
+                        ),
+                    ));
+                }
+            }
+            None if v != DVec3::ZERO => {
+                return Err(Error::input(
+                    key,
+                    "a non-zero curvature vector needs a prescribed tangent",
+                ))
+            }
+            None => {}
+        }
+        let v = v * l.powi(j as i32 + 1);
+        put(j + 1, Kind::Deriv(j, v), key)?;
+    }
+    let given = slots.iter().filter(|s| s.is_some()).count();
+    if given > n + 1 {
+        return Err(Error::input(
+            name,
+            format!(
+                "over-determined: {given} of tangent, moment and curvature derivatives are \
+                 given, order {n} takes at most {} at each end (given: {})",
+                n + 1,
+                keys.iter()
+                    .filter(|k| !k.is_empty())
+                    .cloned()
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ));
+    }
+    let doubled = (0..=n)
+        .filter(|&i| slots[i].is_some() && slots[top - i].is_some())
+        .count();
+    let mut release = doubled;
+    for i in 0..=n {
+        if slots[i].is_some() || slots[top - i].is_some() {
+            continue;
+        }
+        if release > 0 {
+            release -= 1;
+            continue;
+        }
+        slots[top - i] = Some(if i == 0 {
+            Kind::Moment(DVec3::ZERO)
+        } else {
+            Kind::Deriv(top - i - 1, DVec3::ZERO)
+        });
+    }
+    out.extend(slots.into_iter().flatten().map(c));
+    debug_assert_eq!(out.len(), n + 2);
+    Ok(out)
+}
+
+/// Checks and resolves `problem` (scaled units).
+pub(super) fn resolve(problem: &SpaceProblem) -> Result<Resolved, Error> {
+    for (k, v) in [("length", problem.length), ("stiffness", problem.stiffness)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(Error::input(
+                k,
+                format!("must be positive and finite, got {v}"),
+            ));
+        }
+    }
+    if !problem.torque.is_finite() {
+        return Err(Error::input(
+            "torque",
+            format!("must be finite, got {}", problem.torque),
+        ));
+    }
+    let n = problem.energy.order();
+    if n > crate::MAX_ORDER {
+        return Err(Error::input(
+            "order",
+            format!("at most {} is supported, got {n}", crate::MAX_ORDER),
+        ));
+    }
+    let (l, beta) = (problem.length, problem.stiffness);
+    if let (Some(a), Some(b)) = (problem.start.point, problem.end.point) {
+        if a.is_finite() && b.is_finite() {
+            let d = a.distance(b);
+            if d >= l * (1.0 - 1e-12) {
+                return Err(Error::input(
+                    "end.point",
+                    format!(
+                        "the end points are {d} apart, at least the length {l}: only a taut \
+                         straight segment (or none) fits; shorten the chord or lengthen the curve"
+                    ),
+                ));
+            }
+        }
+    }
+    let e = problem.energy;
+    let mut start = resolve_end(&problem.start, "start", e, l, beta, -1.0, false)?;
+    let end = resolve_end(&problem.end, "end", e, l, beta, 1.0, true)?;
+    let mut notes = Vec::new();
+    // translation gauge
+    let placed = [problem.start.point.is_some(), problem.end.point.is_some()];
+    if !placed[0] && !placed[1] {
+        let (Kind::Force(f0), Kind::Force(f1)) = (start[0].kind, end[0].kind) else {
+            unreachable!("free ends resolve to force conditions first")
+        };
+        if (f0 - f1).length() > 1e-12 * (1.0 + f0.length() + f1.length()) {
+            return Err(Error::input(
+                "end.force",
+                "with both ends free in position the applied forces must balance \
+                 (start.force = -end.force)",
+            ));
+        }
+        start[0].kind = Kind::Point(DVec3::ZERO);
+        notes.push("gauge: neither end is placed; the start is put at the origin".into());
+    }
+    // rotation symmetries of the data: rotations about `center` leaving every datum unchanged
+    let center = match (start[0].kind, end[0].kind) {
+        (Kind::Point(p), _) | (_, Kind::Point(p)) => p,
+        _ => DVec3::ZERO,
+    };
+    let mut dirs = Vec::new();
+    for c in start.iter().chain(&end) {
+        let v = match c.kind {
+            Kind::Point(p) => p - center,
+            Kind::Force(v) | Kind::Tangent(v) | Kind::Moment(v) | Kind::Deriv(_, v) => v,
+        };
+        if v.length() > 1e-14 * (1.0 + center.length()) {
+            dirs.push(v.normalize());
+        }
+    }
+    let axis = match dirs.first() {
+        None => {
+            return Err(Error::input(
+                "start.tangent",
+                "the orientation is undetermined (no tangent, curvature, force or moment \
+                 prescribed and at most one end placed): prescribe a tangent",
+            ))
+        }
+        Some(&a) if dirs.iter().all(|d| d.cross(a).length() < 1e-12) => {
+            let [n1, _] = perpendiculars(a);
+            notes.push(format!(
+                "gauge: the data are unchanged by rotations about the axis {a} through {}; the \
+                 rotation is fixed by putting the centroid in the plane through that axis \
+                 spanned by {n1}",
+                center * l
+            ));
+            Some(Axis { center, axis: a })
+        }
+        Some(_) => None,
+    };
+    let mut conds = start;
+    conds.extend(end);
+    Ok(Resolved { conds, axis, notes })
+}
+
+/// The conditions of the homotopy at `t`: `from` (met by a known curve) blended into `to`
+/// (same kinds): positions, forces, moments and curvature vectors linearly, tangents along the
+/// great circle.
+pub(super) fn blend(from: &[Cond], to: &[Cond], t: f64) -> Vec<Cond> {
+    let lerp = |a: DVec3, b: DVec3| a + (b - a) * t;
+    from.iter()
+        .zip(to)
+        .map(|(a, b)| {
+            let kind = match (a.kind, b.kind) {
+                (Kind::Point(p), Kind::Point(q)) => Kind::Point(lerp(p, q)),
+                (Kind::Force(p), Kind::Force(q)) => Kind::Force(lerp(p, q)),
+                (Kind::Moment(p), Kind::Moment(q)) => Kind::Moment(lerp(p, q)),
+                (Kind::Deriv(j, p), Kind::Deriv(_, q)) => Kind::Deriv(j, lerp(p, q)),
+                (Kind::Tangent(p), Kind::Tangent(q)) => Kind::Tangent(slerp(p, q, t)),
+                _ => b.kind,
+            };
+            Cond { kind, ..*b }
+        })
+        .collect()
+}
+
+/// The unit vector a fraction `t` along the great circle from `a` to `b`.
+fn slerp(a: DVec3, b: DVec3, t: f64) -> DVec3 {
+    let c = a.dot(b).clamp(-1.0, 1.0);
+    let angle = c.acos();
+    if angle < 1e-9 {
+        return (a + (b - a) * t).normalize();
+    }
+    let mut axis = a.cross(b);
+    if axis.length() < 1e-12 {
+        axis = perpendiculars(a)[0];
+    }
+    let axis = axis.normalize();
+    let (s, co) = (angle * t).sin_cos();
+    a * co + axis.cross(a) * s + axis * (axis.dot(a) * (1.0 - co))
+}

@@ -1,0 +1,303 @@
+//! The spatial boundary value solver: Chebyshev spectral collocation in integral form in the
+//! natural frame, the default 3D method.
+//!
+//! # Formulation
+//!
+//! Scaled to `L = beta = 1` (lengths by `L`, forces by `beta / L^(2n+2)`, moments and the torque
+//! by `beta / L^(2n+1)`, `n` the energy order). In the natural frame `T, M1, M2`
+//! (`T' = k1 M1 + k2 M2`, `M1' = -k1 T`, `M2' = -k2 T`, SPEC §2) the moment law
+//! ([`mod@crate::space::march`]) is `M.M2 = E1`, `M.M1 = -E2` with the Euler-Lagrange vector
+//! `E = (-1)^n beta k^(2n)` (DES-alt `beta (2 |k|^2 k - k'')`), and `M.T = mu - (-1)^n beta W_n`
+//! (the conserved `C` is the torque `mu`; DES `M.T = mu + beta (k1 k2' - k2 k1')`). Since
+//! `M' = -T x F`, differentiating the perpendicular components removes the position:
+//!
+//! ```text
+//! E1' = -F.M1 - k2 (M.T),    E2' = -F.M2 + k1 (M.T)
+//! ```
+//!
+//! (order `n`: `(-1)^n beta k^(2n+1)` on the left). The unknown is `w = k^(2n+1)` at `N`
+//! Chebyshev-Lobatto nodes; `k^(j)`, `j <= 2n`, are spectral integrals of `w` plus Taylor
+//! constants `k^(j)(0)`. The frame is a unit quaternion `q` (body angular velocity
+//! `omega = (0, -k2, k1)`), also in integral form, `q = q0 + S (q (x) (0, omega) / 2)` with `S`
+//! the spectral integration matrix, so nothing is differentiated numerically and `kappa = 0`
+//! is an ordinary point (no Frenet frame anywhere). The end point is the Clenshaw-Curtis
+//! quadrature of `T`. With the force `F`, the start point and `q0`, the `6N + 4n + 12`
+//! unknowns meet `6N` collocation rows, `2n + 5` end conditions at each end (position or
+//! force; tangent or perpendicular moment; curvature vector and curvature rate or their
+//! conjugates, see `conditions`), `|q0| = 1` and the frame gauge. Newton is damped, rows
+//! scaled, the linear systems dense LU (faer).
+//!
+//! # Gauges
+//!
+//! - The natural frame's angle about `T(0)` is free: it is fixed by `M2(0) . g = 0` with `g`
+//!   the `M1(0)` of the starting curve (the report's notes give `g`).
+//! - Both ends free in position: the start is put at the origin (the applied forces must
+//!   balance).
+//! - Data unchanged by rotations about one axis (both ends on the axis and every prescribed
+//!   vector along it or zero, as in the paper's Fig. 7): the rotation is fixed by putting the
+//!   centroid `integral r ds / L` in the plane through the axis spanned by the first of
+//!   `perpendiculars(axis)` (for an axis along `x`: the `x, y` plane). The system then has one
+//!   row more than unknowns and is solved by Gauss-Newton (QR). Data leaving two or three
+//!   rotations free are refused ([`Error::Input`]).
+//!
+//! # Search
+//!
+//! Data that lie in one plane (points, tangents, curvature vectors and forces in it, moments
+//! normal to it): the plane spectral solver ([`crate::solve()`]) solves the plane problem at
+//! torque 0, its curve (embedded, `k2 = 0`) starts Newton, and a nonzero torque is reached by
+//! natural continuation. Otherwise: the curve marched from the start data with no force and
+//! `k^(2n)(0) = 0` ([`crate::space::march()`], an exact equilibrium with the problem's torque)
+//! meets the problem's condition types with its own values; those are blended into the target
+//! values (positions, forces, moments, curvature vectors linearly, tangents along great circles)
+//! by natural continuation with step halving. The node count is then raised by half until the
+//! Chebyshev tail of the quaternion (and of the curvature) is below `tolerance / 10`.
+//!
+//! Unlike the plane solver there is no stability check and no restart along the modes of the
+//! second variation: the result is the equilibrium the continuation reaches.
+
+// index loops over frame vectors and quaternion components read as the formulas
+#![allow(clippy::needless_range_loop)]
+
+mod conditions;
+mod curve;
+mod dual;
+mod newton;
+mod plane;
+mod quat;
+mod start;
+mod system;
+
+pub use curve::SpaceChebCurve;
+
+use crate::grid::Grid;
+use crate::space::{DVec3, SpaceProblem, SpaceSolution};
+use crate::{Error, Report};
+use curve::{strain_integral, tail_estimate};
+use newton::{newton, scaled_residual};
+use start::{regrid, search, Counter};
+use system::System;
+
+/// Parameters of [`solve`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Target position accuracy relative to the length (default `1e-10`).
+    pub tolerance: f64,
+    /// Collocation nodes to start with (default 24).
+    pub min_nodes: usize,
+    /// Most collocation nodes to use (default 200).
+    pub max_nodes: usize,
+    /// Most Newton iterations per Newton solve (default 40).
+    pub max_iterations: usize,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            tolerance: 1e-10,
+            min_nodes: 24,
+            max_nodes: 200,
+            max_iterations: 40,
+        }
+    }
+}
+
+/// Solves a spatial boundary value problem ([`SpaceProblem`]) to `params.tolerance`.
+///
+/// See the module documentation for the method, the gauges and the search. The report gives
+/// the Newton iterations over the whole search, the largest row-scaled residual of the final
+/// discrete system, the node count and, as `error_estimate`, the Chebyshev tail.
+///
+/// # Errors
+///
+/// [`Error::Input`] for invalid data (non-positive length or stiffness, non-finite values, an
+/// applied load where the quantity it pairs with is prescribed, a curvature vector not
+/// perpendicular to the prescribed tangent, a non-zero curvature vector with a free tangent,
+/// end points at least the length apart, an undetermined orientation, bad parameters);
+/// [`Error::Numerical`] when no equilibrium meeting the conditions was found or the curve needs
+/// more than `max_nodes` nodes.
+pub fn solve(
+    problem: &SpaceProblem,
+    params: &Params,
+) -> Result<SpaceSolution<SpaceChebCurve>, Error> {
+    let resolved = conditions::resolve(problem)?;
+    if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
+        return Err(Error::input(
+            "tolerance",
+            format!("must lie in (0, 1), got {}", params.tolerance),
+        ));
+    }
+    let energy = problem.energy;
+    let order = energy.order();
+    let m = 2 * order + 1;
+    let (l, beta) = (problem.length, problem.stiffness);
+    let mscale = l.powi(2 * order as i32 + 1) / beta;
+    let mu = problem.torque * mscale;
+    if !mu.is_finite() {
+        return Err(Error::input(
+            "torque",
+            "overflows when made nondimensional with the length",
+        ));
+    }
+    let max_nodes = params.max_nodes.max(8);
+    let n0 = params.min_nodes.clamp(8, max_nodes);
+    let max_it = params.max_iterations;
+    let mut count = Counter::default();
+    let system = |nodes: usize| System {
+        grid: Grid::get(nodes, m),
+        energy,
+        n: order,
+        m,
+        mu,
+        conds: resolved.conds.clone(),
+        gauge: DVec3::X,
+        axis: resolved.axis,
+    };
+    let fail = |reason: String, count: &Counter, residual: f64| Error::Numerical {
+        reason,
+        iterations: count.iterations,
+        residual,
+    };
+    let no_equilibrium = |count: &Counter| {
+        fail(
+            "no equilibrium meets the end conditions (Newton from the plane curve or the marched \
+             curve and continuation in the torque or the end data all failed)"
+                .into(),
+            count,
+            count.best_residual,
+        )
+    };
+    let mut notes = resolved.notes.clone();
+    let mut nodes = n0;
+    let (mut sys, mut z) = loop {
+        let base = system(nodes);
+        if let Some((z, g, found)) = search(
+            problem,
+            &resolved,
+            &base,
+            params.tolerance,
+            max_it,
+            &mut count,
+        ) {
+            notes.extend(found);
+            notes.push(format!(
+                "gauge: the natural frame's angle about T(0) is fixed by M2(0) . g = 0 with \
+                 g = {g} (M1(0) is g's part perpendicular to T(0), up to sign)"
+            ));
+            break (System { gauge: g, ..base }, z);
+        }
+        if nodes >= max_nodes || nodes >= 4 * n0 {
+            return Err(no_equilibrium(&count));
+        }
+        nodes = (2 * nodes).min(max_nodes);
+    };
+    let mut est = tail_estimate(&sys, &z);
+    while est > 0.1 * params.tolerance {
+        let nn = ((sys.nodes() as f64 * 1.5).ceil() as usize).min(max_nodes);
+        if nn <= sys.nodes() {
+            return Err(fail(
+                format!(
+                    "the curve needs more than {max_nodes} collocation nodes for tolerance {:e} \
+                     (estimated error {est:.1e})",
+                    params.tolerance
+                ),
+                &count,
+                est,
+            ));
+        }
+        let s2 = System {
+            grid: Grid::get(nn, m),
+            ..sys.clone()
+        };
+        let found = count
+            .take(newton(&s2, regrid(&sys, &s2, &z), max_it))
+            .map(|z2| (s2.clone(), z2))
+            .or_else(|| {
+                let base = system(nn);
+                search(
+                    problem,
+                    &resolved,
+                    &base,
+                    params.tolerance,
+                    max_it,
+                    &mut count,
+                )
+                .map(|(z, g, _)| (System { gauge: g, ..base }, z))
+            });
+        let Some((s2, z2)) = found else {
+            return Err(no_equilibrium(&count));
+        };
+        est = tail_estimate(&s2, &z2);
+        sys = s2;
+        z = z2;
+    }
+    let residual = scaled_residual(&sys, &z);
+    if residual.is_nan() || residual >= 1e-8 {
+        return Err(fail(
+            format!("the discrete equations are met only to {residual:.1e}"),
+            &count,
+            residual,
+        ));
+    }
+    let curve = SpaceChebCurve::new(&sys, &z, l, beta);
+    let fscale = beta / l.powi(2 * order as i32 + 2);
+    Ok(SpaceSolution {
+        energy_kind: energy,
+        stiffness: beta,
+        force: sys.force(&z) * fscale,
+        torque: problem.torque,
+        energy: 0.5 * strain_integral(&sys, &z) * beta / l.powi(2 * order as i32 + 1),
+        report: Report {
+            converged: true,
+            iterations: count.iterations,
+            residual,
+            error_estimate: est,
+            nodes: sys.nodes(),
+            notes,
+        },
+        curve,
+    })
+}
+
+/// The largest relative difference between the analytic Jacobian and central differences at a
+/// pseudo-random state of `problem`'s discrete system on `nodes` nodes (a test helper).
+#[doc(hidden)]
+pub fn jacobian_check(problem: &SpaceProblem, nodes: usize, seed: u64) -> Result<f64, Error> {
+    let resolved = conditions::resolve(problem)?;
+    let order = problem.energy.order();
+    let m = 2 * order + 1;
+    let sys = System {
+        grid: Grid::get(nodes, m),
+        energy: problem.energy,
+        n: order,
+        m,
+        mu: problem.torque,
+        conds: resolved.conds,
+        gauge: DVec3::new(0.3, -0.5, 0.8),
+        axis: resolved.axis,
+    };
+    let mut s = seed;
+    let mut rand = move || {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let z: Vec<f64> = (0..sys.len()).map(|_| rand()).collect();
+    let mut jac = Vec::new();
+    sys.eval(&z, Some(&mut jac));
+    let nz = sys.len();
+    let mut worst = 0.0f64;
+    for j in 0..nz {
+        let h = 1e-6;
+        let (mut zp, mut zm) = (z.clone(), z.clone());
+        zp[j] += h;
+        zm[j] -= h;
+        let (rp, rm) = (sys.eval(&zp, None), sys.eval(&zm, None));
+        for i in 0..sys.rows() {
+            let fd = (rp[i] - rm[i]) / (2.0 * h);
+            let an = jac[i * nz + j];
+            worst = worst.max((fd - an).abs() / (1.0 + an.abs()));
+        }
+    }
+    Ok(worst)
+}

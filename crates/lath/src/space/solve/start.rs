@@ -1,0 +1,338 @@
+//! Exact starting states and continuation: the curve of the plane solver for plane data, or the
+//! curve marched from the start data; then homotopies in the torque or in the end data.
+
+use super::conditions::{blend, perpendiculars, Resolved};
+use super::newton::newton;
+use super::plane::{plane_problem, Embedding};
+use super::quat::{self, Quat};
+use super::system::{moment, solve_top, Local, System};
+use crate::space::{march, DVec3, SpaceCurve, SpaceMarchProblem, SpaceProblem};
+use crate::{cheb, Error, PlaneCurve, N_DERIV};
+
+/// Newton iterations and the best residual seen, over all solves of one search.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Counter {
+    pub iterations: usize,
+    pub best_residual: f64,
+    pub solves: usize,
+}
+
+impl Counter {
+    pub(super) fn take(
+        &mut self,
+        r: Result<super::newton::Newton, (usize, f64)>,
+    ) -> Option<Vec<f64>> {
+        self.solves += 1;
+        match r {
+            Ok(n) => {
+                self.iterations += n.iterations;
+                Some(n.z)
+            }
+            Err((it, res)) => {
+                self.iterations += it;
+                if self.best_residual == 0.0 || res < self.best_residual {
+                    self.best_residual = res;
+                }
+                None
+            }
+        }
+    }
+}
+
+/// One sample of a known curve, scaled: `k[j] = k^(j)`, `j < m`, the frame, the point.
+pub(super) struct Sample {
+    pub k: Vec<[f64; 2]>,
+    pub frame: [DVec3; 3],
+    pub point: DVec3,
+}
+
+/// The state `z` of a known curve sampled at the grid nodes, with the scaled force `f`; the
+/// highest derivative from the collocation equation.
+pub(super) fn state_from(sys: &System, samples: &[Sample], f: DVec3) -> Vec<f64> {
+    let n = sys.nodes();
+    let mut z = vec![0.0; sys.len()];
+    let mut prev: Option<Quat> = None;
+    for (i, s) in samples.iter().enumerate() {
+        let q = quat::from_frame(&s.frame, prev.as_ref());
+        prev = Some(q);
+        let mut k = s.k.clone();
+        k.push([0.0, 0.0]);
+        let w = solve_top(sys.energy, sys.mu, Local { k, q, f });
+        z[sys.w(0, i)] = w[0];
+        z[sys.w(1, i)] = w[1];
+        for c in 0..4 {
+            z[sys.q(i, c)] = q[c];
+        }
+    }
+    for j in 0..sys.m {
+        for a in 0..2 {
+            z[sys.c(j, a)] = samples[0].k[j][a];
+        }
+    }
+    let o = sys.f();
+    z[o..o + 3].copy_from_slice(&f.to_array());
+    z[o + 3..o + 6].copy_from_slice(&samples[0].point.to_array());
+    let q0: Vec<f64> = (0..4).map(|c| z[sys.q(0, c)]).collect();
+    z[o + 6..o + 10].copy_from_slice(&q0);
+    let _ = n;
+    z
+}
+
+/// Interpolates a state to another grid.
+pub(super) fn regrid(from: &System, to: &System, z: &[f64]) -> Vec<f64> {
+    let (n0, n1) = (from.nodes(), to.nodes());
+    let mut out = vec![0.0; to.len()];
+    let interp = |vals: Vec<f64>| {
+        let a = from.grid.coeffs(&vals);
+        to.grid
+            .sigma
+            .iter()
+            .map(|s| cheb::eval(&a, 2.0 * s - 1.0))
+            .collect::<Vec<f64>>()
+    };
+    for a in 0..2 {
+        let v = interp(z[a * n0..(a + 1) * n0].to_vec());
+        out[a * n1..(a + 1) * n1].copy_from_slice(&v);
+    }
+    for c in 0..4 {
+        let v = interp((0..n0).map(|i| z[from.q(i, c)]).collect());
+        for (i, x) in v.into_iter().enumerate() {
+            out[to.q(i, c)] = x;
+        }
+    }
+    let tail = from.len() - from.c(0, 0);
+    out[to.c(0, 0)..].copy_from_slice(&z[from.c(0, 0)..from.c(0, 0) + tail]);
+    out
+}
+
+/// The known curve for plane data: the plane solver's curve at torque 0, embedded.
+pub(super) fn plane_start(
+    problem: &SpaceProblem,
+    sys: &System,
+    tolerance: f64,
+) -> Option<(Vec<f64>, Embedding)> {
+    let (plane, emb) = plane_problem(problem)?;
+    let params = crate::solve::Params {
+        tolerance: tolerance.max(1e-13),
+        ..Default::default()
+    };
+    let sol = crate::solve(&plane, &params).ok()?;
+    let l = problem.length;
+    let n = sys.energy.order();
+    let scale = l.powi(2 * n as i32 + 2) / problem.stiffness;
+    let f = (emb.u * sol.force[0] + emb.v * sol.force[1]) * scale;
+    let samples: Vec<Sample> = sys
+        .grid
+        .sigma
+        .iter()
+        .map(|&sigma| {
+            let st = sol.curve.eval(sigma * l);
+            let t = emb.tangent(st.angle);
+            let k = (0..sys.m)
+                .map(|j| {
+                    let v = if j < N_DERIV { st.curvature[j] } else { 0.0 };
+                    [v * l.powi(j as i32 + 1), 0.0]
+                })
+                .collect();
+            Sample {
+                k,
+                frame: [t, emb.n.cross(t), emb.n],
+                point: emb.point(st.point) / l,
+            }
+        })
+        .collect();
+    Some((state_from(sys, &samples, f), emb))
+}
+
+/// The start data of the march: the start point, the prescribed start tangent (else the chord
+/// direction, else the end tangent, else `x`), the prescribed start curvature and curvature
+/// rate (else 0), no force, and the moment of `k^(2n)(0) = 0` with the problem's torque.
+pub(super) fn march_start(problem: &SpaceProblem, sys: &System) -> Result<Vec<f64>, Error> {
+    let (s, e) = (&problem.start, &problem.end);
+    let l = problem.length;
+    let t0 = s
+        .tangent
+        .or_else(|| match (s.point, e.point) {
+            (Some(a), Some(b)) if a.distance(b) > 0.0 => Some(b - a),
+            _ => None,
+        })
+        .or(e.tangent)
+        .unwrap_or(DVec3::X)
+        .normalize();
+    let p0 = s
+        .point
+        .or(e.point.map(|p| p - t0 * l))
+        .unwrap_or(DVec3::ZERO);
+    let m1 = perpendiculars(t0)[0];
+    let frame = [t0, m1, t0.cross(m1)];
+    let n = sys.energy.order();
+    let mut kk = vec![[0.0; 2]; sys.m + 1];
+    let mut curvature = [DVec3::ZERO; N_DERIV];
+    for (j, v) in [(0, s.curvature), (1, s.curvature_rate)] {
+        if let Some(v) = v {
+            if j < sys.m {
+                let v = v - t0 * v.dot(t0);
+                kk[j] = [v.dot(frame[1]), v.dot(frame[2])];
+                if j < 2 * n {
+                    curvature[j] = v;
+                }
+            }
+        }
+    }
+    let q = quat::from_frame(&frame, None);
+    let mm = moment(
+        sys.energy,
+        sys.mu,
+        &Local {
+            k: kk,
+            q,
+            f: DVec3::ZERO,
+        }
+        .dual(),
+    );
+    let mscale = problem.stiffness / l.powi(2 * n as i32 + 1);
+    let mp = SpaceMarchProblem {
+        length: l,
+        stiffness: problem.stiffness,
+        energy: problem.energy,
+        point: p0,
+        tangent: t0,
+        frame: Some(m1),
+        curvature,
+        force: DVec3::ZERO,
+        moment: DVec3::new(mm[0].v, mm[1].v, mm[2].v) * mscale,
+        torque: None,
+    };
+    let params = crate::march::Params { tolerance: 1e-13 };
+    let sol = march(&mp, &params)?;
+    let samples: Vec<Sample> = sys
+        .grid
+        .sigma
+        .iter()
+        .map(|&sigma| {
+            let st = sol.curve.eval(sigma * l);
+            Sample {
+                k: (0..sys.m)
+                    .map(|j| {
+                        let p = l.powi(j as i32 + 1);
+                        [st.natural[j][0] * p, st.natural[j][1] * p]
+                    })
+                    .collect(),
+                frame: [st.tangent, st.frame[0], st.frame[1]],
+                point: st.point / l,
+            }
+        })
+        .collect();
+    Ok(state_from(sys, &samples, DVec3::ZERO))
+}
+
+/// Natural continuation in `t` from `z0` (a solution of `make(0)`) to `make(1)`: steps from 1
+/// halved on failure (to 1/1024) and doubled on success, each Newton from the secant
+/// prediction of the last two solutions. The number of steps taken, or `None`.
+pub(super) fn continuation(
+    make: &dyn Fn(f64) -> System,
+    z0: Vec<f64>,
+    max_it: usize,
+    count: &mut Counter,
+) -> Option<(Vec<f64>, usize)> {
+    let (mut t, mut h) = (0.0f64, 1.0f64);
+    let mut z = z0;
+    let mut prev: Option<(f64, Vec<f64>)> = None;
+    let mut steps = 0;
+    while t < 1.0 {
+        if steps > 400 {
+            return None;
+        }
+        let next = (t + h).min(1.0);
+        let guess = match &prev {
+            Some((tp, zp)) if t > *tp => {
+                let r = (next - t) / (t - tp);
+                z.iter().zip(zp).map(|(a, b)| a + (a - b) * r).collect()
+            }
+            _ => z.clone(),
+        };
+        match count.take(newton(&make(next), guess, max_it)) {
+            Some(zn) => {
+                prev = Some((t, std::mem::replace(&mut z, zn)));
+                t = next;
+                h = (2.0 * h).min(1.0);
+                steps += 1;
+            }
+            None => {
+                h *= 0.5;
+                if h < 1.0 / 1024.0 {
+                    return None;
+                }
+            }
+        }
+    }
+    Some((z, steps))
+}
+
+/// A search on one grid: exact start, then continuation; notes say how.
+pub(super) fn search(
+    problem: &SpaceProblem,
+    resolved: &Resolved,
+    base: &System,
+    tolerance: f64,
+    max_it: usize,
+    count: &mut Counter,
+) -> Option<(Vec<f64>, DVec3, Vec<String>)> {
+    let mu = base.mu;
+    let target = resolved.conds.clone();
+    // 1. plane data: the plane solver's curve, then the torque
+    let mut gsys = base.clone();
+    gsys.mu = 0.0;
+    if let Some((z0, emb)) = plane_start(problem, &gsys, tolerance) {
+        // gauge: M2(0) . g = 0 with g = M1(0) = n x T(0) of the plane curve
+        let q0: Quat = std::array::from_fn(|c| z0[base.q0() + c]);
+        let g0 = quat::frame(&q0)[1];
+        let make = |m: f64| System {
+            mu: m,
+            gauge: g0,
+            ..base.clone()
+        };
+        if let Some(z) = count.take(newton(&make(0.0), z0, max_it)) {
+            let mut notes = vec![format!(
+                "started from the plane solver's curve in the plane through {} with normal {}",
+                emb.origin * problem.length,
+                emb.n
+            )];
+            if mu == 0.0 {
+                return Some((z, g0, notes));
+            }
+            if let Some((z, steps)) = continuation(&|t| make(mu * t), z, max_it, count) {
+                notes.push(format!(
+                    "continuation in the torque from 0 in {steps} steps"
+                ));
+                return Some((z, g0, notes));
+            }
+        }
+    }
+    // 2. the curve marched from the start data, then the end data
+    let z0 = march_start(problem, base).ok()?;
+    let q0: Quat = std::array::from_fn(|c| z0[base.q0() + c]);
+    let g0 = quat::frame(&q0)[1];
+    let plain = System {
+        gauge: g0,
+        axis: None,
+        ..base.clone()
+    };
+    let known = plain.measure(&z0);
+    let make = |t: f64| System {
+        conds: blend(&known, &target, t),
+        gauge: g0,
+        axis: if t >= 1.0 { base.axis } else { None },
+        ..base.clone()
+    };
+    let z = count.take(newton(&make(0.0), z0, max_it))?;
+    let (z, steps) = continuation(&make, z, max_it, count)?;
+    Some((
+        z,
+        g0,
+        vec![format!(
+            "started from the curve marched from the start data (no force), continued in the end \
+             data in {steps} steps"
+        )],
+    ))
+}
