@@ -5,12 +5,15 @@ Called by `bench/compare.sh --space`, which builds lath and the virtual environm
 1. Generates N seeded random clamped 3D DES problems (L = beta = 1, no torque; see generate())
    plus NUMERICS.md R5 (helix) and R6 (torque), as lath JSON lines, into OUT/problems.jsonl.
 2. Times lath in-process with the bench_space example: finite elements (`lath::fem::solve`) at
-   each --fem configuration (DEGREE:ELEMENTS), the bare solve and with the error estimate.
+   each --fem configuration (DEGREE:ELEMENTS), the bare solve and with the error estimate, and
+   the spectral solver (`lath::space::solve`) at each --spectral tolerance.
 3. Times `lath batch` (whole process) on the same problems with `solver = fem` at --batch-fem.
 4. Solves every problem with solve_bvp on the natural-frame equilibrium ODE (see scipy_solve())
    at each --scipy-tol, timing each call in-process, one after another.
-5. Accuracy against the reference (--reference, a lath configuration): max over 101 arc-length
-   samples of |r - r_ref| / L; and an independent shooting check of solve_bvp's start data.
+5. Accuracy against the reference (--reference, a lath configuration, by default the spectral
+   solver at tol 1e-12) and against the tightest solve_bvp run (an independent method): max
+   over 101 arc-length samples of |r - r_ref| / L; and an independent shooting check of
+   solve_bvp's start data (DOP853 at rtol 1e-13 from its r, frame, k, k', M at s = 0 and F).
 6. Prints a markdown report and writes OUT/report.md and OUT/summary.json.
 """
 
@@ -350,8 +353,11 @@ def main():
     ap.add_argument("--samples", type=int, default=101)
     ap.add_argument("--fem", default="3:64,5:8,5:16,5:24,5:32,5:64",
                     help="finite element configurations DEGREE:ELEMENTS for bench_space")
-    ap.add_argument("--reference", default="fem:5:64",
-                    help="the lath configuration used as the reference curve")
+    ap.add_argument("--spectral", default="1e-10,1e-12",
+                    help="tolerances of the spectral solver lath::space::solve for bench_space")
+    ap.add_argument("--reference", default="spectral:1e-12",
+                    help="the lath configuration used as the reference curve (the tightest "
+                         "solve_bvp run is the second reference)")
     ap.add_argument("--batch-fem", default="5:32", help="DEGREE:ELEMENTS for `lath batch`")
     ap.add_argument("--scipy-tol", type=float, nargs="+", default=[1e-6, 1e-8, 1e-10])
     ap.add_argument("--scipy-max-nodes", type=int, default=20000)
@@ -383,12 +389,23 @@ def main():
 
     # --- lath in-process
     res_path = os.path.join(a.out, "lath_inproc.jsonl")
-    methods = sorted(set(a.fem.split(",")) | {a.reference.split(":", 1)[1]},
-                     key=lambda c: [int(x) for x in c.split(":")])
-    r = subprocess.run([a.example, path, "--fem", ",".join(methods), "--repeat",
-                        str(a.inproc_repeat), "--samples", str(a.samples), "--out", res_path],
-                       stdout=subprocess.PIPE, text=True, check=True)
+    fem_cfg = [c for c in a.fem.split(",") if c]
+    spec_cfg = [c for c in a.spectral.split(",") if c]
+    kind, _, val = a.reference.partition(":")
+    if kind == "fem" and val not in fem_cfg:
+        fem_cfg.append(val)
+    if kind == "spectral" and val not in spec_cfg:
+        spec_cfg.append(val)
+    fem_cfg.sort(key=lambda c: [int(x) for x in c.split(":")])
+    cmd = [a.example, path, "--repeat", str(a.inproc_repeat), "--samples", str(a.samples),
+           "--out", res_path]
+    if fem_cfg:
+        cmd += ["--fem", ",".join(fem_cfg)]
+    if spec_cfg:
+        cmd += ["--spectral", ",".join(spec_cfg)]
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, text=True, check=True)
     summaries = [json.loads(line) for line in r.stdout.splitlines()]
+    methods = [x["method"] for x in summaries]
     loads["after lath in-process"] = load()
     lath = {}
     with open(res_path) as f:
@@ -438,32 +455,46 @@ def main():
               f"{sum(x['ok'] for x in recs)}, median {fmt_t(med([x['time'] for x in recs]))}",
               flush=True)
 
-    # --- accuracy against the reference
-    ref = lath[a.reference]
+    # --- accuracy against the reference (a lath configuration) and the tightest solve_bvp
+    ref_key = next((m for m in methods if m.startswith(kind) and
+                    (kind == "fem" and m == a.reference or
+                     kind == "spectral" and float(m.split(":")[1]) == float(val))), None)
+    if ref_key is None:
+        sys.exit(f"reference {a.reference} not among {methods}")
+    ref = {i: o for i, o in lath[ref_key].items() if o["ok"]}
+    tight = min(a.scipy_tol)
+    ref2 = {i: {"ok": True, "points": x["points"]} for i, x in enumerate(sp[tight]) if x["ok"]}
     n = len(problems)
 
-    def errs(get):
+    def errs(get, against=None):
+        against = ref if against is None else against
         e, other = [], []
         for i in range(n):
             x = get(i)
-            if x is None or i not in ref or not ref[i]["ok"]:
+            if x is None or i not in against:
                 continue
-            d = maxd(x, ref[i]["points"], problems[i]["length"])
+            d = maxd(x, against[i]["points"], problems[i]["length"])
             (other if d > BRANCH else e).append((i, d))
         return e, other
 
     rows = []
-    for m in methods:
-        key = f"fem:{m}"
-        if key == a.reference:
-            continue
+    for key in methods:
         res = lath[key]
-        e, other = errs(lambda i: res[i]["points"] if res.get(i, {}).get("ok") else None)
+        get = (lambda res: lambda i: res[i]["points"] if res.get(i, {}).get("ok") else None)(res)
+        e, other = errs(get) if key != ref_key else ([], [])
+        e2, _ = errs(get, ref2)
         ok = [res[i] for i in range(n) if res[i]["ok"]]
         est_ratio = [res[i]["error_estimate"] / d for i, d in e
                      if res[i]["error_estimate"] is not None and d > 0]
+        if key.startswith("fem"):
+            label = f"lath::fem degree {key.split(':')[1]}, {key.split(':')[2]} spans"
+        else:
+            label = f"lath::space::solve tol {float(key.split(':')[1]):g}"
+        if key == ref_key:
+            label += " (reference)"
         rows.append({
-            "solver": f"lath::fem degree {m.split(':')[0]}, {m.split(':')[1]} spans",
+            "solver": label, "vs_scipy_med": med([d for _, d in e2]),
+            "vs_scipy_max": max([d for _, d in e2], default=math.nan),
             "key": key, "solved": len(ok),
             "time": med([o["time_s"] for o in ok]),
             "time_estimate": med([o["time_estimate_s"] for o in ok]),
@@ -476,11 +507,15 @@ def main():
         })
     for tol in a.scipy_tol:
         recs = sp[tol]
-        e, other = errs(lambda i: recs[i]["points"] if recs[i]["ok"] else None)
+        get = (lambda recs: lambda i: recs[i]["points"] if recs[i]["ok"] else None)(recs)
+        e, other = errs(get)
+        e2, _ = errs(get, ref2) if tol != tight else ([], [])
         shots = [shoot(problems[i], recs[i]["start"], recs[i]["force"])
                  for i in range(n) if recs[i]["ok"]]
         rows.append({
             "solver": f"solve_bvp tol {tol:g}", "key": f"scipy:{tol:g}",
+            "vs_scipy_med": med([d for _, d in e2]),
+            "vs_scipy_max": max([d for _, d in e2], default=math.nan),
             "solved": sum(x["ok"] for x in recs),
             "time": med([x["time"] for x in recs if x["ok"]]),
             "time_all": med([x["time"] for x in recs]),
@@ -502,44 +537,48 @@ def main():
     w(f"Problems: {a.n} random clamped 3D DES problems (seed {a.seed}; alternately quadratic "
       f"natural curvature and perturbed helices, L = beta = 1, no torque) plus R5 (helix, L = 3) "
       f"and R6 (torque -0.85, L = 2): {n} lines; {a.samples} samples per curve")
-    w(f"Reference: lath `{a.reference}`; accuracy = max over the samples of |r - r_ref| / L over "
-      f"the problems both solved (a difference > {BRANCH} counts as another equilibrium)")
+    w(f"Reference: lath `{ref_key}`; accuracy = max over the samples of |r - r_ref| / L over "
+      f"the problems both solved (a difference > {BRANCH} counts as another equilibrium); "
+      f"second reference: solve_bvp tol {tight:g}")
     w("")
     w("| solver | solved | median time per problem | with error estimate | median error vs "
-      "reference | max | other equilibrium | median error estimate | estimate / error "
-      "(min / median / max) | nodes | Newton its |")
-    w("|---|---|---|---|---|---|---|---|---|---|---|")
+      f"reference | max | other equilibrium | vs solve_bvp {tight:g} median / max | median "
+      "error estimate | estimate / error (min / median / max) | nodes | Newton its |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r_ in rows:
-        if r_["key"].startswith("fem"):
+        if not r_["key"].startswith("scipy"):
             er = r_["est_ratio"]
-            ers = f"{er[0]:.2f} / {er[1]:.2f} / {er[2]:.2f}" if er else "-"
+            ers = f"{er[0]:.2g} / {er[1]:.2g} / {er[2]:.2g}" if er else "-"
             w(f"| {r_['solver']} | {r_['solved']} | {fmt_t(r_['time'])} | "
               f"{fmt_t(r_['time_estimate'])} | {fmt_e(r_['err_med'])} | {fmt_e(r_['err_max'])} | "
-              f"{r_['other']} | {fmt_e(r_['estimate_med'])} | {ers} | {r_['nodes']} | "
-              f"{r_['iterations']} |")
+              f"{r_['other']} | {fmt_e(r_['vs_scipy_med'])} / {fmt_e(r_['vs_scipy_max'])} | "
+              f"{fmt_e(r_['estimate_med'])} | {ers} | {r_['nodes']} | {r_['iterations']} |")
     w(f"| `lath batch` fem {a.batch_fem} (whole process / {n}, default threads, with the "
-      f"estimate, {a.samples} samples) | {batch_ok} | {fmt_t(batch_per)} | | | | | | | | |")
+      f"estimate, {a.samples} samples) | {batch_ok} | {fmt_t(batch_per)} | | | | | | | | | |")
     w("")
     w("| solver | solved | median time (solved) | median time (all calls) | CPU median | median "
-      "error vs reference | max | other equilibrium | shooting miss median / max | nodes |")
-    w("|---|---|---|---|---|---|---|---|---|---|")
+      "error vs reference | max | other equilibrium | vs tightest solve_bvp median / max | "
+      "shooting miss median / max | nodes |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|")
     for r_ in rows:
         if r_["key"].startswith("scipy"):
             w(f"| {r_['solver']} | {r_['solved']} | {fmt_t(r_['time'])} | "
               f"{fmt_t(r_['time_all'])} | {fmt_t(r_['cpu'])} | {fmt_e(r_['err_med'])} | "
               f"{fmt_e(r_['err_max'])} | {r_['other']} {r_['other_lines'] or ''} | "
+              f"{fmt_e(r_['vs_scipy_med'])} / {fmt_e(r_['vs_scipy_max'])} | "
               f"{fmt_e(r_['shoot_med'])} / {fmt_e(r_['shoot_max'])} | {r_['nodes']} |")
     w("")
     w("Ratios (solve_bvp median time over the solved problems / lath median time):")
     w("")
-    fems = [r_ for r_ in rows if r_["key"].startswith("fem")]
+    fems = [r_ for r_ in rows if not r_["key"].startswith("scipy")]
     hdr = "| solve_bvp | " + " | ".join(f"{r_['key']} (err {fmt_e(r_['err_med'])})"
                                          for r_ in fems) + " | lath batch |"
     w(hdr)
     w("|" + "---|" * (len(fems) + 2))
     for r_ in rows:
         if r_["key"].startswith("scipy"):
-            cells = [f"{r_['time'] / f['time']:.1f}x" for f in fems]
+            cells = [f"{r_['time'] / f['time']:.1f}x" if f["time"] == f["time"] else "-"
+                     for f in fems]
             w(f"| {r_['solver']} (err {fmt_e(r_['err_med'])}) | " + " | ".join(cells) +
               f" | {r_['time'] / batch_per:.1f}x |")
     w("")
@@ -578,7 +617,7 @@ def per_problem(row, i, lath, sp, ref, problems):
     """The error of one solver on problem i against the reference (NaN if either failed)."""
     if i not in ref or not ref[i]["ok"]:
         return float("nan")
-    if row["key"].startswith("fem"):
+    if not row["key"].startswith("scipy"):
         o = lath[row["key"]].get(i)
         pts = o["points"] if o and o["ok"] else None
     else:

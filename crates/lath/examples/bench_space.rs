@@ -3,15 +3,18 @@
 //!
 //! ```text
 //! cargo run --release -p lath --example bench_space -- PROBLEMS.jsonl --fem 5:16,5:32 \
-//!     [--repeat R] [--samples N] [--out RESULTS.jsonl]
+//!     [--spectral 1e-10,1e-12] [--repeat R] [--samples N] [--out RESULTS.jsonl]
 //! ```
 //!
-//! `--fem DEGREE:ELEMENTS,...` lists the finite element configurations (`lath::fem::solve`).
-//! For each problem and configuration: one warm-up solve, then `R` timed solves (default 5) with
-//! the error estimate off (`fem::Params::error_estimate = false`: the bare solve) and `R` with
-//! it on (the default); a time is the median of its `R` solves. `--out` writes one JSON line per
+//! `--fem DEGREE:ELEMENTS,...` lists the finite element configurations (`lath::fem::solve`),
+//! `--spectral TOL,...` the tolerances of the spectral solver (`lath::space::solve`). For each
+//! problem and configuration: one warm-up solve, then `R` timed solves (default 5); for the
+//! finite elements with the error estimate off (`fem::Params::error_estimate = false`: the bare
+//! solve) and `R` with it on (the default), for the spectral solver both times are the same
+//! default solve (its estimate, the Chebyshev tail, is free). A time is the median of its `R`
+//! solves. `--out` writes one JSON line per
 //! problem and configuration: `line`, `method`, `ok`, `error`, `time_s`, `time_estimate_s`,
-//! `iterations`, `nodes`, `error_estimate`, `energy`, `force`, `moment0`, `stretch` and the
+//! `iterations`, `nodes`, `error_estimate`, `energy`, `force`, `moment0`, `stretch` (0 for the spectral solver) and the
 //! `N` (default 101) positions `points` uniform in arc length. Prints one JSON summary object
 //! per configuration (median over the problems of the per-problem medians).
 //!
@@ -107,12 +110,14 @@ fn problem(line: &str) -> Result<SpaceProblem, String> {
 #[derive(Clone, Copy, Debug)]
 enum Method {
     Fem { degree: usize, elements: usize },
+    Spectral { tolerance: f64 },
 }
 
 impl Method {
     fn name(&self) -> String {
         match self {
             Method::Fem { degree, elements } => format!("fem:{degree}:{elements}"),
+            Method::Spectral { tolerance } => format!("spectral:{tolerance:e}"),
         }
     }
 }
@@ -147,6 +152,27 @@ fn run(m: Method, p: &SpaceProblem, estimate: bool, samples: usize) -> Result<Ou
                 force: s.force,
                 moment0: s.curve.eval(0.0).moment,
                 stretch: s.max_stretch_error,
+                points: if samples > 0 {
+                    s.curve.samples(samples).iter().map(|st| st.point).collect()
+                } else {
+                    Vec::new()
+                },
+            })
+        }
+        Method::Spectral { tolerance } => {
+            let params = lath::space::solve::Params {
+                tolerance,
+                ..Default::default()
+            };
+            let s = lath::space::solve(p, &params).map_err(|e| e.to_string())?;
+            Ok(Outcome {
+                iterations: s.report.iterations,
+                nodes: s.report.nodes,
+                error_estimate: s.report.error_estimate,
+                energy: s.energy,
+                force: s.force,
+                moment0: s.moment0(),
+                stretch: 0.0,
                 points: if samples > 0 {
                     s.curve.samples(samples).iter().map(|st| st.point).collect()
                 } else {
@@ -196,8 +222,8 @@ fn jv(v: DVec3) -> String {
 }
 
 fn main() {
-    let usage = "usage: bench_space PROBLEMS.jsonl --fem D:E[,D:E..] [--repeat R] [--samples N] \
-                 [--out RESULTS.jsonl]";
+    let usage = "usage: bench_space PROBLEMS.jsonl [--fem D:E[,D:E..]] [--spectral TOL[,TOL..]] \
+                 [--repeat R] [--samples N] [--out RESULTS.jsonl]";
     let args: Vec<String> = std::env::args().skip(1).collect();
     let (mut file, mut methods, mut repeat, mut samples, mut out) =
         (None, Vec::new(), 5usize, 101usize, None);
@@ -213,6 +239,13 @@ fn main() {
                     methods.push(Method::Fem {
                         degree: d.parse().expect(usage),
                         elements: e.parse().expect(usage),
+                    });
+                }
+            }
+            "--spectral" => {
+                for t in it.next().expect(usage).split(',') {
+                    methods.push(Method::Spectral {
+                        tolerance: t.parse().expect(usage),
                     });
                 }
             }
@@ -240,7 +273,13 @@ fn main() {
         for (line, p) in &problems {
             // warm-up, and the result recorded (with the estimate)
             let o = run(*m, p, true, samples);
-            let (dt, dte) = (time(*m, p, false, repeat), time(*m, p, true, repeat));
+            let (dt, dte) = match m {
+                Method::Fem { .. } => (time(*m, p, false, repeat), time(*m, p, true, repeat)),
+                Method::Spectral { .. } => {
+                    let t = time(*m, p, true, repeat);
+                    (t, t)
+                }
+            };
             let rec = match &o {
                 Ok(o) => {
                     solved += 1;
