@@ -4,7 +4,10 @@
 //! `cargo bench -p lath --bench fem -- fem/fig7`. Each case is solved once before timing and
 //! must succeed; its position accuracy is printed once (the largest distance over 101
 //! arc-length samples, relative to `L`, to a quintic solution on 64 spans, whose own error is
-//! near `1e-13` on R1), with the solver's own error estimate beside it.
+//! near `1e-13` on R1), with the solver's own error estimate beside it. The Fig. 7 data are
+//! unchanged by rotations about the `x` axis, and the finite element solution's angle about it
+//! depends on the discretisation: there the curve is first turned about `x` onto the reference
+//! (least squares) before the distance is taken.
 //!
 //! Cases (beta = 1), each at a few element counts, the bare solve (`error_estimate` off):
 //! - `fem/fig7_*`: the paper's Fig. 7 set-up, `L = 2`, ends at `(-+0.6, 0, 0)`, tangents free,
@@ -75,6 +78,27 @@ fn clamped() -> SpaceProblem {
     }
 }
 
+/// The largest distance between corresponding points relative to `l`, after the rotation of
+/// `pts` about the `x` axis that fits them best to `reference` when `about_x`.
+fn distance(pts: &[DVec3], reference: &[DVec3], l: f64, about_x: bool) -> f64 {
+    let angle = if about_x {
+        let (mut sn, mut cs) = (0.0, 0.0);
+        for (p, q) in pts.iter().zip(reference) {
+            sn += p.y * q.z - p.z * q.y;
+            cs += p.y * q.y + p.z * q.z;
+        }
+        f64::atan2(sn, cs)
+    } else {
+        0.0
+    };
+    let (sn, cs) = angle.sin_cos();
+    pts.iter()
+        .zip(reference)
+        .map(|(p, q)| DVec3::new(p.x, cs * p.y - sn * p.z, sn * p.y + cs * p.z).distance(*q))
+        .fold(0.0, f64::max)
+        / l
+}
+
 fn params(degree: usize, elements: usize, error_estimate: bool) -> Params {
     Params {
         degree,
@@ -101,14 +125,8 @@ fn bench_fem(c: &mut Criterion) {
             let id = format!("{name}_deg{degree}_e{elements}");
             let sol = fem::solve(&p, &params(degree, elements, true))
                 .unwrap_or_else(|e| panic!("fem/{id} fails, nothing to time: {e}"));
-            let err = sol
-                .curve
-                .samples(101)
-                .iter()
-                .zip(&ref_pts)
-                .map(|(s, r)| s.point.distance(*r))
-                .fold(0.0, f64::max)
-                / p.length;
+            let pts: Vec<DVec3> = sol.curve.samples(101).iter().map(|s| s.point).collect();
+            let err = distance(&pts, &ref_pts, p.length, name == "fig7");
             eprintln!(
                 "fem/{id}: position error {err:.2e} L (vs quintic 64 spans), estimate {:.2e}, \
                  {} Newton iterations",

@@ -58,13 +58,17 @@
 //! `h^-6`, so the floor rises with the element count.
 //!
 //! **Error estimate** (`Report::error_estimate`, on by default, [`Params::error_estimate`]):
-//! Richardson extrapolation from one more solve on half the spans, started from the solution
-//! (usually 2-3 Newton iterations on a system of half the size): with the observed position
-//! order `q` ([`position_order`]: 2 cubic, 4 quartic, 6 quintic) and
-//! `d = max_s |r_E(s) - r_E/2(s)| / L`, the estimate is `d / (2^q - 1)`. On R1 and the R5 helix it
-//! lies within a factor 3 of the true error once both solves are in the asymptotic range
+//! Richardson extrapolation from one more solve on half the spans, started from the solution.
+//! With the observed position order `q` ([`position_order`]: 2 cubic, 4 quartic, 6 quintic) and
+//! `d = max_s |r_E(s) - r_E/2(s)| / L`, the estimate is `d / (2^q - 1)`. On R1 and the R5 helix
+//! it lies within a factor 3 of the true error once both solves are in the asymptotic range
 //! (`tests/fem.rs`); it does not see the round-off floor, so below about `1e-12` it may
-//! underestimate.
+//! underestimate. Where the observed order differs from `q` the estimate is off by the ratio: on
+//! the Fig. 7 set-up (tangents free, `K = X = 0` at the ends) cubic elements converge only at
+//! first order in position and the estimate is about 2.5 times too small; quintic ones converge
+//! faster than 6 there and it is up to 4.4 times too large (`benches/fem.rs`). Cost: 3-4
+//! Newton iterations on a system of half the size plus the arc-length inversion of both curves
+//! at the samples; measured, it adds 35-80% to the solve's time (`bench/RESULTS.md`).
 
 mod bspline;
 mod curve;
