@@ -51,7 +51,7 @@ pub(super) struct Cond {
 }
 
 /// A rotation of the whole problem that leaves every datum unchanged: the axis through
-/// `center`, fixed by a gauge on the centroid.
+/// `center`, fixed by a gauge on the midpoint `r(L/2)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct Axis {
     pub center: DVec3,
@@ -318,7 +318,7 @@ pub(super) fn resolve(problem: &SpaceProblem) -> Result<Resolved, Error> {
             let [n1, _] = perpendiculars(a);
             notes.push(format!(
                 "gauge: the data are unchanged by rotations about the axis {a} through {}; the \
-                 rotation is fixed by putting the centroid in the plane through that axis \
+                 rotation is fixed by putting the midpoint r(L/2) in the plane through that axis \
                  spanned by {n1}",
                 center * l
             ));

@@ -35,7 +35,7 @@
 //!   balance).
 //! - Data unchanged by rotations about one axis (both ends on the axis and every prescribed
 //!   vector along it or zero, as in the paper's Fig. 7): the rotation is fixed by putting the
-//!   centroid `integral r ds / L` in the plane through the axis spanned by the first of
+//!   curve's midpoint `r(L/2)` in the plane through the axis spanned by the first of
 //!   `perpendiculars(axis)` (for an axis along `x`: the `x, y` plane). The system then has one
 //!   row more than unknowns and is solved by Gauss-Newton (QR). Data leaving two or three
 //!   rotations free are refused ([`Error::Input`]).

@@ -1,4 +1,4 @@
-//! Damped Newton (Gauss-Newton where the centroid gauge adds a row) with row weighting.
+//! Damped Newton (Gauss-Newton where the midpoint gauge adds a row) with row weighting.
 
 use super::system::System;
 use faer::linalg::solvers::{Solve, SolveLstsq};

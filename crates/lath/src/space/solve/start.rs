@@ -146,7 +146,9 @@ pub(super) fn plane_start(
 
 /// The start data of the march: the start point, the prescribed start tangent (else the chord
 /// direction, else the end tangent, else `x`), the prescribed start curvature and curvature
-/// rate (else 0), no force, and the moment of `k^(2n)(0) = 0` with the problem's torque.
+/// rate (else 0; where both vanish, a curvature `1/L` towards the end point, since a straight
+/// start is symmetric about its axis), no force, and the moment of `k^(2n)(0) = 0` with the
+/// problem's torque.
 pub(super) fn march_start(problem: &SpaceProblem, sys: &System) -> Result<Vec<f64>, Error> {
     let (s, e) = (&problem.start, &problem.end);
     let l = problem.length;
@@ -177,6 +179,25 @@ pub(super) fn march_start(problem: &SpaceProblem, sys: &System) -> Result<Vec<f6
                     curvature[j] = v;
                 }
             }
+        }
+    }
+    if kk.iter().all(|k| k == &[0.0, 0.0]) {
+        // a straight start would be symmetric about its axis (a singular start): bend it
+        // towards the end point
+        let c = match e.point {
+            Some(p1) => p1 - p0,
+            None => DVec3::ZERO,
+        };
+        let c = c - t0 * c.dot(t0);
+        let dir = if c.length() > 1e-9 * l {
+            c.normalize()
+        } else {
+            m1
+        };
+        let kick = dir / l;
+        kk[0] = [kick.dot(frame[1]), kick.dot(frame[2])];
+        if n > 0 {
+            curvature[0] = kick;
         }
     }
     let q = quat::from_frame(&frame, None);
@@ -239,6 +260,7 @@ pub(super) fn continuation(
     let mut z = z0;
     let mut prev: Option<(f64, Vec<f64>)> = None;
     let mut steps = 0;
+    let mut history: Vec<Vec<f64>> = Vec::new();
     while t < 1.0 {
         if steps > 400 {
             return None;
@@ -253,14 +275,23 @@ pub(super) fn continuation(
         };
         match count.take(newton(&make(next), guess, max_it)) {
             Some(zn) => {
+                history.push(z.clone());
                 prev = Some((t, std::mem::replace(&mut z, zn)));
                 t = next;
-                h = (2.0 * h).min(1.0);
+                h = (2.0 * h).min(1.0 - t);
                 steps += 1;
             }
             None => {
-                h *= 0.5;
+                h = 0.5 * (next - t);
                 if h < 1.0 / 1024.0 {
+                    // stalled (a fold of the path): a jump to the target from the curves
+                    // passed, latest first
+                    history.push(z);
+                    for z in history.iter().rev() {
+                        if let Some(z) = count.take(newton(&make(1.0), z.clone(), max_it)) {
+                            return Some((z, steps + 1));
+                        }
+                    }
                     return None;
                 }
             }

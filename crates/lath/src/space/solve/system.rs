@@ -27,7 +27,7 @@ pub(super) enum At {
 /// Rows: the differentiated moment law at the nodes (`2N`), the integral form of the frame
 /// kinematics `q_i = q0 + sum_l S_il q_l (x) (0, omega_l) / 2` (`4N`), the end conditions
 /// (`4n + 10`), `|q0|^2 = 1`, the frame gauge `M2(0) . g = 0` and, for a problem symmetric
-/// under rotations about an axis, the centroid gauge (then one row more than unknowns).
+/// under rotations about an axis, the midpoint gauge (then one row more than unknowns).
 #[derive(Clone, Debug)]
 pub(super) struct System {
     pub grid: Rc<Grid>,
@@ -426,11 +426,12 @@ impl System {
         }
         ri += 1;
         if let Some(ax) = self.axis {
-            // (centroid - center) . n2 = 0, centroid = r0 + sum_i w_i (1 - sigma_i) T_i
+            // (r(1/2) - center) . n2 = 0, r(1/2) = r0 + sum_i v_i T_i
             let n2 = perpendiculars(ax.axis)[1];
+            let v_mid = self.mid_weights();
             let mut v = (self.start_point(z) - ax.center).dot(n2);
             for (i, q) in qs.iter().enumerate() {
-                let wt = g.weights[i] * (1.0 - g.sigma[i]);
+                let wt = v_mid[i];
                 v += wt * quat::frame(q)[0].dot(n2);
                 if let Some(j) = jac.as_deref_mut() {
                     let fg = quat::frame_grad(q);
@@ -449,6 +450,31 @@ impl System {
         }
         debug_assert_eq!(ri, nr);
         r
+    }
+
+    /// Weights `v_i` with `integral_0^(1/2) f dsigma = sum_i v_i f(sigma_i)` for the interpolant
+    /// of nodal values: `v = C^T b`, `b_k = integral_0^(1/2) T_k(2 sigma - 1) dsigma`.
+    pub(super) fn mid_weights(&self) -> Vec<f64> {
+        let n = self.grid.n;
+        // integral_{-1}^{0} T_k dt: T_(k+1)/(2(k+1)) - T_(k-1)/(2(k-1)), T_k(0) = cos(k pi/2)
+        let at0 = |k: usize| match k % 4 {
+            0 => 1.0,
+            2 => -1.0,
+            _ => 0.0,
+        };
+        let atm1 = |k: usize| if k.is_multiple_of(2) { 1.0 } else { -1.0 };
+        let prim = |k: usize, f: &dyn Fn(usize) -> f64| match k {
+            0 => f(1),
+            1 => 0.25 * f(2),
+            _ => f(k + 1) / (2.0 * (k + 1) as f64) - f(k - 1) / (2.0 * (k - 1) as f64),
+        };
+        let b: Vec<f64> = (0..n)
+            .map(|k| 0.5 * (prim(k, &at0) - prim(k, &atm1)))
+            .collect();
+        let c = &self.grid.to_coeffs;
+        (0..n)
+            .map(|i| (0..n).map(|k| c[k * n + i] * b[k]).sum())
+            .collect()
     }
 
     /// Row weights making each residual relative to the size of its terms.
