@@ -15,13 +15,14 @@
 //! `samples` vertices, at most 100000: more is bad input). SVG takes no chord tolerance.
 //!
 //! `lath march` takes plane (2-vector) or spatial (3-vector) problems; a spatial curve's SVG
-//! is its plan view. `lath solve` takes plane problems (the spectral solver) and spatial ones
-//! with `[solver] method = "fem"` (B-spline finite elements, `lath::fem`; `degree` 3, 4 or 5,
-//! default 3; `elements`, default 32; the torque as `[load] torque`); a spatial problem without
-//! it is bad input naming `solver.method`. The finite element result is the 3D march's output
-//! with `method = "fem"`, `error_estimate = null` and `max_stretch_error`. Where Newton does
-//! not converge from the solver's default guess and there is a torque, `lath solve` continues
-//! in the torque from 0 (noted in the output).
+//! is its plan view. `lath solve` takes plane problems (the spectral solver, `lath::solve`)
+//! and spatial ones (3-vectors; the torque as `[load] torque`): by default the spatial spectral
+//! solver (`lath::space::solve`, `tolerance` as in the plane), whose result is the 3D march's
+//! output with `method = "solve"`; with `[solver] method = "fem"` B-spline finite elements
+//! (`lath::fem`; `degree` 3, 4 or 5, default 3; `elements`, default 32), whose result has
+//! `method = "fem"`, `error_estimate = null` and `max_stretch_error`. Both say in the notes how
+//! they found the curve (plane start, continuation in the torque or the end data) and which
+//! gauges they fixed.
 //!
 //! Exit status: 0 success; 1 the computation failed (no curve is printed) or an output could
 //! not be written, or in a batch any line failed; 2 bad input, with one line
@@ -37,8 +38,8 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use lath::fem::FemSolution;
 use lath_io::{
-    AnyMarch, AnySolve, Method, Output, OutputFormat, ProblemInput, Sampling, SpaceOutput,
-    SpaceSolveInput,
+    AnyMarch, AnySolve, Method, Output, OutputFormat, ProblemInput, Sampling, SpaceMethod,
+    SpaceOutput, SpaceSolveInput,
 };
 use rayon::prelude::*;
 
@@ -58,8 +59,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Solve a two-point boundary value problem ([start] and [end]): plane, or spatial with
-    /// [solver] method = "fem".
+    /// Solve a two-point boundary value problem ([start] and [end]): plane or spatial
+    /// (spectral by default; [solver] method = "fem" for finite elements in 3D).
     Solve(RunArgs),
     /// March the equilibrium equations from complete start data ([start] and [load]), in the
     /// plane (2-vectors) or in space (3-vectors).
@@ -253,6 +254,12 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
                     let sampling = sampling(input.samples);
                     lath_io::render_sampled(&sol, Method::Solve, &sampling, format, args.comb)
                 }
+                AnySolve::Space(input) if input.method == SpaceMethod::Spectral => {
+                    let sol = lath::space::solve(&input.problem, &input.spectral_params())
+                        .map_err(|e| core_error(file, Method::Solve, e))?;
+                    let sampling = sampling(input.samples);
+                    lath_io::render_space_sampled(&sol, Method::Solve, &sampling, format, args.comb)
+                }
                 AnySolve::Space(input) => {
                     let sol = solve_space(&input).map_err(|e| core_error(file, Method::Fem, e))?;
                     let sampling = sampling(input.samples);
@@ -315,8 +322,14 @@ fn batch_line(line: &str) -> Result<String, String> {
                 Output::new(&sol, Method::March, i.samples)
             }
             ProblemInput::SpaceSolve(i) => {
-                let sol = solve_space(&i).map_err(|e| failed(Method::Fem, e))?;
-                let output = SpaceOutput::from_fem(&sol, &i.problem, i.samples);
+                let output = if i.method == SpaceMethod::Spectral {
+                    let sol = lath::space::solve(&i.problem, &i.spectral_params())
+                        .map_err(|e| failed(Method::Solve, e))?;
+                    SpaceOutput::new(&sol, Method::Solve, i.samples)
+                } else {
+                    let sol = solve_space(&i).map_err(|e| failed(Method::Fem, e))?;
+                    SpaceOutput::from_fem(&sol, &i.problem, i.samples)
+                };
                 if !output.is_finite() {
                     return Err("the result has non-finite numbers".into());
                 }

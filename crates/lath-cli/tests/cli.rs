@@ -216,7 +216,7 @@ const BAD: &[(&str, &str, &str, &str)] = &[
         "solve",
         "toml",
         "length = 1\n[start]\npoint = [0, 0, 0]\n",
-        "solver.method: the spatial spectral solver is not available yet",
+        "start.tangent: the orientation is undetermined",
     ),
     (
         "solve",
@@ -418,7 +418,7 @@ const BAD: &[(&str, &str, &str, &str)] = &[
         "solve",
         "toml",
         "length = 1\n[solver]\nmethod = \"spectral\"\n[start]\npoint = [0, 0, 0]\n",
-        "solver.method: the spatial spectral solver is not available yet",
+        "start.tangent: the orientation is undetermined",
     ),
     (
         "solve",
@@ -516,11 +516,7 @@ fn standard_input_is_json() {
         ["solve", "-"],
         Some(r#"{"length": 1, "start": {"point": [1, 2, 3]}}"#),
     );
-    assert_bad_input(
-        &r,
-        "-",
-        "solver.method: the spatial spectral solver is not available yet",
-    );
+    assert_bad_input(&r, "-", "start.tangent: the orientation is undetermined");
     let r = run_with(["march", "-"], Some("length = 1\n"));
     assert_bad_input(&r, "-", "line 1, column ");
 }
@@ -569,7 +565,7 @@ fn batch_reports_bad_lines_by_number_in_order() {
             text.push_str("{\"length\": 1, \"start\": {\"point\": [0, 0, 0]}}\n");
             expected.push((
                 n,
-                "solver.method: the spatial spectral solver is not available yet".to_string(),
+                "start.tangent: the orientation is undetermined".to_string(),
             ));
         } else if n % 11 == 0 {
             text.push_str("{\"length\": 1,\n");
@@ -1131,11 +1127,10 @@ fn batch_takes_3d_march_lines() {
         .contains("\"torque\":-0.85"));
     let p = last_point(&lines[1]);
     assert!((p[0] - R1_END[0]).abs() < 1e-9 && (p[1] - R1_END[1]).abs() < 1e-9);
-    assert_eq!(lines[2]["line"], 3);
-    assert_eq!(
-        lines[2]["error"],
-        "solver.method: the spatial spectral solver is not available yet: add [solver] method = \"fem\""
-    );
+    // a 3D boundary value problem: the spatial spectral solver
+    assert_eq!(lines[2]["method"], "solve", "{}", lines[2]);
+    let p = last3(&lines[2], "point");
+    assert!((p[0] - 0.5).abs() < 1e-9 && p[1].abs() < 1e-9 && p[2].abs() < 1e-9);
     assert_eq!(lines[3]["line"], 4);
     let e = lines[3]["error"].as_str().unwrap();
     assert!(
@@ -1144,8 +1139,9 @@ fn batch_takes_3d_march_lines() {
     );
 }
 
+/// Needs lath::space::solve.
 #[test]
-fn solving_a_3d_problem_without_a_method_exits_2() {
+fn solving_a_3d_problem_without_a_method_is_spectral() {
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("space.toml");
     std::fs::write(
@@ -1156,11 +1152,12 @@ fn solving_a_3d_problem_without_a_method_exits_2() {
     .unwrap();
     let name = file.display().to_string();
     let r = run(["solve", name.as_str()]);
-    assert_bad_input(
-        &r,
-        &name,
-        "solver.method: the spatial spectral solver is not available yet: add [solver] method = \"fem\"",
-    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let v = json(&r.stdout);
+    assert_eq!(v["method"], "solve");
+    assert_eq!(v["converged"], true);
+    let p = last3(&v, "point");
+    assert!((p[0] - 0.5).abs() < 1e-9 && p[1].abs() < 1e-9 && (p[2] - 0.5).abs() < 1e-9);
 }
 
 /// Needs lath::space::march.
@@ -1316,13 +1313,10 @@ fn fem_writes_csv_and_a_plan_view_svg() {
 #[test]
 fn a_3d_solve_names_its_solver_keys() {
     let dir = tempfile::tempdir().unwrap();
+    // no method: the spatial spectral solver
     let r = solve_file(dir.path(), "none.toml", &r1_space(""), &[]);
-    let name = dir.path().join("none.toml").display().to_string();
-    assert_bad_input(
-        &r,
-        &name,
-        "solver.method: the spatial spectral solver is not available yet: add [solver] method = \"fem\"",
-    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(json(&r.stdout)["method"], "solve");
     let text = r1_space("[solver]\nmethod = \"fem\"\ndegree = 7\n");
     let r = solve_file(dir.path(), "seven.toml", &text, &[]);
     let name = dir.path().join("seven.toml").display().to_string();
@@ -1383,14 +1377,14 @@ fn fig7_example_solves_and_is_symmetric_in_plan() {
     assert!(f(&v["max_stretch_error"]) < 1e-5);
 }
 
-/// Needs lath::fem.
+/// Needs lath::fem and lath::space::solve.
 #[test]
 fn batch_takes_3d_solve_lines() {
     let fem = r#"{"length": 2, "samples": 3, "solver": {"method": "fem", "degree": 4, "elements": 16}, "start": {"point": [-0.6, 0, 0], "curvature": [0, 0, 0], "curvature_rate": [0, 0, 0]}, "end": {"point": [0.6, 0, 0], "curvature": [0, 0, 0], "curvature_rate": [0, 0, 0]}, "load": {"torque": 5}}"#;
     let no_method = r#"{"length": 2, "start": {"point": [-0.6, 0, 0]}, "end": {"point": [0.6, 0, 0]}, "load": {"torque": 5}}"#;
     let text = format!("{fem}\n{no_method}\n");
     let r = run_with(["batch", "-"], Some(&text));
-    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert_eq!(r.code, 0, "{}", r.stderr);
     let lines: Vec<Value> = r.stdout.lines().map(json).collect();
     assert_eq!(lines.len(), 2);
     assert_eq!(lines[0]["method"], "fem", "{}", lines[0]);
@@ -1400,11 +1394,11 @@ fn batch_takes_3d_solve_lines() {
     assert!(f(&lines[0]["max_stretch_error"]) < 1e-4);
     let p = last3(&lines[0], "point");
     assert!((p[0] - 0.6).abs() < 1e-12 && p[1].abs() < 1e-12 && p[2].abs() < 1e-12);
-    assert_eq!(lines[1]["line"], 2);
-    assert!(lines[1]["error"]
-        .as_str()
-        .unwrap()
-        .starts_with("solver.method: the spatial spectral solver is not available yet"));
+    // no method: the spatial spectral solver (pinned ends under a torque)
+    assert_eq!(lines[1]["method"], "solve", "{}", lines[1]);
+    assert_eq!(lines[1]["torque"], 5.0);
+    let p = last3(&lines[1], "point");
+    assert!((p[0] - 0.6).abs() < 1e-9 && p[1].abs() < 1e-9 && p[2].abs() < 1e-9);
 }
 
 // ---------------------------------------------------------------------------------------------

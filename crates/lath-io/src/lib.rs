@@ -3,8 +3,9 @@
 //! - [`problem`]: TOML or JSON problem files into [`lath::PlaneProblem`] ([`read_solve`],
 //!   [`parse_solve`]), [`lath::MarchProblem`] ([`read_march`], [`parse_march`]) or
 //!   [`lath::space::SpaceMarchProblem`] ([`parse_space_march`]; either march by dimension:
-//!   [`read_any_march`], [`parse_any_march`]) or [`lath::space::SpaceProblem`] for the finite
-//!   element solver (either solve by dimension: [`read_any_solve`], [`parse_any_solve`]), with
+//!   [`read_any_march`], [`parse_any_march`]) or [`lath::space::SpaceProblem`] for the spatial
+//!   spectral solver or the finite element solver ([`SpaceMethod`]; either solve by dimension:
+//!   [`read_any_solve`], [`parse_any_solve`]), with
 //!   the output `samples` and the `tolerance`; every input error names its dotted key.
 //! - [`output`]: a solution as data ([`Output`], 3D [`SpaceOutput`], also of the finite
 //!   element solver: [`SpaceOutput::from_fem`]), written as JSON (the contract for other
@@ -58,8 +59,8 @@ pub use output::{fem_space_solution, Method, Output, SpaceOutput};
 pub use problem::{
     nearest_branch, parse_any, parse_any_march, parse_any_solve, parse_march, parse_solve,
     parse_space_march, read_any_march, read_any_solve, read_march, read_solve, read_text, AnyMarch,
-    AnySolve, InputFormat, MarchInput, ProblemInput, SolveInput, SpaceMarchInput, SpaceSolveInput,
-    DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_ELEMENTS, MAX_SAMPLES,
+    AnySolve, InputFormat, MarchInput, ProblemInput, SolveInput, SpaceMarchInput, SpaceMethod,
+    SpaceSolveInput, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_ELEMENTS, MAX_SAMPLES,
 };
 pub use sampling::{check_chord_tolerance, Sampling, MAX_ADAPTIVE_VERTICES};
 pub use svg::{fit_curve, to_svg, to_svg_space, FitCurve, SvgOptions};

@@ -17,7 +17,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
-    /// The boundary value solver, `lath::solve`.
+    /// The spectral boundary value solver, `lath::solve` (plane) or `lath::space::solve`
+    /// (space).
     Solve,
     /// The marching integrator, `lath::march`.
     March,

@@ -51,18 +51,21 @@
 //!
 //! # 3D boundary value problems
 //!
-//! A spatial problem with `[start]` and `[end]` is solved by the finite element method
-//! (`lath::fem`), which must be named (the spatial spectral solver is not available yet: without
-//! it the error names `solver.method`); read it with [`parse_any_solve`]:
+//! A spatial problem with `[start]` and `[end]` is solved by the spatial spectral solver
+//! (`lath::space::solve`, the default, taking `tolerance` like the plane) or, with
+//! `[solver] method = "fem"`, by the finite element method (`lath::fem`); read it with
+//! [`parse_any_solve`]:
 //!
 //! ```toml
 //! length = 2.0
-//! energy = "des"                 # "des", "des-alt" or "elastica"
+//! energy = "des"                 # "des", "des-alt" or "elastica" (the spectral solver also
+//!                                # takes order = n)
 //! samples = 101
+//! tolerance = 1e-10              # spectral only (default 1e-10)
 //! [solver]
-//! method = "fem"                 # required in 3D; "spectral" (the default) in the plane
-//! degree = 5                     # B-spline degree: 3 (default), 4 or 5
-//! elements = 24                  # spans, 1..=1024 (default 32)
+//! method = "fem"                 # optional: "spectral" (the default) or "fem"
+//! degree = 5                     # fem only: B-spline degree 3 (default), 4 or 5
+//! elements = 24                  # fem only: spans, 1..=1024 (default 32)
 //! [start]                        # and [end]; every key optional
 //! point = [-0.6, 0.0, 0.0]       # or force = [fx, fy, fz], applied where point is omitted
 //! tangent = [1.0, 0.0, 0.0]      # normalised, nonzero; or moment = [mx, my, mz] where free
@@ -73,9 +76,10 @@
 //! ```
 //!
 //! `[load]` takes only `torque` here (applied forces and moments belong to the ends); the
-//! plane's `angle`, `frame` and `curvature_derivatives` are errors. `tolerance` is an error
-//! too: the finite element accuracy is set by `degree` and `elements` (compare two element
-//! counts), and its Newton iteration always runs to `1e-12` on the row-scaled residual. In a
+//! plane's `angle`, `frame` and `curvature_derivatives` are errors. With `method = "fem"`,
+//! `tolerance` is an error: the finite element accuracy is set by `degree` and `elements`
+//! (compare two element counts), and its Newton iteration always runs to `1e-12` on the
+//! row-scaled residual; `degree` and `elements` are errors with the spectral solver. In a
 //! plane problem `[solver]` takes only `method = "spectral"`. A march problem takes no
 //! `[solver]`.
 //!
@@ -226,10 +230,24 @@ impl SpaceMarchInput {
 /// time: the finite element solver factors a dense matrix of about `4 (E + p)` rows).
 pub const MAX_ELEMENTS: usize = 1024;
 
-/// A spatial boundary value problem read from a file, for `lath::fem::solve` (the file says
-/// `[solver] method = "fem"`).
+/// The method for a spatial boundary value problem (`solver.method`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpaceMethod {
+    /// The spectral collocation solver, `lath::space::solve` (the default).
+    Spectral,
+    /// The finite element solver, `lath::fem::solve` (`method = "fem"`).
+    Fem,
+}
+
+/// A spatial boundary value problem read from a file, for `lath::space::solve` (the default)
+/// or `lath::fem::solve` (the file says `[solver] method = "fem"`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpaceSolveInput {
+    /// The method (`solver.method`: `"spectral"`, the default, or `"fem"`).
+    pub method: SpaceMethod,
+    /// Target position accuracy relative to the length for the spectral solver (`tolerance`,
+    /// default `1e-10`; the finite element method takes none).
+    pub tolerance: f64,
     /// The problem.
     pub problem: SpaceProblem,
     /// Output samples, uniform in arc length, both ends included (`>= 2`).
@@ -241,6 +259,14 @@ pub struct SpaceSolveInput {
 }
 
 impl SpaceSolveInput {
+    /// The spectral solver's parameters: the file's tolerance, the solver's defaults otherwise.
+    pub fn spectral_params(&self) -> lath::space::solve::Params {
+        lath::space::solve::Params {
+            tolerance: self.tolerance,
+            ..lath::space::solve::Params::default()
+        }
+    }
+
     /// The finite element parameters: the file's degree and elements, the solver's defaults
     /// otherwise (Newton tolerance `1e-12` on the row-scaled residual).
     pub fn params(&self) -> lath::fem::Params {
@@ -1199,7 +1225,7 @@ fn space_solve_end(raw: &RawEnd, name: &str) -> Result<SpaceEnd, Error> {
     if raw.curvature_derivatives.is_some() {
         return Err(Error::input(
             key("curvature_derivatives"),
-            "the finite element solver takes `curvature` (K) and `curvature_rate` (X) only",
+            "a spatial boundary value problem takes `curvature` (K) and `curvature_rate` (X) only",
         ));
     }
     let v3 = |k: &str, v: &Option<Vec<f64>>| v.as_deref().map(|v| vec3(&key(k), v)).transpose();
@@ -1256,16 +1282,27 @@ fn to_space_solve(raw: RawProblem) -> Result<SpaceSolveInput, Error> {
             }
         }
     }
-    match solver_method(&raw)? {
-        Some(SolverMethod::Fem) => {}
-        _ => {
-            return Err(Error::input(
-                "solver.method",
-                "the spatial spectral solver is not available yet: add [solver] method = \"fem\"",
-            ))
+    let method = match solver_method(&raw)? {
+        Some(SolverMethod::Fem) => SpaceMethod::Fem,
+        _ => SpaceMethod::Spectral,
+    };
+    let solver = raw.solver.as_ref().map(|t| &t.0);
+    if method == SpaceMethod::Spectral {
+        if let Some(solver) = solver {
+            for (key, given) in [
+                ("solver.degree", solver.degree.is_some()),
+                ("solver.elements", solver.elements.is_some()),
+            ] {
+                if given {
+                    return Err(Error::input(
+                        key,
+                        "only method = \"fem\" takes this: the spectral solver (the default) \
+                         chooses its own discretisation",
+                    ));
+                }
+            }
         }
     }
-    let solver = raw.solver.as_ref().map(|t| &t.0);
     let defaults = lath::fem::Params::default();
     let degree = solver_integer(
         "solver.degree",
@@ -1283,7 +1320,7 @@ fn to_space_solve(raw: RawProblem) -> Result<SpaceSolveInput, Error> {
         MAX_ELEMENTS,
         &format!("an integer in 1..={MAX_ELEMENTS}"),
     )?;
-    if raw.tolerance.is_some() {
+    if method == SpaceMethod::Fem && raw.tolerance.is_some() {
         return Err(Error::input(
             "tolerance",
             "the finite element method takes no `tolerance`: its accuracy is set by \
@@ -1309,6 +1346,8 @@ fn to_space_solve(raw: RawProblem) -> Result<SpaceSolveInput, Error> {
         "end",
     )?;
     Ok(SpaceSolveInput {
+        method,
+        tolerance: c.tolerance,
         problem: SpaceProblem {
             length: c.length,
             stiffness: c.stiffness,

@@ -1362,13 +1362,35 @@ fn a_3d_solve_maps_to_the_space_problem() {
 }
 
 #[test]
+fn a_3d_solve_is_spectral_by_default() {
+    let text = "length = 2\ntolerance = 1e-8\n[start]\npoint = [0, 0, 0]\n\
+                [end]\npoint = [1, 0, 0]\n[load]\ntorque = 3\n";
+    let Ok(AnySolve::Space(i)) = any_solve(text) else {
+        panic!("a 3D solve")
+    };
+    assert_eq!(i.method, SpaceMethod::Spectral);
+    assert_eq!(i.spectral_params().tolerance, 1e-8);
+    assert_eq!(i.problem.torque, 3.0);
+    let Ok(AnySolve::Space(i)) = any_solve(&format!("{text}[solver]\nmethod = \"spectral\"\n"))
+    else {
+        panic!("a 3D solve")
+    };
+    assert_eq!(i.method, SpaceMethod::Spectral);
+    // and it solves (the spectral solver, lath::space::solve)
+    let sol = lath::space::solve(&i.problem, &i.spectral_params()).unwrap();
+    let out = SpaceOutput::new(&sol, Method::Solve, 5);
+    assert_eq!(out.method, Method::Solve);
+    assert!((out.point[4][0] - 1.0).abs() < 1e-8);
+}
+
+#[test]
 fn a_3d_solve_names_its_faults() {
     let fem = "[solver]\nmethod = \"fem\"\n";
     for (text, key, start) in [
         (
-            "length = 1\n[start]\npoint = [0, 0, 0]\n".to_string(),
-            "solver.method",
-            "the spatial spectral solver is not available yet: add [solver] method = \"fem\"",
+            "length = 1\n[solver]\nelements = 4\n[start]\npoint = [0, 0, 0]\n".to_string(),
+            "solver.elements",
+            "only method = \"fem\"",
         ),
         (
             format!("length = 1\n{fem}degree = 7\n[start]\npoint = [0, 0, 0]\n"),
@@ -1411,7 +1433,7 @@ fn a_3d_solve_names_its_faults() {
                  curvature_derivatives = [[0, 1, 0]]\n"
             ),
             "start.curvature_derivatives",
-            "the finite element solver takes",
+            "a spatial boundary value problem takes",
         ),
         (
             format!("length = 1\n{fem}[end]\npoint = [0, 0, 0]\n[load]\nmoment = [0, 0, 1]\n"),
@@ -1454,10 +1476,12 @@ fn parse_any_tells_a_3d_solve_by_solver_or_end() {
     assert!(matches!(json(solve), Ok(ProblemInput::SpaceSolve(_))));
     let solve = r#"{"length": 1, "solver": {"method": "fem"}, "start": {"point": [0, 0, 0]}, "end": {"point": [0.5, 0, 0]}}"#;
     assert!(matches!(json(solve), Ok(ProblemInput::SpaceSolve(_))));
-    // [end] beside a [load] of only a torque: a solve, missing its method
-    let e =
-        json(r#"{"length": 1, "end": {"point": [0.5, 0, 0]}, "load": {"torque": 1}}"#).unwrap_err();
-    assert_key(&e, "solver.method");
+    // [end] beside a [load] of only a torque: a solve, by the spectral solver (the default)
+    let solve = json(r#"{"length": 1, "end": {"point": [0.5, 0, 0]}, "load": {"torque": 1}}"#);
+    assert!(
+        matches!(&solve, Ok(ProblemInput::SpaceSolve(i)) if i.method == SpaceMethod::Spectral),
+        "{solve:?}"
+    );
     // still a march: [load] with a force
     let e = json(r#"{"length": 1, "end": {"point": [0.5, 0, 0]}, "load": {"force": [0, 0, 1]}}"#)
         .unwrap_err();

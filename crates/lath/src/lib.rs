@@ -26,6 +26,8 @@
 //!
 //! In space ([`space`]), curves are described in a natural (parallel transport) frame, which
 //! stays defined where `kappa = 0`:
+//! - [`space::solve`](mod@space::solve): the spatial boundary value problem by Chebyshev
+//!   collocation in integral form in the natural frame (the default 3D method);
 //! - [`space::march`](mod@space::march): the spatial equilibrium equations from complete start data, with the
 //!   constant torque `mu`;
 //! - [`fem`]: the paper's finite element method, uniform B-splines of degree 3 to 5 on the

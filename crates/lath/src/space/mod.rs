@@ -1,4 +1,5 @@
-//! Spatial curves (in progress): shared types for the 3D solvers.
+//! Spatial curves: shared types for the 3D solvers ([`mod@solve`], the spectral boundary value
+//! solver; [`mod@march`]; the finite elements in [`crate::fem`]).
 //!
 //! Frames: the Frenet frame is singular where `kappa = 0`, so spatial curves are described in a
 //! natural (parallel transport, Bishop) frame `T, M1, M2` with `T' = k1 M1 + k2 M2`,

@@ -326,8 +326,7 @@ pub(super) fn search(
         if let Some(z) = count.take(newton(&make(0.0), z0, max_it)) {
             let mut notes = vec![format!(
                 "started from the plane solver's curve in the plane through {} with normal {}",
-                emb.origin * problem.length,
-                emb.n
+                emb.origin, emb.n
             )];
             if mu == 0.0 {
                 return Some((z, g0, notes));
