@@ -7,7 +7,8 @@ Called by `bench/compare.sh --space`, which builds lath and the virtual environm
 2. Times lath in-process with the bench_space example: finite elements (`lath::fem::solve`) at
    each --fem configuration (DEGREE:ELEMENTS), the bare solve and with the error estimate, and
    the spectral solver (`lath::space::solve`) at each --spectral tolerance.
-3. Times `lath batch` (whole process) on the same problems with `solver = fem` at --batch-fem.
+3. Times `lath batch` (whole process) on the same problems for each --batch configuration
+   (the spectral solver, the default, and `solver = fem`).
 4. Solves every problem with solve_bvp on the natural-frame equilibrium ODE (see scipy_solve())
    at each --scipy-tol, timing each call in-process, one after another.
 5. Accuracy against the reference (--reference, a lath configuration, by default the spectral
@@ -358,7 +359,8 @@ def main():
     ap.add_argument("--reference", default="spectral:1e-12",
                     help="the lath configuration used as the reference curve (the tightest "
                          "solve_bvp run is the second reference)")
-    ap.add_argument("--batch-fem", default="5:32", help="DEGREE:ELEMENTS for `lath batch`")
+    ap.add_argument("--batch", default="fem:5:32,spectral",
+                    help="`lath batch` configurations: fem:DEGREE:ELEMENTS or spectral")
     ap.add_argument("--scipy-tol", type=float, nargs="+", default=[1e-6, 1e-8, 1e-10])
     ap.add_argument("--scipy-max-nodes", type=int, default=20000)
     ap.add_argument("--batch-repeat", type=int, default=3)
@@ -416,31 +418,41 @@ def main():
         print(f"lath {s['method']}: solved {s['solved']}, median {s['median_us']:.1f} us "
               f"(with estimate {s['median_with_estimate_us']:.1f} us)", flush=True)
 
-    # --- lath batch, whole process
-    deg, el = (int(x) for x in a.batch_fem.split(":"))
-    bpath = os.path.join(a.out, "problems_batch.jsonl")
-    with open(bpath, "w") as f:
-        for p in problems:
-            q = dict(p, solver={"method": "fem", "degree": deg, "elements": el})
-            f.write(json.dumps(q, separators=(",", ":")) + "\n")
-    walls, cpus = [], []
-    bout = None
-    for _ in range(a.batch_repeat):
-        c = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t = time.perf_counter()
-        br = subprocess.run([a.lath, "batch", bpath], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-        walls.append(time.perf_counter() - t)
-        c2 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpus.append(c2.ru_utime - c.ru_utime + c2.ru_stime - c.ru_stime)
-        if br.returncode not in (0, 1):
-            sys.exit(f"lath batch exited with {br.returncode}: {br.stderr}")
-        bout = br.stdout
-    blines = [json.loads(x) for x in bout.splitlines()]
-    batch_ok = sum("error" not in o for o in blines)
-    loads["after lath batch"] = load()
-    print(f"lath batch (fem {a.batch_fem}): {[f'{w:.3f}' for w in walls]} s, solved "
-          f"{batch_ok}", flush=True)
+    # --- lath batch, whole process: each --batch configuration
+    batches = []
+    for cfg in a.batch.split(","):
+        if cfg == "spectral":
+            solver = None
+            label = "spectral (default solver, tolerance 1e-10)"
+        else:
+            deg, el = (int(x) for x in cfg.split(":")[1:])
+            solver = {"method": "fem", "degree": deg, "elements": el}
+            label = f"fem degree {deg}, {el} spans, with the estimate"
+        bpath = os.path.join(a.out, f"problems_batch_{cfg.replace(':', '_')}.jsonl")
+        with open(bpath, "w") as f:
+            for p in problems:
+                q = dict(p, solver=solver) if solver else p
+                f.write(json.dumps(q, separators=(",", ":")) + "\n")
+        walls, cpus = [], []
+        bout = None
+        for _ in range(a.batch_repeat):
+            c = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t = time.perf_counter()
+            br = subprocess.run([a.lath, "batch", bpath], stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+            walls.append(time.perf_counter() - t)
+            c2 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpus.append(c2.ru_utime - c.ru_utime + c2.ru_stime - c.ru_stime)
+            if br.returncode not in (0, 1):
+                sys.exit(f"lath batch exited with {br.returncode}: {br.stderr}")
+            bout = br.stdout
+        blines = [json.loads(x) for x in bout.splitlines()]
+        ok = sum("error" not in o for o in blines)
+        loads[f"after lath batch {cfg}"] = load()
+        print(f"lath batch ({cfg}): {[f'{w:.3f}' for w in walls]} s, solved {ok}", flush=True)
+        batches.append({"cfg": cfg, "label": label, "walls": walls, "cpus": cpus, "ok": ok,
+                        "per": statistics.median(walls) / len(problems),
+                        "cpu_per": statistics.median(cpus) / len(problems)})
 
     # --- solve_bvp
     sp = {}
@@ -529,7 +541,6 @@ def main():
         })
 
     # --- report
-    batch_per = statistics.median(walls) / n
     lines = []
     w = lines.append
     w(f"Machine: {info['cpu']}, {info['nproc']} logical CPUs; {info['platform']}")
@@ -553,8 +564,10 @@ def main():
               f"{fmt_t(r_['time_estimate'])} | {fmt_e(r_['err_med'])} | {fmt_e(r_['err_max'])} | "
               f"{r_['other']} | {fmt_e(r_['vs_scipy_med'])} / {fmt_e(r_['vs_scipy_max'])} | "
               f"{fmt_e(r_['estimate_med'])} | {ers} | {r_['nodes']} | {r_['iterations']} |")
-    w(f"| `lath batch` fem {a.batch_fem} (whole process / {n}, default threads, with the "
-      f"estimate, {a.samples} samples) | {batch_ok} | {fmt_t(batch_per)} | | | | | | | | | |")
+    for b in batches:
+        w(f"| `lath batch` {b['label']} (whole process / {n}, default threads, {a.samples} "
+          f"samples) | {b['ok']} | {fmt_t(b['per'])} (CPU {fmt_t(b['cpu_per'])}) | | | | | | | "
+          "| | |")
     w("")
     w("| solver | solved | median time (solved) | median time (all calls) | CPU median | median "
       "error vs reference | max | other equilibrium | vs tightest solve_bvp median / max | "
@@ -572,22 +585,26 @@ def main():
     w("")
     fems = [r_ for r_ in rows if not r_["key"].startswith("scipy")]
     hdr = "| solve_bvp | " + " | ".join(f"{r_['key']} (err {fmt_e(r_['err_med'])})"
-                                         for r_ in fems) + " | lath batch |"
+                                         for r_ in fems) + " | " + \
+        " | ".join(f"lath batch {b['cfg']}" for b in batches) + " |"
     w(hdr)
-    w("|" + "---|" * (len(fems) + 2))
+    w("|" + "---|" * (len(fems) + len(batches) + 1))
     for r_ in rows:
         if r_["key"].startswith("scipy"):
             cells = [f"{r_['time'] / f['time']:.1f}x" if f["time"] == f["time"] else "-"
                      for f in fems]
-            w(f"| {r_['solver']} (err {fmt_e(r_['err_med'])}) | " + " | ".join(cells) +
-              f" | {r_['time'] / batch_per:.1f}x |")
+            w(f"| {r_['solver']} (err {fmt_e(r_['err_med'])}) | " + " | ".join(cells) + " | " +
+              " | ".join(f"{r_['time'] / b['per']:.1f}x" for b in batches) + " |")
     w("")
     w("solve_bvp status counts (0 ok, 1 max nodes, 2 singular Jacobian, 3 bc_tol not met): " +
       "; ".join(f"{r_['solver']}: {r_['status']}" for r_ in rows if "status" in r_) +
       f" (max_nodes {a.scipy_max_nodes})")
     w("")
-    w(f"`lath batch` wall clock (s), {a.batch_repeat} runs: " +
-      ", ".join(f"{x:.3f}" for x in walls) + "; CPU (s): " + ", ".join(f"{x:.3f}" for x in cpus))
+    for b in batches:
+        w(f"`lath batch` {b['cfg']} wall clock (s), {a.batch_repeat} runs: " +
+          ", ".join(f"{x:.3f}" for x in b["walls"]) + "; CPU (s): " +
+          ", ".join(f"{x:.3f}" for x in b["cpus"]))
+        w("")
     w("")
     w("1-minute load average: " + ", ".join(f"{k} {v:.2f}" for k, v in loads.items()))
     w("")
@@ -608,8 +625,7 @@ def main():
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write(report + "\n")
     with open(os.path.join(a.out, "summary.json"), "w") as f:
-        json.dump({"machine": info, "args": vars(a), "rows": rows, "batch_walls_s": walls,
-                   "batch_cpu_s": cpus, "lath_inprocess": summaries, "load_average": loads,
+        json.dump({"machine": info, "args": vars(a), "rows": rows, "batches": batches, "lath_inprocess": summaries, "load_average": loads,
                    "names": names}, f, indent=1, default=float)
 
 
