@@ -68,7 +68,7 @@
 //! first order in position and the estimate is about 2.5 times too small; quintic ones converge
 //! faster than 6 there and it is up to 4.4 times too large (`benches/fem.rs`). Cost: 3-4
 //! Newton iterations on a system of half the size plus the arc-length inversion of both curves
-//! at the samples; measured, it adds 35-80% to the solve's time (`bench/RESULTS.md`).
+//! at the samples; measured, it adds 30-95% to the solve's time (`bench/RESULTS.md`).
 
 mod bspline;
 mod curve;
