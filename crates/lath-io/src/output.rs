@@ -17,7 +17,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
-    /// The boundary value solver, `lath::solve`.
+    /// The spectral boundary value solver, `lath::solve` (plane) or `lath::space::solve`
+    /// (space).
     Solve,
     /// The marching integrator, `lath::march`.
     March,
@@ -285,8 +286,9 @@ pub fn fem_space_solution(
 
 impl SpaceOutput {
     /// A finite element solution of `problem` ([`Method::Fem`]), sampled as [`SpaceOutput::new`]
-    /// does, with `max_stretch_error`. Its `error_estimate` is NaN (written `null`): the
-    /// finite element solver has no a-posteriori estimate.
+    /// does, with `max_stretch_error`. Its `error_estimate` is the solver's a-posteriori
+    /// (Richardson) estimate of the position error relative to `L`, NaN (written `null`) where
+    /// it was not computed.
     pub fn from_fem(solution: &FemSolution, problem: &SpaceProblem, samples: usize) -> Self {
         let mut out =
             SpaceOutput::new(&fem_space_solution(solution, problem), Method::Fem, samples);
