@@ -52,8 +52,17 @@
 //! by natural continuation with step halving. The node count is then raised by half until the
 //! Chebyshev tail of the quaternion (and of the curvature) is below `tolerance / 10`.
 //!
-//! Unlike the plane solver there is no stability check and no restart along the modes of the
-//! second variation: the result is the equilibrium the continuation reaches.
+//! Unlike the plane solver there is no stability check, no pseudo-arclength continuation and no
+//! restart along the modes of the second variation: the result is the equilibrium the
+//! continuation reaches. Where a continuation meets a fold of its path (the step halved below
+//! 1/1024), Newton is tried at the target from each curve passed, latest first; this does not
+//! always succeed (the paper's Fig. 7 set-up of `examples/space-fig7.toml` is solved up to a
+//! torque of about 96, where the torque path folds; at 100 the search fails after some seconds,
+//! while the finite elements reach another branch).
+//!
+//! Cost: a dense LU of the `6N + 4n + 12` unknowns per Newton step (about 0.8 ms at `N = 24`,
+//! DES, on the project's 2-core VM); the continuations take 7 to 33 Newton steps on the
+//! benchmark problems (`benches/space.rs`).
 
 // index loops over frame vectors and quaternion components read as the formulas
 #![allow(clippy::needless_range_loop)]
