@@ -787,3 +787,83 @@ mod random {
         }
     }
 }
+
+/// Applied loads at a free end: a cantilever clamped at the start with a force and a moment at
+/// its free end; the internal force is the applied one, the end moment's perpendicular part is
+/// the applied one's, the finite elements agree, and the reversed problem (the loads applied at
+/// the start) gives the same curve.
+#[test]
+fn applied_loads_at_a_free_end() {
+    let force = DVec3::new(0.8, -1.5, 0.6);
+    let moment = DVec3::new(0.3, 0.5, -0.4);
+    let p = SpaceProblem {
+        length: 1.0,
+        stiffness: 1.0,
+        energy: Energy::DES,
+        start: SpaceEnd {
+            point: Some(DVec3::ZERO),
+            tangent: Some(DVec3::X),
+            curvature: Some(DVec3::Y * 0.5),
+            ..Default::default()
+        },
+        end: SpaceEnd {
+            force: Some(force),
+            moment: Some(moment),
+            ..Default::default()
+        },
+        torque: 0.0,
+    };
+    let sol = solve(&p);
+    assert!((sol.force - force).length() < 1e-10, "{}", sol.force);
+    let e = sol.curve.eval(1.0);
+    let perp = |m: DVec3| m - e.tangent * m.dot(e.tangent);
+    assert!(
+        (perp(e.moment) - perp(moment)).length() < 1e-9,
+        "{}",
+        e.moment
+    );
+    assert!(e.curvature_rate_vector().length() < 1e-9);
+    check_invariants(&sol);
+    let params = lath::fem::Params {
+        degree: 5,
+        elements: 16,
+        ..Default::default()
+    };
+    let f = lath::fem::solve_with_guess(&p, &params, &|u| sol.curve.eval(u).point).expect("fem");
+    let err = distance(&f.curve, &sol.curve, &|v| v);
+    println!(
+        "cantilever: fem distance {err:.1e}, energy {} vs {}",
+        sol.energy, f.energy
+    );
+    assert!(err < 1e-7, "{err}");
+    // reversed: the free end first, its loads applied there
+    let rp = SpaceProblem {
+        start: SpaceEnd {
+            force: Some(force),
+            moment: Some(moment),
+            ..Default::default()
+        },
+        end: SpaceEnd {
+            point: Some(DVec3::ZERO),
+            tangent: Some(-DVec3::X),
+            curvature: Some(DVec3::Y * 0.5),
+            ..Default::default()
+        },
+        ..p
+    };
+    let rs = solve(&rp);
+    let shift = rs.curve.eval(1.0).point;
+    let err = sol
+        .curve
+        .samples(101)
+        .iter()
+        .map(|st| st.point.distance(rs.curve.eval(1.0 - st.s).point - shift))
+        .fold(0.0, f64::max);
+    println!("cantilever reversed: {err:.1e}, force {}", rs.force);
+    assert!(err < 1e-10, "{err}");
+    assert!(
+        (rs.force + force).length() < 1e-10,
+        "internal force {}",
+        rs.force
+    );
+}
