@@ -134,6 +134,20 @@ struct RunArgs {
     /// on every chord is within TOL times the length of it (at most 100000 vertices).
     #[arg(long, value_name = "TOL", allow_negative_numbers = true, value_parser = chord_tolerance)]
     chord_tolerance: Option<f64>,
+    /// SVG only: fit the cubic Beziers to within ACC times the length of the curve [default:
+    /// 1e-4].
+    #[arg(long, value_name = "ACC", allow_negative_numbers = true, value_parser = accuracy)]
+    accuracy: Option<f64>,
+}
+
+/// A relative accuracy of the SVG's Bezier fit (`lath_io::check_accuracy`).
+fn accuracy(s: &str) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|e| format!("{e}"))?;
+    lath_io::check_accuracy(v).map_err(|e| match e {
+        lath_io::Error::Input { reason, .. } => reason,
+        other => other.to_string(),
+    })?;
+    Ok(v)
 }
 
 /// A chord tolerance: a positive finite number.
@@ -149,9 +163,27 @@ struct BatchArgs {
     /// JSON lines: one problem object per line (a line with `load` is a march problem), or -
     /// for standard input. Blank lines are skipped but counted.
     file: PathBuf,
-    /// Write to this file (atomically; - for standard output).
+    /// Write the JSON lines of the results to this file (atomically; - for standard output).
     #[arg(short, long, value_name = "OUT")]
     output: Option<PathBuf>,
+    /// Also write each curve to its own file in DIR (created if missing): `line-N.EXT` for the
+    /// problem on line N, in --format.
+    #[arg(long, value_name = "DIR")]
+    out_dir: Option<PathBuf>,
+    /// The format of the files in --out-dir.
+    #[arg(long, value_enum, default_value_t = Format::Json, requires = "out_dir")]
+    format: Format,
+    /// Draw a curvature comb (SVG files in --out-dir only).
+    #[arg(long, requires = "out_dir")]
+    comb: bool,
+    /// Adaptive sampling of the files in --out-dir (JSON, CSV, OBJ, DXF), as for `lath solve`.
+    #[arg(long, value_name = "TOL", allow_negative_numbers = true, value_parser = chord_tolerance,
+          requires = "out_dir")]
+    chord_tolerance: Option<f64>,
+    /// The accuracy of the Bezier fit of the SVG files in --out-dir, as for `lath solve`.
+    #[arg(long, value_name = "ACC", allow_negative_numbers = true, value_parser = accuracy,
+          requires = "out_dir")]
+    accuracy: Option<f64>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -251,7 +283,7 @@ fn core_error(file: &Path, method: Method, e: lath::Error) -> anyhow::Error {
 }
 
 fn output_format(args: &RunArgs) -> anyhow::Result<OutputFormat> {
-    let format = match (args.format, &args.output) {
+    let format: OutputFormat = match (args.format, &args.output) {
         (Some(f), _) => f.into(),
         (None, Some(out)) if out.as_os_str() == "-" => OutputFormat::Json,
         (None, Some(out)) => OutputFormat::from_path(out).ok_or_else(|| {
@@ -263,17 +295,49 @@ fn output_format(args: &RunArgs) -> anyhow::Result<OutputFormat> {
         })?,
         (None, None) => OutputFormat::Json,
     };
-    if args.comb && format != OutputFormat::Svg {
+    check_export_options(format, args.comb, args.chord_tolerance, args.accuracy)?;
+    Ok(format)
+}
+
+/// The options of an export that only some formats take: bad input naming the option.
+fn check_export_options(
+    format: OutputFormat,
+    comb: bool,
+    chord_tolerance: Option<f64>,
+    accuracy: Option<f64>,
+) -> anyhow::Result<()> {
+    if comb && format != OutputFormat::Svg {
         return Err(anyhow::Error::new(BadInput(
             "--comb: only SVG output has a curvature comb".into(),
         )));
     }
-    if args.chord_tolerance.is_some() && format == OutputFormat::Svg {
+    if chord_tolerance.is_some() && format == OutputFormat::Svg {
         return Err(anyhow::Error::new(BadInput(
-            "--chord-tolerance: SVG output is fitted to the curve, not sampled".into(),
+            "--chord-tolerance: SVG output is fitted to the curve, not sampled (give --accuracy)"
+                .into(),
         )));
     }
-    Ok(format)
+    if accuracy.is_some() && format != OutputFormat::Svg {
+        return Err(anyhow::Error::new(BadInput(
+            "--accuracy: only SVG output is fitted; the sampled formats (JSON, CSV, OBJ, DXF) \
+             take --chord-tolerance"
+                .into(),
+        )));
+    }
+    Ok(())
+}
+
+/// The sampling of an export.
+fn export_sampling(
+    samples: usize,
+    chord_tolerance: Option<f64>,
+    accuracy: Option<f64>,
+) -> Sampling {
+    Sampling {
+        samples,
+        chord_tolerance,
+        accuracy: accuracy.unwrap_or(lath_io::FIT_ACCURACY),
+    }
 }
 
 /// A rendering error for `file`: a chord tolerance that needs too many vertices is bad input.
@@ -281,6 +345,9 @@ fn render_error(file: &Path, e: lath_io::Error) -> anyhow::Error {
     match e {
         lath_io::Error::Input { key, reason } if key == "chord_tolerance" => {
             anyhow::Error::new(BadInput(format!("--chord-tolerance: {reason}")))
+        }
+        lath_io::Error::Input { key, reason } if key == "accuracy" => {
+            anyhow::Error::new(BadInput(format!("--accuracy: {reason}")))
         }
         other => anyhow::Error::new(other)
             .context(format!("{}: cannot render the result", file.display())),
@@ -290,10 +357,7 @@ fn render_error(file: &Path, e: lath_io::Error) -> anyhow::Error {
 fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
     let format = output_format(args)?;
     let file = &args.file;
-    let sampling = |samples| Sampling {
-        samples,
-        chord_tolerance: args.chord_tolerance,
-    };
+    let sampling = |samples| export_sampling(samples, args.chord_tolerance, args.accuracy);
     let text = match method {
         Method::Solve | Method::Fem => {
             match lath_io::read_any_solve(file).map_err(|e| read_error(file, e))? {
@@ -344,55 +408,123 @@ fn emit(out: Option<&Path>, bytes: &[u8]) -> anyhow::Result<()> {
     }
 }
 
-/// One line of a batch: the compact JSON result, or the error message.
-fn batch_line(line: &str) -> Result<String, String> {
-    let compute = || -> Result<String, String> {
+/// The file export of a batch (`--out-dir`): each curve in `format`, sampled as `sampling`
+/// says (its `samples` are each line's own).
+struct Export {
+    format: OutputFormat,
+    comb: bool,
+    chord_tolerance: Option<f64>,
+    accuracy: Option<f64>,
+}
+
+/// One line of a batch: the compact JSON result and, with an export, the curve rendered in
+/// its format; or the error message.
+fn batch_line(line: &str, export: Option<&Export>) -> Result<(String, Option<String>), String> {
+    let compute = || -> Result<(String, Option<String>), String> {
         let input =
             lath_io::parse_any(line, lath_io::InputFormat::Json).map_err(|e| e.to_string())?;
         let failed = |method: Method, e: lath::Error| match e {
             lath::Error::Input { key, reason } => format!("{key}: {reason}"),
             other => format!("{} failed: {other}", method.name()),
         };
-        let output = match input {
+        let rendered = |r: Result<String, lath_io::Error>| match r {
+            Err(lath_io::Error::Input { key, reason }) => {
+                Err(format!("--{}: {reason}", key.replace('_', "-")))
+            }
+            Err(e) => Err(format!("cannot render the result: {e}")),
+            Ok(text) => Ok(text),
+        };
+        let sampling =
+            |samples| export.map(|x| (x, export_sampling(samples, x.chord_tolerance, x.accuracy)));
+        let (json, finite, file) = match input {
             ProblemInput::Solve(i) => {
                 let sol =
                     lath::solve(&i.problem, &i.params()).map_err(|e| failed(Method::Solve, e))?;
-                Output::new(&sol, Method::Solve, i.samples)
+                let output = Output::new(&sol, Method::Solve, i.samples);
+                let file = sampling(i.samples).map(|(x, sampling)| {
+                    lath_io::render_sampled(&sol, Method::Solve, &sampling, x.format, x.comb)
+                });
+                (output.to_json_line(), output.is_finite(), file)
             }
             ProblemInput::March(i) => {
                 let sol =
                     lath::march(&i.problem, &i.params()).map_err(|e| failed(Method::March, e))?;
-                Output::new(&sol, Method::March, i.samples)
+                let output = Output::new(&sol, Method::March, i.samples);
+                let file = sampling(i.samples).map(|(x, sampling)| {
+                    lath_io::render_sampled(&sol, Method::March, &sampling, x.format, x.comb)
+                });
+                (output.to_json_line(), output.is_finite(), file)
             }
             ProblemInput::SpaceSolve(i) => {
                 let sol = solve_space(&i).map_err(|e| failed(Method::Fem, e))?;
                 let output = SpaceOutput::from_fem(&sol, &i.problem, i.samples);
-                if !output.is_finite() {
-                    return Err("the result has non-finite numbers".into());
-                }
-                return Ok(output.to_json_line());
+                let file = sampling(i.samples).map(|(x, sampling)| {
+                    lath_io::render_fem_sampled(&sol, &i.problem, &sampling, x.format, x.comb)
+                });
+                (output.to_json_line(), output.is_finite(), file)
             }
             ProblemInput::SpaceMarch(i) => {
                 let sol = lath::space::march(&i.problem, &i.params())
                     .map_err(|e| failed(Method::March, e))?;
                 let output = SpaceOutput::new(&sol, Method::March, i.samples);
-                if !output.is_finite() {
-                    return Err("the result has non-finite numbers".into());
-                }
-                return Ok(output.to_json_line());
+                let file = sampling(i.samples).map(|(x, sampling)| {
+                    lath_io::render_space_sampled(&sol, Method::March, &sampling, x.format, x.comb)
+                });
+                (output.to_json_line(), output.is_finite(), file)
             }
         };
-        if !output.is_finite() {
+        if !finite {
             return Err("the result has non-finite numbers".into());
         }
-        Ok(output.to_json_line())
+        Ok((json, file.map(rendered).transpose()?))
     };
     catch_unwind(AssertUnwindSafe(compute))
         .unwrap_or_else(|_| Err("internal error (this is a bug)".into()))
 }
 
+/// The extension of a format's files.
+fn extension(format: OutputFormat) -> &'static str {
+    match format {
+        OutputFormat::Json => "json",
+        OutputFormat::Csv => "csv",
+        OutputFormat::Svg => "svg",
+        OutputFormat::Obj => "obj",
+        OutputFormat::Dxf => "dxf",
+    }
+}
+
 fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     let file = &args.file;
+    // The JSON lines go to -o; a curve file format there would be misread.
+    if let Some(out) = args.output.as_deref() {
+        if let Some(f) = OutputFormat::from_path(out).filter(|f| *f != OutputFormat::Json) {
+            return Err(bad(
+                out,
+                format_args!(
+                    "-o: a batch writes JSON lines (one result per line), not {}; for one {} \
+                     file per curve give --out-dir DIR --format {}",
+                    extension(f).to_uppercase(),
+                    extension(f).to_uppercase(),
+                    extension(f)
+                ),
+            ));
+        }
+    }
+    let export = match &args.out_dir {
+        Some(dir) => {
+            let format = args.format.into();
+            check_export_options(format, args.comb, args.chord_tolerance, args.accuracy)?;
+            std::fs::create_dir_all(dir)
+                .map_err(|e| bad(dir, format_args!("cannot create the directory: {e}")))?;
+            Some(Export {
+                format,
+                comb: args.comb,
+                chord_tolerance: args.chord_tolerance,
+                accuracy: args.accuracy,
+            })
+        }
+        None => None,
+    };
     let text = lath_io::read_text(file).map_err(|e| read_error(file, e))?;
     let lines: Vec<(usize, &str)> = text
         .lines()
@@ -402,10 +534,10 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         .collect();
     // A progress bar on standard error when it is a terminal; nothing otherwise.
     let progress = progress_bar(lines.len());
-    let results: Vec<Result<String, String>> = lines
+    let results: Vec<Result<(String, Option<String>), String>> = lines
         .par_iter()
         .map(|(_, l)| {
-            let r = batch_line(l);
+            let r = batch_line(l, export.as_ref());
             progress.inc(1);
             r
         })
@@ -415,7 +547,14 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     let mut failed = 0;
     for ((n, _), r) in lines.iter().zip(results) {
         match r {
-            Ok(json) => out.push_str(&json),
+            Ok((json, curve)) => {
+                out.push_str(&json);
+                if let (Some(dir), Some(x), Some(curve)) = (&args.out_dir, &export, curve) {
+                    let path = dir.join(format!("line-{n}.{}", extension(x.format)));
+                    lath_io::write_atomic(&path, curve.as_bytes())
+                        .map_err(|e| anyhow::anyhow!("cannot write: {e}"))?;
+                }
+            }
             Err(e) => {
                 failed += 1;
                 // `line` first, as documented (serde_json's maps would sort the keys).

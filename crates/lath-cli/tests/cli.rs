@@ -1833,3 +1833,309 @@ fn plot_of_bad_input_exits_2_and_writes_nothing() {
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "keep");
     assert_eq!(entries(dir.path()), ["bad.toml", "plot.svg", "result.json"]);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Every export read back by an independent parser and compared with the solved curve.
+
+/// The cubic segments of the SVG path `id="curve"`: the XML read by roxmltree, the path data
+/// (`M x,y C x,y x,y x,y ...`) by a plain parse; only cubics are accepted.
+fn svg_cubics(text: &str) -> Vec<[[f64; 2]; 4]> {
+    let doc = roxmltree::Document::parse(text).expect("well-formed XML");
+    let d = doc
+        .descendants()
+        .find(|n| n.has_tag_name("path") && n.attribute("id") == Some("curve"))
+        .and_then(|n| n.attribute("d"))
+        .expect("a curve path");
+    let pt = |w: &str| -> [f64; 2] {
+        let (x, y) = w.split_once(',').expect("x,y");
+        [x.parse().unwrap(), y.parse().unwrap()]
+    };
+    let mut words = d.split_whitespace();
+    let mut at = pt(words.next().unwrap().strip_prefix('M').expect("M first"));
+    let mut cubics = Vec::new();
+    while let Some(w) = words.next() {
+        let p1 = pt(w.strip_prefix('C').expect("only cubics"));
+        let p2 = pt(words.next().unwrap());
+        let p3 = pt(words.next().unwrap());
+        cubics.push([at, p1, p2, p3]);
+        at = p3;
+    }
+    cubics
+}
+
+/// The distance from `p` to the polyline through `points` (in the plane of the first two
+/// coordinates).
+fn polyline_distance(p: [f64; 2], points: &[[f64; 3]]) -> f64 {
+    points
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0], w[1]);
+            let (ax, ay) = (b[0] - a[0], b[1] - a[1]);
+            let (px, py) = (p[0] - a[0], p[1] - a[1]);
+            let l2 = ax * ax + ay * ay;
+            let t = if l2 > 0.0 {
+                ((px * ax + py * ay) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (px - t * ax).hypot(py - t * ay)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The largest distance of the cubics' points (17 on each) from the polyline `points`.
+fn svg_deviation(cubics: &[[[f64; 2]; 4]], points: &[[f64; 3]]) -> f64 {
+    let mut worst: f64 = 0.0;
+    for c in cubics {
+        for k in 0..=16 {
+            let t = k as f64 / 16.0;
+            let u = 1.0 - t;
+            let w = [u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t];
+            let p = [0, 1].map(|j| (0..4).map(|i| w[i] * c[i][j]).sum::<f64>());
+            worst = worst.max(polyline_distance(p, points));
+        }
+    }
+    worst
+}
+
+/// The points of a JSON result as 3-vectors (z = 0 in the plane).
+fn json_points(out: &Value) -> Vec<[f64; 3]> {
+    out["point"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            let p = p.as_array().unwrap();
+            [f(&p[0]), f(&p[1]), p.get(2).map(f).unwrap_or(0.0)]
+        })
+        .collect()
+}
+
+/// The points of a CSV export, after checking its header: `s,x,y,angle,...` in the plane,
+/// `s,x,y,z,...` in space.
+fn csv_points(text: &str, space: bool) -> Vec<[f64; 3]> {
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let want = if space { "s,x,y,z," } else { "s,x,y,angle," };
+    assert!(header.starts_with(want), "{header}");
+    lines
+        .map(|l| {
+            let v: Vec<&str> = l.split(',').collect();
+            let z = if space { v[3].parse().unwrap() } else { 0.0 };
+            [v[1].parse().unwrap(), v[2].parse().unwrap(), z]
+        })
+        .collect()
+}
+
+/// The vertices of the one 3D polyline of a DXF export, read by the `dxf` crate.
+fn dxf_points(text: &str) -> Vec<[f64; 3]> {
+    let drawing = dxf::Drawing::load(&mut text.as_bytes()).expect("a readable DXF");
+    assert_eq!(drawing.header.version, dxf::enums::AcadVersion::R12);
+    let entities: Vec<&dxf::entities::Entity> = drawing.entities().collect();
+    assert_eq!(entities.len(), 1);
+    let dxf::entities::EntityType::Polyline(poly) = &entities[0].specific else {
+        panic!("not a POLYLINE: {:?}", entities[0].specific);
+    };
+    assert!(poly.is_3d_polyline());
+    poly.vertices()
+        .map(|v| [v.location.x, v.location.y, v.location.z])
+        .collect()
+}
+
+/// The vertices of an OBJ export, in the order of its `l` line (which takes each once).
+fn obj_points(text: &str) -> Vec<[f64; 3]> {
+    let (v, l) = obj_vertices(text);
+    assert_eq!(l, (1..=v.len()).collect::<Vec<_>>());
+    v
+}
+
+/// An example with its `samples` replaced by `samples`, written to `dir`.
+fn with_samples(dir: &Path, name: &str, samples: usize) -> PathBuf {
+    let text = std::fs::read_to_string(example(name)).unwrap();
+    let body: String = text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("samples"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let path = dir.join(name);
+    std::fs::write(&path, format!("samples = {samples}\n{body}")).unwrap();
+    path
+}
+
+/// Needs lath::solve, lath::march and lath::fem.
+#[test]
+fn every_export_reads_back_to_the_solved_curve() {
+    let dir = tempfile::tempdir().unwrap();
+    for (command, name, space) in [
+        ("solve", "euler-spiral.toml", false),
+        ("march", "march-spiral.toml", false),
+        ("march", "space-r6.toml", true),
+        ("solve", "space-fig7.toml", true),
+    ] {
+        // The truth: the JSON contract, densely sampled.
+        let dense = with_samples(dir.path(), name, 2001);
+        let truth = json(&write_to(dir.path(), command, &dense, "dense.json", &[]));
+        let curve = json_points(&truth);
+        let length = f(&truth["length"]);
+        // SVG: a few cubics within the stated accuracy of the curve (the dense polyline is
+        // within 1e-6 L of it), ending where the curve does (in plan).
+        let mut counts = Vec::new();
+        for (accuracy, extra) in [(1e-4, vec![]), (1e-6, vec!["--accuracy", "1e-6"])] {
+            let svg = write_to(dir.path(), command, &dense, "c.svg", &extra);
+            let cubics = svg_cubics(&svg);
+            let dev = svg_deviation(&cubics, &curve);
+            assert!(
+                dev <= (accuracy + 1e-6) * length,
+                "{name} at {accuracy}: {dev}"
+            );
+            let (a, b) = (cubics[0][0], cubics.last().unwrap()[3]);
+            let (p, q) = (curve[0], curve.last().unwrap());
+            assert!(
+                (a[0] - p[0]).abs() < 1e-9 && (a[1] - p[1]).abs() < 1e-9,
+                "{name}"
+            );
+            assert!(
+                (b[0] - q[0]).abs() < 1e-9 && (b[1] - q[1]).abs() < 1e-9,
+                "{name}"
+            );
+            counts.push(cubics.len());
+        }
+        assert!(
+            counts[0] <= 8 && counts[1] > counts[0],
+            "{name}: {counts:?}"
+        );
+
+        // The sampled formats from the problem's own samples: the same points as JSON's.
+        let problem = with_samples(dir.path(), name, 41);
+        let out = json(&write_to(dir.path(), command, &problem, "c.json", &[]));
+        let points = json_points(&out);
+        assert_eq!(points.len(), 41, "{name}");
+        assert_eq!(out["s"].as_array().unwrap().len(), 41);
+        let csv = csv_points(
+            &write_to(dir.path(), command, &problem, "c.csv", &[]),
+            space,
+        );
+        let obj = obj_points(&write_to(dir.path(), command, &problem, "c.obj", &[]));
+        let dxf = dxf_points(&write_to(dir.path(), command, &problem, "c.dxf", &[]));
+        assert_eq!(csv, points, "{name}: CSV");
+        assert_eq!(obj, points, "{name}: OBJ");
+        assert_eq!(dxf, points, "{name}: DXF");
+        // ... and on the curve.
+        for p in &points {
+            let d = polyline_distance([p[0], p[1]], &curve);
+            assert!(d < 1e-9 * length, "{name}: {d}");
+        }
+        if space {
+            assert!(
+                points.iter().any(|p| p[2].abs() > 1e-3),
+                "{name} is spatial"
+            );
+        } else {
+            assert!(points.iter().all(|p| p[2] == 0.0));
+        }
+
+        // Adaptive sampling: at least the samples, and the polyline within the tolerance.
+        let tol = 1e-5;
+        let fine = ["--chord-tolerance", "1e-5"];
+        let obj = obj_points(&write_to(dir.path(), command, &problem, "f.obj", &fine));
+        let dxf = dxf_points(&write_to(dir.path(), command, &problem, "f.dxf", &fine));
+        assert!(obj.len() > 41, "{name}: {}", obj.len());
+        assert_eq!(dxf, obj);
+        for p in &curve {
+            let d = polyline_distance([p[0], p[1]], &obj);
+            assert!(d <= 1.5 * tol * length, "{name}: {d}");
+        }
+    }
+}
+
+/// Needs lath::solve, lath::march and lath::fem.
+#[test]
+fn batch_writes_every_format_to_its_out_dir() {
+    let dir = tempfile::tempdir().unwrap();
+    let fem = r#"{"length": 2, "samples": 9, "solver": {"method": "fem", "degree": 4, "elements": 16}, "start": {"point": [-0.6, 0, 0], "curvature": [0, 0, 0], "curvature_rate": [0, 0, 0]}, "end": {"point": [0.6, 0, 0], "curvature": [0, 0, 0], "curvature_rate": [0, 0, 0]}, "load": {"torque": 5}}"#;
+    let r6 = r#"{"length": 2, "samples": 9, "start": {"point": [0, 0, 0], "tangent": [1, 0, 0], "frame": [0, 1, 0], "curvature": [0, 0.5, -0.3], "curvature_rate": [0, 1.5, 0.8]}, "load": {"force": [0, 0, 0], "moment": [0, 0, 0], "torque": -0.85}}"#;
+    let plane = std::fs::read_to_string(example("batch.jsonl")).unwrap();
+    let first_two: Vec<&str> = plane.lines().take(2).collect();
+    let text = format!("{}\n{}\n\n{fem}\n{r6}\n", first_two[0], first_two[1]);
+    let batch = dir.path().join("b.jsonl");
+    std::fs::write(&batch, text).unwrap();
+    let lines = [1, 2, 4, 5];
+    let space = |n: usize| n >= 4;
+    let mut results: Vec<Value> = Vec::new();
+    for format in ["json", "csv", "svg", "obj", "dxf"] {
+        let out = dir.path().join(format);
+        let r = run([
+            OsStr::new("batch"),
+            batch.as_os_str(),
+            "--out-dir".as_ref(),
+            out.as_os_str(),
+            "--format".as_ref(),
+            format.as_ref(),
+        ]);
+        assert_eq!(r.code, 0, "{}", r.stderr);
+        assert_clean_stderr(&r);
+        // The JSON lines as without --out-dir, one file per curve beside them.
+        results = r.stdout.lines().map(json).collect();
+        assert_eq!(results.len(), 4);
+        let want: Vec<String> = lines.iter().map(|n| format!("line-{n}.{format}")).collect();
+        assert_eq!(entries(&out), want);
+        for (n, result) in lines.iter().zip(&results) {
+            let text = std::fs::read_to_string(out.join(format!("line-{n}.{format}"))).unwrap();
+            let points = json_points(result);
+            match format {
+                "json" => assert_eq!(json(&text), *result),
+                "csv" => assert_eq!(csv_points(&text, space(*n)), points),
+                "obj" => assert_eq!(obj_points(&text), points),
+                "dxf" => assert_eq!(dxf_points(&text), points),
+                _ => {
+                    let cubics = svg_cubics(&text);
+                    let q = points.last().unwrap();
+                    let b = cubics.last().unwrap()[3];
+                    assert!((b[0] - q[0]).abs() < 1e-9 && (b[1] - q[1]).abs() < 1e-9);
+                }
+            }
+        }
+    }
+    let plain = run([OsStr::new("batch"), batch.as_os_str()]);
+    let plain: Vec<Value> = plain.stdout.lines().map(json).collect();
+    assert_eq!(plain, results);
+
+    // The options of the files, checked as for `lath solve`; -o takes JSON lines only.
+    let out = dir.path().join("x");
+    let cases: [(&[&str], &str); 5] = [
+        (&["--format", "svg"], "--out-dir"),
+        (
+            &[
+                "--out-dir",
+                "X",
+                "--format",
+                "svg",
+                "--chord-tolerance",
+                "1e-3",
+            ],
+            "--chord-tolerance",
+        ),
+        (
+            &["--out-dir", "X", "--format", "obj", "--accuracy", "1e-3"],
+            "--accuracy",
+        ),
+        (&["--out-dir", "X", "--format", "csv", "--comb"], "--comb"),
+        (&["-o", "X.svg"], "--out-dir DIR --format svg"),
+    ];
+    for (extra, names) in cases {
+        let mut args: Vec<&OsStr> = vec!["batch".as_ref(), batch.as_os_str()];
+        for a in extra {
+            args.push(match *a {
+                "X" => out.as_os_str(),
+                "X.svg" => "x.svg".as_ref(),
+                a => a.as_ref(),
+            });
+        }
+        let r = run(args);
+        assert_eq!(r.code, 2, "{extra:?}: {}", r.stderr);
+        assert!(r.stderr.contains(names), "{extra:?}: {}", r.stderr);
+        assert_eq!(r.stdout, "");
+    }
+    assert!(!out.exists());
+    assert!(!Path::new("x.svg").exists());
+}

@@ -72,7 +72,10 @@ pub use problem::{
 };
 pub use result_file::{looks_like_output, parse_output, AnyOutput};
 pub use sampling::{check_chord_tolerance, Sampling, MAX_ADAPTIVE_VERTICES};
-pub use svg::{fit_curve, to_svg, to_svg_space, FitCurve, SvgOptions};
+pub use svg::{
+    check_accuracy, fit_curve, fit_curve_to, to_svg, to_svg_space, FitCurve, SvgOptions,
+    FIT_ACCURACY,
+};
 pub use write::{
     render, render_fem, render_fem_sampled, render_sampled, render_space, render_space_sampled,
     write_atomic, write_stdout, OutputFormat,

@@ -10,6 +10,7 @@
 use lath::space::SpaceCurve;
 use lath::PlaneCurve;
 
+use crate::svg::FIT_ACCURACY;
 use crate::Error;
 
 /// The most vertices adaptive sampling makes.
@@ -24,6 +25,10 @@ pub struct Sampling {
     /// With a tolerance relative to the length: refine the uniform samples until every chord
     /// is within `tol * L` of the curve's midpoint on it (see the [module docs](self)).
     pub chord_tolerance: Option<f64>,
+    /// For SVG, which is fitted rather than sampled: the accuracy of the cubic Bezier fit,
+    /// relative to the length (see [`SvgOptions::accuracy`](crate::SvgOptions::accuracy));
+    /// default [`FIT_ACCURACY`].
+    pub accuracy: f64,
 }
 
 impl Sampling {
@@ -32,6 +37,7 @@ impl Sampling {
         Sampling {
             samples,
             chord_tolerance: None,
+            accuracy: FIT_ACCURACY,
         }
     }
 
@@ -40,6 +46,7 @@ impl Sampling {
         Sampling {
             samples,
             chord_tolerance: Some(tol),
+            accuracy: FIT_ACCURACY,
         }
     }
 

@@ -9,7 +9,8 @@ use lath::PlaneCurve;
 
 use crate::Error;
 
-/// Accuracy of the Bezier fit, relative to the curve's length.
+/// The default accuracy of the Bezier fit, relative to the curve's length
+/// ([`SvgOptions::accuracy`]).
 pub const FIT_ACCURACY: f64 = 1e-4;
 
 /// What to draw besides the curve.
@@ -23,6 +24,9 @@ pub struct SvgOptions {
     pub comb_teeth: usize,
     /// Width in pixels of the larger side of the drawing.
     pub size_px: f64,
+    /// Accuracy of the Bezier fit relative to the length `L`: the fitted path stays within
+    /// `accuracy * L` of the curve (kurbo's `fit_to_bezpath`); default [`FIT_ACCURACY`].
+    pub accuracy: f64,
 }
 
 impl Default for SvgOptions {
@@ -31,6 +35,7 @@ impl Default for SvgOptions {
             comb: false,
             comb_teeth: 101,
             size_px: 800.0,
+            accuracy: FIT_ACCURACY,
         }
     }
 }
@@ -80,6 +85,13 @@ impl<C: PlaneCurve> ParamCurveFit for FitCurve<'_, C> {
 /// Fails, instead of fitting, if the curve has a non-finite length or point: the fit would
 /// not end.
 pub fn fit_curve<C: PlaneCurve>(curve: &C) -> Result<BezPath, Error> {
+    fit_curve_to(curve, FIT_ACCURACY)
+}
+
+/// Fits cubic Beziers to `curve` as [`fit_curve`] does, to within `accuracy` times its length;
+/// an input error for `accuracy` unless it is positive and finite (see [`check_accuracy`]).
+pub fn fit_curve_to<C: PlaneCurve>(curve: &C, accuracy: f64) -> Result<BezPath, Error> {
+    check_accuracy(accuracy)?;
     let length = curve.length();
     if !(length.is_finite() && length > 0.0) {
         return Err(Error::Output(format!(
@@ -95,7 +107,27 @@ pub fn fit_curve<C: PlaneCurve>(curve: &C) -> Result<BezPath, Error> {
             "cannot draw a curve with non-finite coordinates".into(),
         ));
     }
-    Ok(fit_to_bezpath(&FitCurve::new(curve), FIT_ACCURACY * length))
+    Ok(fit_to_bezpath(&FitCurve::new(curve), accuracy * length))
+}
+
+/// The smallest accuracy of the Bezier fit relative to the length: below it the fit would
+/// chase round-off (and kurbo's subdivision would not end in reasonable time).
+pub const MIN_FIT_ACCURACY: f64 = 1e-10;
+
+/// Checks a relative fit accuracy: finite, at least [`MIN_FIT_ACCURACY`] and below 1, else an
+/// input error for `accuracy`.
+pub fn check_accuracy(accuracy: f64) -> Result<(), Error> {
+    if accuracy.is_finite() && (MIN_FIT_ACCURACY..1.0).contains(&accuracy) {
+        Ok(())
+    } else {
+        Err(Error::input(
+            "accuracy",
+            format!(
+                "must be a number from {MIN_FIT_ACCURACY:e} up to (not including) 1, \
+                 relative to the length; got {accuracy:?}"
+            ),
+        ))
+    }
 }
 
 /// Writes numbers for SVG: plain decimals (no exponent), full precision, with round-off
@@ -136,7 +168,7 @@ impl Num {
 /// up (a `scale(1,-1)` group), so it looks as the mathematics says; the view box has a margin
 /// of 5% of the larger side, and the stroke width is relative to that side.
 pub fn to_svg<C: PlaneCurve>(curve: &C, options: &SvgOptions) -> Result<String, Error> {
-    let path = fit_curve(curve)?;
+    let path = fit_curve_to(curve, options.accuracy)?;
     let comb = |size0: f64| {
         let mut teeth = Vec::new();
         let states = curve.samples(options.comb_teeth.max(2));
@@ -210,13 +242,14 @@ pub const PLAN_POLYLINE_SAMPLES: usize = 4097;
 
 /// Draws the plan view (`x`, `y`; the projection along `z`) of a spatial curve as SVG, laid
 /// out as [`to_svg`] does. The projection is drawn as cubic Beziers fitted to within
-/// [`FIT_ACCURACY`] times the length, or, where its tangent `(tx, ty)` drops below
+/// `options.accuracy` times the length (default [`FIT_ACCURACY`]), or, where its tangent `(tx, ty)` drops below
 /// [`PLAN_MIN_SLOPE`] somewhere (a near-vertical stretch, where the projection may have a
 /// cusp), as a polyline of [`PLAN_POLYLINE_SAMPLES`] samples uniform in arc length. The comb's
 /// teeth are the plan projections of `-K` (away from the centre of curvature), scaled so that
 /// the largest `kappa` is a fifth of the drawing; for a curve in the plane `z = 0` this is the
 /// plane curve's comb.
 pub fn to_svg_space<C: SpaceCurve>(curve: &C, options: &SvgOptions) -> Result<String, Error> {
+    check_accuracy(options.accuracy)?;
     let length = curve.length();
     if !(length.is_finite() && length > 0.0) {
         return Err(Error::Output(format!(
@@ -238,7 +271,7 @@ pub fn to_svg_space<C: SpaceCurve>(curve: &C, options: &SvgOptions) -> Result<St
         .fold(f64::INFINITY, f64::min);
     let path = if min_slope >= PLAN_MIN_SLOPE {
         let view = PlanView { curve, length };
-        fit_to_bezpath(&view, FIT_ACCURACY * length)
+        fit_to_bezpath(&view, options.accuracy * length)
     } else {
         let mut path = BezPath::new();
         for (i, st) in dense.iter().enumerate() {

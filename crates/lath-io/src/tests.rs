@@ -1703,3 +1703,150 @@ fn adaptive_sampling_keeps_the_uniform_samples_and_its_limits() {
         .unwrap_err();
     assert_key(&e, "chord_tolerance");
 }
+
+// ---------------------------------------------------------------------------------------------
+// The SVG's Bezier fit against the curve, at a given accuracy.
+
+/// The cubic segments `[p0, p1, p2, p3]` of the SVG path `id="curve"`, read with roxmltree and
+/// a plain parse of the path data (`M x,y` then `C x,y x,y x,y` ...; no other commands).
+fn svg_cubics(text: &str) -> Vec<[[f64; 2]; 4]> {
+    let doc = roxmltree::Document::parse(text).expect("well-formed XML");
+    let d = svg_path(&doc, "curve").expect("a curve path");
+    let pt = |w: &str| -> [f64; 2] {
+        let (x, y) = w.split_once(',').expect("x,y");
+        [x.parse().unwrap(), y.parse().unwrap()]
+    };
+    let mut words = d.split_whitespace();
+    let first = words.next().unwrap();
+    let mut at = pt(first.strip_prefix('M').expect("starts with M"));
+    let mut cubics = Vec::new();
+    while let Some(w) = words.next() {
+        let p1 = pt(w.strip_prefix('C').expect("only cubics"));
+        let p2 = pt(words.next().unwrap());
+        let p3 = pt(words.next().unwrap());
+        cubics.push([at, p1, p2, p3]);
+        at = p3;
+    }
+    cubics
+}
+
+/// The point of a cubic at `t`, in Bernstein form.
+fn cubic_at(c: &[[f64; 2]; 4], t: f64) -> [f64; 2] {
+    let u = 1.0 - t;
+    let w = [u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t];
+    let mut p = [0.0; 2];
+    for k in 0..4 {
+        p[0] += w[k] * c[k][0];
+        p[1] += w[k] * c[k][1];
+    }
+    p
+}
+
+/// The largest distance from the points of the cubics (33 on each) to the curve `point(s)` on
+/// `[0, length]`: the nearest of 2001 samples, refined by golden-section search on `s` between
+/// its neighbours.
+fn cubics_deviation(cubics: &[[[f64; 2]; 4]], length: f64, point: impl Fn(f64) -> [f64; 2]) -> f64 {
+    let n = 2000;
+    let h = length / n as f64;
+    let samples: Vec<[f64; 2]> = (0..=n).map(|i| point(i as f64 * h)).collect();
+    let dist = |p: [f64; 2], q: [f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]);
+    let mut worst: f64 = 0.0;
+    for c in cubics {
+        for k in 0..=32 {
+            let p = cubic_at(c, k as f64 / 32.0);
+            let i = (0..=n)
+                .min_by(|&a, &b| dist(p, samples[a]).total_cmp(&dist(p, samples[b])))
+                .unwrap();
+            let (mut a, mut b) = (
+                (i as f64 - 1.0).max(0.0) * h,
+                ((i + 1) as f64 * h).min(length),
+            );
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..60 {
+                let (x1, x2) = (b - g * (b - a), a + g * (b - a));
+                if dist(p, point(x1)) < dist(p, point(x2)) {
+                    b = x2;
+                } else {
+                    a = x1;
+                }
+            }
+            worst = worst.max(dist(p, point(0.5 * (a + b))));
+        }
+    }
+    worst
+}
+
+#[test]
+fn svg_beziers_meet_the_stated_accuracy_in_the_plane() {
+    let curve = Clothoid::r1();
+    let sol = solution(Clothoid::r1());
+    let mut counts = Vec::new();
+    for accuracy in [1e-3, 1e-4, 1e-6, 1e-8] {
+        let mut sampling = Sampling::uniform(11);
+        sampling.accuracy = accuracy;
+        let text =
+            render_sampled(&sol, Method::Solve, &sampling, OutputFormat::Svg, false).unwrap();
+        let cubics = svg_cubics(&text);
+        let (a, b) = (curve.eval(0.0).point, curve.eval(1.0).point);
+        let (p, q) = (cubics[0][0], cubics.last().unwrap()[3]);
+        assert!((p[0] - a[0]).abs() < 1e-12 && (p[1] - a[1]).abs() < 1e-12);
+        assert!((q[0] - b[0]).abs() < 1e-12 && (q[1] - b[1]).abs() < 1e-12);
+        let dev = cubics_deviation(&cubics, 1.0, |s| curve.eval(s).point);
+        assert!(dev <= accuracy, "accuracy {accuracy}: deviation {dev}");
+        counts.push(cubics.len());
+    }
+    // A few segments at the default, more as the accuracy tightens.
+    assert!(counts[1] <= 4, "{counts:?}");
+    assert!(
+        counts.windows(2).all(|w| w[0] <= w[1]) && counts[3] > counts[0],
+        "{counts:?}"
+    );
+    // The default is 1e-4 of the length.
+    let default = to_svg(&curve, &SvgOptions::default()).unwrap();
+    let options = SvgOptions {
+        accuracy: 1e-4,
+        ..SvgOptions::default()
+    };
+    assert_eq!(default, to_svg(&curve, &options).unwrap());
+}
+
+#[test]
+fn svg_plan_view_beziers_meet_the_stated_accuracy() {
+    let sol = march_space(R6_TOML);
+    let length = sol.curve.length();
+    let plan = |s: f64| {
+        let p = sol.curve.eval(s).point;
+        [p.x, p.y]
+    };
+    for accuracy in [1e-3, 1e-5, 1e-7] {
+        let mut sampling = Sampling::uniform(11);
+        sampling.accuracy = accuracy;
+        let text =
+            render_space_sampled(&sol, Method::March, &sampling, OutputFormat::Svg, false).unwrap();
+        let cubics = svg_cubics(&text);
+        let dev = cubics_deviation(&cubics, length, plan);
+        assert!(
+            dev <= accuracy * length,
+            "accuracy {accuracy}: deviation {dev}"
+        );
+        let end = plan(length);
+        let q = cubics.last().unwrap()[3];
+        assert!((q[0] - end[0]).abs() < 1e-12 && (q[1] - end[1]).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn svg_accuracy_out_of_range_is_an_input_error() {
+    let curve = Clothoid::r1();
+    let sol = march_space(R6_TOML);
+    for bad in [0.0, -1e-4, 1.0, f64::NAN, f64::INFINITY, 1e-12] {
+        let options = SvgOptions {
+            accuracy: bad,
+            ..SvgOptions::default()
+        };
+        assert_key(&to_svg(&curve, &options).unwrap_err(), "accuracy");
+        assert_key(&to_svg_space(&sol.curve, &options).unwrap_err(), "accuracy");
+        assert_key(&fit_curve_to(&curve, bad).unwrap_err(), "accuracy");
+    }
+    assert!(check_accuracy(1e-10).is_ok() && check_accuracy(0.5).is_ok());
+}

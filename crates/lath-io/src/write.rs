@@ -71,10 +71,12 @@ pub fn render<C: PlaneCurve>(
 
 /// Renders a solution in `format`, as [`render`] does, sampled as `sampling` says: uniformly,
 /// or adaptively to a chord tolerance, for JSON, CSV, OBJ and DXF alike. The SVG's Beziers
-/// are fitted to the curve itself; its comb has `sampling.samples` teeth.
+/// are fitted to the curve itself, to `sampling.accuracy` times the length; its comb has
+/// `sampling.samples` teeth.
 ///
 /// Refuses a result with non-finite numbers rather than write it; an input error for
-/// `chord_tolerance` if the tolerance is not positive or needs too many vertices.
+/// `chord_tolerance` if the tolerance is not positive or needs too many vertices, and for
+/// `accuracy` if the SVG's fit accuracy is out of range.
 pub fn render_sampled<C: PlaneCurve>(
     solution: &Solution<C>,
     method: Method,
@@ -100,6 +102,7 @@ pub fn render_sampled<C: PlaneCurve>(
             &SvgOptions {
                 comb,
                 comb_teeth: sampling.samples,
+                accuracy: sampling.accuracy,
                 ..SvgOptions::default()
             },
         ),
@@ -138,7 +141,7 @@ pub fn render_space_sampled<C: SpaceCurve>(
             &sampling.space_positions(&solution.curve)?,
         )
     };
-    render_space_output(&output, &solution.curve, sampling.samples, format, comb)
+    render_space_output(&output, &solution.curve, sampling, format, comb)
 }
 
 /// Renders a finite element solution of `problem` in `format`, as [`render_space`] does, with
@@ -170,13 +173,13 @@ pub fn render_fem_sampled(
         let s = sampling.space_positions(&solution.curve)?;
         SpaceOutput::from_fem_at(solution, problem, &s)
     };
-    render_space_output(&output, &solution.curve, sampling.samples, format, comb)
+    render_space_output(&output, &solution.curve, sampling, format, comb)
 }
 
 fn render_space_output<C: SpaceCurve>(
     output: &SpaceOutput,
     curve: &C,
-    samples: usize,
+    sampling: &Sampling,
     format: OutputFormat,
     comb: bool,
 ) -> Result<String, Error> {
@@ -190,7 +193,8 @@ fn render_space_output<C: SpaceCurve>(
             curve,
             &SvgOptions {
                 comb,
-                comb_teeth: samples,
+                comb_teeth: sampling.samples,
+                accuracy: sampling.accuracy,
                 ..SvgOptions::default()
             },
         ),
