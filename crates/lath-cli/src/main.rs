@@ -1,20 +1,27 @@
 //! `lath`: curves of minimal higher-order strain energy from the command line.
 //!
 //! ```text
-//! lath solve FILE [--format json|csv|svg|obj|dxf] [-o OUT] [--comb] [--chord-tolerance TOL]
-//! lath march FILE [--format json|csv|svg|obj|dxf] [-o OUT] [--comb] [--chord-tolerance TOL]
-//! lath batch FILE.jsonl [-o OUT]                              one JSON problem per line
+//! lath solve FILE [--format FMT] [-o OUT] [--comb] [--accuracy ACC] [--chord-tolerance TOL]
+//! lath march FILE [--format FMT] [-o OUT] [--comb] [--accuracy ACC] [--chord-tolerance TOL]
+//! lath batch FILE.jsonl [-o OUT] [--out-dir DIR [--format FMT] [--comb] [--accuracy ACC]
+//!            [--chord-tolerance TOL]]                         one JSON problem per line
 //! lath figures --out DIR [--format svg|png]                   the paper's figures, recomputed
 //! lath plot FILE [-o OUT.svg|OUT.png] [--comb]                a figure of a result
 //! ```
 //!
-//! `solve` solves a boundary value problem, `march` marches from start data. Formats: JSON
-//! (the contract for other tools), CSV, SVG (fitted Beziers; a spatial curve's plan view),
-//! Wavefront OBJ and AutoCAD R12 DXF (the curve as a polyline, z = 0 for a plane curve). The
-//! sampled formats (JSON, CSV, OBJ, DXF) take the problem file's `samples` uniformly in arc
-//! length; with `--chord-tolerance TOL` (relative to the length) the samples are refined by
-//! bisection until the curve's midpoint on every chord is within `TOL * L` of it (at least
-//! `samples` vertices, at most 100000: more is bad input). SVG takes no chord tolerance.
+//! `solve` solves a boundary value problem, `march` marches from start data. Formats (`FMT`):
+//! JSON (the contract for other tools), CSV, SVG (cubic Beziers fitted to within `ACC * L` of
+//! the curve, `--accuracy` default 1e-4; a spatial curve's plan view), Wavefront OBJ and
+//! AutoCAD R12 DXF (the curve as a polyline, z = 0 for a plane curve). The sampled formats
+//! (JSON, CSV, OBJ, DXF) take the problem file's `samples` uniformly in arc length; with
+//! `--chord-tolerance TOL` (relative to the length) the samples are refined by bisection until
+//! the curve's midpoint on every chord is within `TOL * L` of it (at least `samples` vertices,
+//! at most 100000: more is bad input). SVG takes no chord tolerance, the sampled formats no
+//! accuracy, only SVG a comb: such an option is bad input naming it.
+//!
+//! `lath batch` prints one JSON result per line (to `-o OUT`, which may not name a curve
+//! format); with `--out-dir DIR` it also writes each line's curve to `DIR/line-N.FMT` (N the
+//! line number, `--format` default `json`).
 //!
 //! `lath march` takes plane (2-vector) or spatial (3-vector) problems; a spatial curve's SVG
 //! is its plan view. `lath solve` takes plane problems (the spectral solver) and spatial ones
