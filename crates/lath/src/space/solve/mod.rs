@@ -49,8 +49,14 @@
 //! `k^(2n)(0) = 0` ([`crate::space::march()`], an exact equilibrium with the problem's torque)
 //! meets the problem's condition types with its own values; those are blended into the target
 //! values (positions, forces, moments, curvature vectors linearly, tangents along great circles)
-//! by natural continuation with step halving. The node count is then raised by half until the
-//! Chebyshev tail of the quaternion (and of the curvature) is below `tolerance / 10`.
+//! by natural continuation with step halving. This search runs on a coarse grid
+//! ([`Params::search_nodes`], 10 nodes: `6 * 10 + 4n + 12` unknowns, 76 for DES against 160 at
+//! 24 nodes); its solution, interpolated to the working grid of
+//! [`Params::min_nodes`], starts a simplified (chord) Newton there (one Jacobian and LU, then
+//! residual evaluations while the steps contract, else damped Newton). Where that fails, the
+//! search is repeated on the working grid. The node count is then raised by half (each new
+//! grid again solved by chord Newton from the interpolated curve) until the Chebyshev tail of
+//! the quaternion (and of the curvature) is below `tolerance / 10`.
 //!
 //! Unlike the plane solver there is no stability check, no pseudo-arclength continuation and no
 //! restart along the modes of the second variation: the result is the equilibrium the
@@ -61,12 +67,16 @@
 //! while the finite elements reach another branch).
 //!
 //! Cost: a dense LU of the `6N + 4n + 12` unknowns per Newton step (about 0.8 ms at `N = 24`,
-//! DES, on the project's 2-core VM); the continuations take 7 to 33 Newton steps on the
-//! benchmark problems (`benches/space.rs`).
+//! DES, on the project's 2-core VM); the continuations take 7 to 50 Newton steps on the
+//! benchmark problems (`benches/space.rs`), nearly all of them on the coarse grid, and the
+//! working grid one Jacobian and LU (plus a few residuals) where the coarse curve is close.
+//! The coarse search can reach another equilibrium than a search on the working grid would
+//! (on 8 nodes the reversed R6 of the tests does).
 
 // index loops over frame vectors and quaternion components read as the formulas
 #![allow(clippy::needless_range_loop)]
 
+mod chord;
 mod conditions;
 mod curve;
 mod dual;
@@ -81,8 +91,9 @@ pub use curve::SpaceChebCurve;
 use crate::grid::Grid;
 use crate::space::{DVec3, SpaceProblem, SpaceSolution};
 use crate::{Error, Report};
+use chord::chord;
 use curve::{strain_integral, tail_estimate};
-use newton::{newton, scaled_residual};
+use newton::scaled_residual;
 use start::{regrid, search, Counter};
 use system::System;
 
@@ -97,6 +108,11 @@ pub struct Params {
     pub max_nodes: usize,
     /// Most Newton iterations per Newton solve (default 40).
     pub max_iterations: usize,
+    /// Collocation nodes of the search (start and continuation) before the working grid of
+    /// `min_nodes` (default 10; a value `>= min_nodes` searches on the working grid only).
+    /// The coarse solution, interpolated, starts Newton on the working grid; where that fails
+    /// the search is repeated there.
+    pub search_nodes: usize,
 }
 
 impl Default for Params {
@@ -106,6 +122,7 @@ impl Default for Params {
             min_nodes: 24,
             max_nodes: 200,
             max_iterations: 40,
+            search_nodes: 10,
         }
     }
 }
@@ -177,27 +194,56 @@ pub fn solve(
     };
     let mut notes = resolved.notes.clone();
     let mut nodes = n0;
-    let (mut sys, mut z) = loop {
-        let base = system(nodes);
-        if let Some((z, g, found)) = search(
+    let coarse = params.search_nodes.max(8);
+    let from_coarse = if coarse < n0 {
+        let base = system(coarse);
+        search(
             problem,
             &resolved,
             &base,
             params.tolerance,
             max_it,
             &mut count,
-        ) {
-            notes.extend(found);
-            notes.push(format!(
-                "gauge: the natural frame's angle about T(0) is fixed by M2(0) . g = 0 with \
-                 g = {g} (M1(0) is g's part perpendicular to T(0), up to sign)"
-            ));
-            break (System { gauge: g, ..base }, z);
+        )
+        .and_then(|(zc, g, found)| {
+            let sc = System { gauge: g, ..base };
+            let s0 = System {
+                gauge: g,
+                ..system(n0)
+            };
+            let z0 = count.take(chord(&s0, regrid(&sc, &s0, &zc), max_it))?;
+            Some((s0, z0, g, found))
+        })
+    } else {
+        None
+    };
+    let (mut sys, mut z) = if let Some((s0, z0, g, found)) = from_coarse {
+        notes.extend(found);
+        notes.push(format!(
+            "searched on {coarse} nodes, then interpolated to {n0}"
+        ));
+        notes.push(gauge_note(g));
+        (s0, z0)
+    } else {
+        loop {
+            let base = system(nodes);
+            if let Some((z, g, found)) = search(
+                problem,
+                &resolved,
+                &base,
+                params.tolerance,
+                max_it,
+                &mut count,
+            ) {
+                notes.extend(found);
+                notes.push(gauge_note(g));
+                break (System { gauge: g, ..base }, z);
+            }
+            if nodes >= max_nodes || nodes >= 4 * n0 {
+                return Err(no_equilibrium(&count));
+            }
+            nodes = (2 * nodes).min(max_nodes);
         }
-        if nodes >= max_nodes || nodes >= 4 * n0 {
-            return Err(no_equilibrium(&count));
-        }
-        nodes = (2 * nodes).min(max_nodes);
     };
     let mut est = tail_estimate(&sys, &z);
     while est > 0.1 * params.tolerance {
@@ -218,7 +264,7 @@ pub fn solve(
             ..sys.clone()
         };
         let found = count
-            .take(newton(&s2, regrid(&sys, &s2, &z), max_it))
+            .take(chord(&s2, regrid(&sys, &s2, &z), max_it))
             .map(|z2| (s2.clone(), z2))
             .or_else(|| {
                 let base = system(nn);
@@ -265,6 +311,14 @@ pub fn solve(
         },
         curve,
     })
+}
+
+/// The report's note on the frame gauge `M2(0) . g = 0`.
+fn gauge_note(g: DVec3) -> String {
+    format!(
+        "gauge: the natural frame's angle about T(0) is fixed by M2(0) . g = 0 with g = {g} \
+         (M1(0) is g's part perpendicular to T(0), up to sign)"
+    )
 }
 
 /// The largest relative difference between the analytic Jacobian and central differences at a
