@@ -49,7 +49,8 @@
 //! `k^(2n)(0) = 0` ([`crate::space::march()`], an exact equilibrium with the problem's torque)
 //! meets the problem's condition types with its own values; those are blended into the target
 //! values (positions, forces, moments, curvature vectors linearly, tangents along great circles)
-//! by natural continuation with step halving. This search runs on a coarse grid
+//! by natural continuation with step halving. For data not in one plane this search runs on a
+//! coarse grid
 //! ([`Params::search_nodes`], 10 nodes: `6 * 10 + 4n + 12` unknowns, 76 for DES against 160 at
 //! 24 nodes); its solution, interpolated to the working grid of
 //! [`Params::min_nodes`], starts a simplified (chord) Newton there (one Jacobian and LU, then
@@ -109,7 +110,8 @@ pub struct Params {
     /// Most Newton iterations per Newton solve (default 40).
     pub max_iterations: usize,
     /// Collocation nodes of the search (start and continuation) before the working grid of
-    /// `min_nodes` (default 10; a value `>= min_nodes` searches on the working grid only).
+    /// `min_nodes` for data not in one plane (default 10; a value `>= min_nodes` searches on
+    /// the working grid only).
     /// The coarse solution, interpolated, starts Newton on the working grid; where that fails
     /// the search is repeated there.
     pub search_nodes: usize,
@@ -195,7 +197,8 @@ pub fn solve(
     let mut notes = resolved.notes.clone();
     let mut nodes = n0;
     let coarse = params.search_nodes.max(8);
-    let from_coarse = if coarse < n0 {
+    // plane data start from the plane solver's curve on the working grid directly
+    let from_coarse = if coarse < n0 && plane::plane_problem(problem).is_none() {
         let base = system(coarse);
         search(
             problem,
