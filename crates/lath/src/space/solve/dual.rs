@@ -14,27 +14,31 @@ pub(super) const FV: usize = QV + 4;
 /// Number of local variables.
 pub(super) const NL: usize = FV + 3;
 
-/// A value with its gradient in the local variables.
+/// A value with its gradient in the local variables (`G = NL`), or a plain value (`G = 0`:
+/// residuals without the Jacobian cost no gradient arithmetic).
 #[derive(Clone, Copy, Debug)]
-pub(super) struct D {
+pub(super) struct D<const G: usize = NL> {
     pub v: f64,
-    pub g: [f64; NL],
+    pub g: [f64; G],
 }
 
-impl D {
-    pub fn c(v: f64) -> D {
-        D { v, g: [0.0; NL] }
+impl<const G: usize> D<G> {
+    pub fn c(v: f64) -> Self {
+        D { v, g: [0.0; G] }
     }
-    pub fn var(v: f64, i: usize) -> D {
-        let mut d = D::c(v);
-        d.g[i] = 1.0;
+    /// The local variable `i` (a constant when gradients are not carried).
+    pub fn var(v: f64, i: usize) -> Self {
+        let mut d = Self::c(v);
+        if let Some(gi) = d.g.get_mut(i) {
+            *gi = 1.0;
+        }
         d
     }
 }
 
-impl Add for D {
-    type Output = D;
-    fn add(mut self, o: D) -> D {
+impl<const G: usize> Add for D<G> {
+    type Output = D<G>;
+    fn add(mut self, o: D<G>) -> D<G> {
         self.v += o.v;
         for (a, b) in self.g.iter_mut().zip(&o.g) {
             *a += b;
@@ -43,9 +47,9 @@ impl Add for D {
     }
 }
 
-impl Sub for D {
-    type Output = D;
-    fn sub(mut self, o: D) -> D {
+impl<const G: usize> Sub for D<G> {
+    type Output = D<G>;
+    fn sub(mut self, o: D<G>) -> D<G> {
         self.v -= o.v;
         for (a, b) in self.g.iter_mut().zip(&o.g) {
             *a -= b;
@@ -54,9 +58,9 @@ impl Sub for D {
     }
 }
 
-impl Neg for D {
-    type Output = D;
-    fn neg(mut self) -> D {
+impl<const G: usize> Neg for D<G> {
+    type Output = D<G>;
+    fn neg(mut self) -> D<G> {
         self.v = -self.v;
         for a in self.g.iter_mut() {
             *a = -*a;
@@ -65,10 +69,10 @@ impl Neg for D {
     }
 }
 
-impl Mul for D {
-    type Output = D;
-    fn mul(self, o: D) -> D {
-        let mut g = [0.0; NL];
+impl<const G: usize> Mul for D<G> {
+    type Output = D<G>;
+    fn mul(self, o: D<G>) -> D<G> {
+        let mut g = [0.0; G];
         for (i, gi) in g.iter_mut().enumerate() {
             *gi = self.g[i] * o.v + self.v * o.g[i];
         }
@@ -76,9 +80,9 @@ impl Mul for D {
     }
 }
 
-impl Mul<f64> for D {
-    type Output = D;
-    fn mul(mut self, s: f64) -> D {
+impl<const G: usize> Mul<f64> for D<G> {
+    type Output = D<G>;
+    fn mul(mut self, s: f64) -> D<G> {
         self.v *= s;
         for a in self.g.iter_mut() {
             *a *= s;
@@ -88,13 +92,13 @@ impl Mul<f64> for D {
 }
 
 /// A vector of duals.
-pub(super) type V = [D; 3];
+pub(super) type V<const G: usize = NL> = [D<G>; 3];
 
-pub(super) fn dot(a: &V, b: &V) -> D {
+pub(super) fn dot<const G: usize>(a: &V<G>, b: &V<G>) -> D<G> {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// `a . b` with `b` constant.
-pub(super) fn dotc(a: &V, b: crate::space::DVec3) -> D {
+pub(super) fn dotc<const G: usize>(a: &V<G>, b: crate::space::DVec3) -> D<G> {
     a[0] * b.x + a[1] * b.y + a[2] * b.z
 }

@@ -1,8 +1,90 @@
 //! Damped Newton (Gauss-Newton where the midpoint gauge adds a row) with row weighting.
 
 use super::system::System;
-use faer::linalg::solvers::{Solve, SolveLstsq};
-use faer::Mat;
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::lu::partial_pivoting::{factor, solve};
+use faer::linalg::solvers::SolveLstsq;
+use faer::{Conj, Mat, Par};
+use std::cell::RefCell;
+
+/// Buffers of the linear algebra kept between Newton steps and solves (one per thread): the
+/// row-major Jacobian, the dense matrix factored in place, the permutation and faer's scratch.
+/// Allocating these (`6N + 4n + 12` squared doubles) for every step cost more than the LU.
+struct Work {
+    jac: Vec<f64>,
+    a: Mat<f64>,
+    b: Mat<f64>,
+    perm: Vec<usize>,
+    perm_inv: Vec<usize>,
+    mem: Option<(usize, MemBuffer)>,
+}
+
+thread_local! {
+    static WORK: RefCell<Work> = const {
+        RefCell::new(Work {
+            jac: Vec::new(),
+            a: Mat::new(),
+            b: Mat::new(),
+            perm: Vec::new(),
+            perm_inv: Vec::new(),
+            mem: None,
+        })
+    };
+}
+
+impl Work {
+    /// Solves `A x = b` for the weighted Jacobian `A = diag(w) J` (`nr x nz`) held in `jac`
+    /// and `b = -r`: LU with partial pivoting in place when square, least squares otherwise.
+    fn step(&mut self, nr: usize, nz: usize, w: &[f64], r: &[f64]) -> Vec<f64> {
+        let jac = &self.jac;
+        if nr != nz {
+            let a = Mat::<f64>::from_fn(nr, nz, |i, j| jac[i * nz + j] * w[i]);
+            let b = Mat::<f64>::from_fn(nr, 1, |i, _| -r[i]);
+            let dx = a.qr().solve_lstsq(&b);
+            return (0..nz).map(|i| dx[(i, 0)]).collect();
+        }
+        let n = nz;
+        self.a.resize_with(n, n, |_, _| 0.0);
+        self.b.resize_with(n, 1, |_, _| 0.0);
+        for j in 0..n {
+            let col = self.a.col_as_slice_mut(j);
+            for (i, (a, wi)) in col.iter_mut().zip(w).enumerate() {
+                *a = jac[i * n + j] * wi;
+            }
+        }
+        for (b, ri) in self.b.col_as_slice_mut(0).iter_mut().zip(r) {
+            *b = -ri;
+        }
+        self.perm.resize(n, 0);
+        self.perm_inv.resize(n, 0);
+        if self.mem.as_ref().is_none_or(|(m, _)| *m != n) {
+            let req = StackReq::any_of(&[
+                factor::lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default()),
+                solve::solve_in_place_scratch::<usize, f64>(n, 1, Par::Seq),
+            ]);
+            self.mem = Some((n, MemBuffer::new(req)));
+        }
+        let stack = MemStack::new(&mut self.mem.as_mut().expect("allocated above").1);
+        let (_, perm) = factor::lu_in_place(
+            self.a.as_mut(),
+            &mut self.perm,
+            &mut self.perm_inv,
+            Par::Seq,
+            stack,
+            Default::default(),
+        );
+        solve::solve_in_place_with_conj(
+            self.a.as_ref(),
+            self.a.as_ref(),
+            perm,
+            Conj::No,
+            self.b.as_mut(),
+            Par::Seq,
+            stack,
+        );
+        (0..n).map(|i| self.b[(i, 0)]).collect()
+    }
+}
 
 /// Outcome of one Newton solve.
 pub(super) struct Newton {
@@ -33,14 +115,18 @@ pub(super) fn scaled_residual(sys: &System, z: &[f64]) -> f64 {
 /// Damped Newton from `z` with backtracking on the weighted residual norm; converged on a
 /// step at round-off size with the residual below `1e-9`, or a full step to a residual below
 /// `1e-13`. `Err((iterations, residual))` when it stalls or diverges.
-pub(super) fn newton(
+pub(super) fn newton(sys: &System, z: Vec<f64>, max_iter: usize) -> Result<Newton, (usize, f64)> {
+    WORK.with_borrow_mut(|work| newton_in(sys, z, max_iter, work))
+}
+
+fn newton_in(
     sys: &System,
     mut z: Vec<f64>,
     max_iter: usize,
+    work: &mut Work,
 ) -> Result<Newton, (usize, f64)> {
     let nz = sys.len();
     let nr = sys.rows();
-    let mut jac = Vec::new();
     let mut iterations = 0;
     let scaled = |mut r: Vec<f64>, w: &[f64]| {
         for (v, w) in r.iter_mut().zip(w) {
@@ -50,7 +136,7 @@ pub(super) fn newton(
     };
     loop {
         let w = sys.row_scales(&z);
-        let r = scaled(sys.eval(&z, Some(&mut jac)), &w);
+        let r = scaled(sys.eval(&z, Some(&mut work.jac)), &w);
         let rn = norm(&r);
         let rmax = max_abs(&r);
         if !rn.is_finite() {
@@ -60,14 +146,7 @@ pub(super) fn newton(
             return Err((iterations, rmax));
         }
         iterations += 1;
-        let a = Mat::<f64>::from_fn(nr, nz, |i, j| jac[i * nz + j] * w[i]);
-        let b = Mat::<f64>::from_fn(nr, 1, |i, _| -r[i]);
-        let dx = if nr == nz {
-            a.partial_piv_lu().solve(&b)
-        } else {
-            a.qr().solve_lstsq(&b)
-        };
-        let dz: Vec<f64> = (0..nz).map(|i| dx[(i, 0)]).collect();
+        let dz = work.step(nr, nz, &w, &r);
         let znorm = 1.0 + max_abs(&z);
         if dz.iter().any(|v| !v.is_finite()) || max_abs(&dz) > 1e8 * znorm {
             return Err((iterations, rmax));

@@ -8,6 +8,8 @@ use crate::energy::sign;
 use crate::grid::{taylor, Grid};
 use crate::space::DVec3;
 use crate::Energy;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatRef, Par};
 use std::rc::Rc;
 
 /// Where local quantities are taken.
@@ -53,15 +55,20 @@ pub(super) struct Local {
 }
 
 /// Local quantities as duals.
-pub(super) struct LocalD {
-    pub k: Vec<[D; 2]>,
+pub(super) struct LocalD<const G: usize = NL> {
+    pub k: Vec<[D<G>; 2]>,
     /// `T, M1, M2`.
-    pub fr: [V; 3],
-    pub f: V,
+    pub fr: [V<G>; 3],
+    pub f: V<G>,
 }
 
 impl Local {
     pub(super) fn dual(&self) -> LocalD {
+        self.dual_n()
+    }
+
+    /// Local quantities with gradients of length `G` (`NL` or 0).
+    pub(super) fn dual_n<const G: usize>(&self) -> LocalD<G> {
         let k = self
             .k
             .iter()
@@ -72,9 +79,11 @@ impl Local {
         let fg = quat::frame_grad(&self.q);
         let fr = std::array::from_fn(|v| {
             std::array::from_fn(|i| {
-                let mut d = D::c(fv[v][i]);
-                for c in 0..4 {
-                    d.g[QV + c] = fg[v][c][i];
+                let mut d = D::<G>::c(fv[v][i]);
+                if let Some(gq) = d.g.get_mut(QV..QV + 4) {
+                    for c in 0..4 {
+                        gq[c] = fg[v][c][i];
+                    }
                 }
                 d
             })
@@ -86,17 +95,21 @@ impl Local {
 
 /// The Euler-Lagrange vector `E` (with `M.M2 = E1`, `M.M1 = -E2`), its derivative `E'`, and
 /// `M.T` from the torque.
-pub(super) fn moment_law(energy: Energy, mu: f64, k: &[[D; 2]]) -> ([D; 2], [D; 2], D) {
+pub(super) fn moment_law<const G: usize>(
+    energy: Energy,
+    mu: f64,
+    k: &[[D<G>; 2]],
+) -> ([D<G>; 2], [D<G>; 2], D<G>) {
     match energy {
         Energy::Order(n) => {
             let s = sign(n);
             let e = [k[2 * n][0] * s, k[2 * n][1] * s];
             let de = [k[2 * n + 1][0] * s, k[2 * n + 1][1] * s];
-            let mut w = D::c(0.0);
+            let mut w = D::<G>::c(0.0);
             for j in 0..2 * n {
                 w = w + k[j][0] * k[2 * n - 1 - j][1] * sign(j);
             }
-            (e, de, D::c(mu) - w * s)
+            (e, de, D::<G>::c(mu) - w * s)
         }
         Energy::DesAlt => {
             let kk = k[0][0] * k[0][0] + k[0][1] * k[0][1];
@@ -104,20 +117,20 @@ pub(super) fn moment_law(energy: Energy, mu: f64, k: &[[D; 2]]) -> ([D; 2], [D; 
             let e = std::array::from_fn(|a| k[0][a] * kk * 2.0 - k[2][a]);
             let de = std::array::from_fn(|a| k[0][a] * kd * 4.0 + k[1][a] * kk * 2.0 - k[3][a]);
             let w = k[0][0] * k[1][1] - k[0][1] * k[1][0];
-            (e, de, D::c(mu) + w)
+            (e, de, D::<G>::c(mu) + w)
         }
     }
 }
 
 /// The moment vector `M = (M.T) T + E1 M2 - E2 M1`.
-pub(super) fn moment(energy: Energy, mu: f64, l: &LocalD) -> V {
+pub(super) fn moment<const G: usize>(energy: Energy, mu: f64, l: &LocalD<G>) -> V<G> {
     let (e, _, mt) = moment_law(energy, mu, &l.k);
     let [t, m1, m2] = &l.fr;
     std::array::from_fn(|i| t[i] * mt + m2[i] * e[0] - m1[i] * e[1])
 }
 
 /// The collocation residuals `E1' + F.M1 + k2 (M.T)` and `E2' + F.M2 - k1 (M.T)`.
-pub(super) fn field(energy: Energy, mu: f64, l: &LocalD) -> [D; 2] {
+pub(super) fn field<const G: usize>(energy: Energy, mu: f64, l: &LocalD<G>) -> [D<G>; 2] {
     let (_, de, mt) = moment_law(energy, mu, &l.k);
     let [_, m1, m2] = &l.fr;
     [
@@ -306,12 +319,17 @@ impl System {
             .collect();
         for i in 0..n {
             let loc = self.local(z, At::Node(i));
-            let res = field(self.energy, self.mu, &loc.dual());
-            for a in 0..2 {
-                let ri = a * n + i;
-                r[ri] = res[a].v;
-                if let Some(j) = jac.as_deref_mut() {
+            if let Some(j) = jac.as_deref_mut() {
+                let res = field(self.energy, self.mu, &loc.dual());
+                for a in 0..2 {
+                    let ri = a * n + i;
+                    r[ri] = res[a].v;
                     self.scatter(&mut j[ri * nz..(ri + 1) * nz], At::Node(i), &res[a].g, 1.0);
+                }
+            } else {
+                let res = field(self.energy, self.mu, &loc.dual_n::<0>());
+                for a in 0..2 {
+                    r[a * n + i] = res[a].v;
                 }
             }
         }
@@ -327,34 +345,66 @@ impl System {
             }
         }
         if let Some(j) = jac.as_deref_mut() {
+            // d/dz of sum_l S_il g_l: through q_l (4 x 4 blocks) and through k_l = k(sigma_l),
+            // itself op0 w + Taylor constants; the latter as S diag(dg/dk) (op0 | taylor)
             let dk: Vec<[Quat; 2]> = qs.iter().map(quat::rate_dk).collect();
+            let gq: Vec<[[f64; 4]; 4]> = k0.iter().map(|k| quat::rate_dq(*k)).collect();
+            let m = self.m;
+            let tay: Vec<f64> = (0..n)
+                .flat_map(|l| (0..m).map(move |jj| taylor(g.sigma[l], jj)))
+                .collect();
+            // P = [diag(dg_c/dk_a) (op0 | taylor)] for the 8 pairs (a, c), then S P by faer's
+            // matrix product (runtime-dispatched SIMD)
             let op0 = &g.ops[0];
+            let wb = n + m;
+            let mut p = Mat::<f64>::zeros(n, 8 * wb);
+            for a in 0..2 {
+                for c in 0..4 {
+                    let b = (4 * a + c) * wb;
+                    for pp in 0..n {
+                        let col = p.col_as_slice_mut(b + pp);
+                        for (l, v) in col.iter_mut().enumerate() {
+                            *v = dk[l][a][c] * op0[l * n + pp];
+                        }
+                    }
+                    for jj in 0..m {
+                        let col = p.col_as_slice_mut(b + n + jj);
+                        for (l, v) in col.iter_mut().enumerate() {
+                            *v = dk[l][a][c] * tay[l * m + jj];
+                        }
+                    }
+                }
+            }
+            let mut sp = Mat::<f64>::zeros(n, 8 * wb);
+            matmul(
+                sp.as_mut(),
+                Accum::Replace,
+                MatRef::from_row_major_slice(s, n, n),
+                p.as_ref(),
+                1.0,
+                Par::Seq,
+            );
+            let (q0i, ci) = (self.q0(), self.c(0, 0));
             for i in 0..n {
+                let srow = &s[i * n..(i + 1) * n];
                 for c in 0..4 {
                     let ri = 2 * n + 4 * i + c;
                     let row = &mut j[ri * nz..(ri + 1) * nz];
                     row[self.q(i, c)] += 1.0;
-                    row[self.q0() + c] -= 1.0;
-                    for l in 0..n {
-                        let sil = s[i * n + l];
-                        if sil == 0.0 {
-                            continue;
+                    row[q0i + c] -= 1.0;
+                    for (l, sil) in srow.iter().enumerate() {
+                        let qo = 2 * n + 4 * l;
+                        for (r, gv) in row[qo..qo + 4].iter_mut().zip(&gq[l][c]) {
+                            *r -= sil * gv;
                         }
-                        let gq = quat::rate_dq(k0[l]);
-                        for (d, gv) in gq[c].iter().enumerate() {
-                            row[self.q(l, d)] -= sil * gv;
+                    }
+                    for a in 0..2 {
+                        let b = (4 * a + c) * wb;
+                        for pp in 0..n {
+                            row[a * n + pp] -= sp[(i, b + pp)];
                         }
-                        for a in 0..2 {
-                            let coef = sil * dk[l][a][c];
-                            if coef == 0.0 {
-                                continue;
-                            }
-                            for (p, o) in op0[l * n..(l + 1) * n].iter().enumerate() {
-                                row[a * n + p] -= coef * o;
-                            }
-                            for jj in 0..self.m {
-                                row[self.c(jj, a)] -= coef * taylor(g.sigma[l], jj);
-                            }
+                        for jj in 0..m {
+                            row[ci + 2 * jj + a] -= sp[(i, b + n + jj)];
                         }
                     }
                 }
@@ -363,54 +413,49 @@ impl System {
         // end conditions
         let mut ri = 6 * n;
         let locs = [self.local(z, At::Start), self.local(z, At::End)];
-        let duals = [locs[0].dual(), locs[1].dual()];
+        let duals = jac.is_some().then(|| [locs[0].dual(), locs[1].dual()]);
+        let values = [locs[0].dual_n::<0>(), locs[1].dual_n::<0>()];
         for cond in &self.conds {
             let at = if cond.at_end { At::End } else { At::Start };
-            let ld = &duals[usize::from(cond.at_end)];
-            let [t, m1, m2] = &ld.fr;
-            let local_rows: Vec<D> = match cond.kind {
-                Kind::Point(p) => {
-                    let base = if cond.at_end {
-                        self.end_point(z)
-                    } else {
-                        self.start_point(z)
-                    };
-                    for d in 0..3 {
-                        r[ri + d] = base[d] - p[d];
-                        if let Some(j) = jac.as_deref_mut() {
-                            let row = &mut j[(ri + d) * nz..(ri + d + 1) * nz];
-                            row[self.r0() + d] += 1.0;
-                            if cond.at_end {
-                                for (i, q) in qs.iter().enumerate() {
-                                    let fg = quat::frame_grad(q);
-                                    for c in 0..4 {
-                                        row[self.q(i, c)] += g.weights[i] * fg[0][c][d];
-                                    }
+            if let Kind::Point(p) = cond.kind {
+                let base = if cond.at_end {
+                    self.end_point(z)
+                } else {
+                    self.start_point(z)
+                };
+                for d in 0..3 {
+                    r[ri + d] = base[d] - p[d];
+                    if let Some(j) = jac.as_deref_mut() {
+                        let row = &mut j[(ri + d) * nz..(ri + d + 1) * nz];
+                        row[self.r0() + d] += 1.0;
+                        if cond.at_end {
+                            for (i, q) in qs.iter().enumerate() {
+                                let fg = quat::frame_grad(q);
+                                for c in 0..4 {
+                                    row[self.q(i, c)] += g.weights[i] * fg[0][c][d];
                                 }
                             }
                         }
                     }
-                    ri += 3;
-                    continue;
                 }
-                Kind::Force(f) => (0..3).map(|i| ld.f[i] - D::c(f[i])).collect(),
-                Kind::Tangent(tt) => perpendiculars(tt).iter().map(|e| dotc(t, *e)).collect(),
-                Kind::Moment(a) => {
-                    let (e, _, _) = moment_law(self.energy, self.mu, &ld.k);
-                    vec![e[0] - dotc(m2, a), e[1] + dotc(m1, a)]
-                }
-                Kind::Deriv(jd, v) => vec![ld.k[jd][0] - dotc(m1, v), ld.k[jd][1] - dotc(m2, v)],
-            };
-            for d in local_rows {
-                r[ri] = d.v;
-                if let Some(j) = jac.as_deref_mut() {
+                ri += 3;
+                continue;
+            }
+            let e = usize::from(cond.at_end);
+            if let (Some(j), Some(duals)) = (jac.as_deref_mut(), &duals) {
+                for d in self.cond_local(cond.kind, &duals[e]) {
+                    r[ri] = d.v;
                     self.scatter(&mut j[ri * nz..(ri + 1) * nz], at, &d.g, 1.0);
+                    ri += 1;
                 }
-                ri += 1;
+            } else {
+                for d in self.cond_local(cond.kind, &values[e]) {
+                    r[ri] = d.v;
+                    ri += 1;
+                }
             }
         }
         // gauges: |q0|^2 = 1 and M2(0) . g = 0
-        let ld = &duals[0];
         let norm = q0.iter().map(|v| v * v).sum::<f64>() - 1.0;
         r[ri] = norm;
         if let Some(j) = jac.as_deref_mut() {
@@ -419,10 +464,12 @@ impl System {
             }
         }
         ri += 1;
-        let gauge = dotc(&ld.fr[2], self.gauge);
-        r[ri] = gauge.v;
-        if let Some(j) = jac.as_deref_mut() {
+        if let (Some(j), Some(duals)) = (jac.as_deref_mut(), &duals) {
+            let gauge = dotc(&duals[0].fr[2], self.gauge);
+            r[ri] = gauge.v;
             self.scatter(&mut j[ri * nz..(ri + 1) * nz], At::Start, &gauge.g, 1.0);
+        } else {
+            r[ri] = dotc(&values[0].fr[2], self.gauge).v;
         }
         ri += 1;
         if let Some(ax) = self.axis {
@@ -450,6 +497,22 @@ impl System {
         }
         debug_assert_eq!(ri, nr);
         r
+    }
+
+    /// The local rows of an end condition other than a point (tangent, force, moment,
+    /// curvature derivative) from the end's local quantities.
+    fn cond_local<const G: usize>(&self, kind: Kind, ld: &LocalD<G>) -> Vec<D<G>> {
+        let [t, m1, m2] = &ld.fr;
+        match kind {
+            Kind::Point(_) => unreachable!("point conditions are not local"),
+            Kind::Force(f) => (0..3).map(|i| ld.f[i] - D::<G>::c(f[i])).collect(),
+            Kind::Tangent(tt) => perpendiculars(tt).iter().map(|e| dotc(t, *e)).collect(),
+            Kind::Moment(a) => {
+                let (e, _, _) = moment_law(self.energy, self.mu, &ld.k);
+                vec![e[0] - dotc(m2, a), e[1] + dotc(m1, a)]
+            }
+            Kind::Deriv(jd, v) => vec![ld.k[jd][0] - dotc(m1, v), ld.k[jd][1] - dotc(m2, v)],
+        }
     }
 
     /// Weights `v_i` with `integral_0^(1/2) f dsigma = sum_i v_i f(sigma_i)` for the interpolant
