@@ -24,6 +24,10 @@
 //!
 //! Both return a [`Solution`] whose curve implements [`PlaneCurve`].
 //!
+//! Splines through points ([`spline`]): a plane curve through pins in order (open or closed,
+//! with corners, prescribed tangents and curvatures, tension or a given length), each span an
+//! equilibrium and the pins sliding, by multiple shooting.
+//!
 //! In space ([`space`]), curves are described in a natural (parallel transport) frame, which
 //! stays defined where `kappa = 0`:
 //! - [`space::march`](mod@space::march): the spatial equilibrium equations from complete start data, with the
@@ -45,6 +49,7 @@ mod rk;
 mod solution;
 pub mod solve;
 pub mod space;
+pub mod spline;
 
 pub use curve::{PlaneCurve, PlaneState};
 pub use energy::Energy;

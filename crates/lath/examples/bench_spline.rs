@@ -1,0 +1,72 @@
+//! In-process timing of the spline solver on libspiro's 15-point test glyph (closed), all
+//! pins smooth and with corners at pins 0, 1, 7, 8: `cargo run --release -p lath --example
+//! bench_spline [count]`.
+
+use lath::spline::{solve, Params, SplineProblem};
+use lath::PlaneCurve;
+use std::time::Instant;
+
+/// The glyph's points.
+const GLYPH: [[f64; 2]; 15] = [
+    [334.0, 117.0],
+    [305.0, 176.0],
+    [212.0, 142.0],
+    [159.0, 171.0],
+    [224.0, 237.0],
+    [347.0, 335.0],
+    [202.0, 467.0],
+    [81.0, 429.0],
+    [114.0, 368.0],
+    [201.0, 402.0],
+    [276.0, 369.0],
+    [218.0, 308.0],
+    [91.0, 211.0],
+    [124.0, 111.0],
+    [229.0, 82.0],
+];
+
+fn main() {
+    let count: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(1000);
+    for corners in [vec![], vec![0, 1, 7, 8]] {
+        let p = SplineProblem {
+            pins: GLYPH.to_vec(),
+            closed: true,
+            corners: corners.clone(),
+            ..SplineProblem::default()
+        };
+        let prm = Params::default();
+        let sol = match solve(&p, &prm) {
+            Ok(s) => s,
+            Err(e) => {
+                println!("corners {corners:?}: {e}");
+                continue;
+            }
+        };
+        let miss = p
+            .pins
+            .iter()
+            .zip(&sol.pin_s)
+            .map(|(q, s)| {
+                let r = sol.curve.eval(*s).point;
+                (r[0] - q[0]).hypot(r[1] - q[1])
+            })
+            .fold(0.0f64, f64::max);
+        let t = Instant::now();
+        for _ in 0..count {
+            std::hint::black_box(solve(std::hint::black_box(&p), &prm).unwrap());
+        }
+        let us = t.elapsed().as_secs_f64() * 1e6 / count as f64;
+        println!(
+            "corners {corners:?}: {us:.1} us/solve, {} Newton iterations, {} steps/span, residual {:.1e}, error {:.1e}, pins missed by {miss:.1e}, length {:.3}, energy {:.4e}",
+            sol.report.iterations,
+            sol.report.nodes,
+            sol.report.residual,
+            sol.report.error_estimate,
+            sol.length,
+            sol.energy
+        );
+    }
+}

@@ -1,0 +1,84 @@
+//! The initial guess: tangents and curvatures from the circle through each pin and its
+//! neighbours, span lengths from the arcs those tangents imply, no force.
+
+use super::problem::PinKind;
+use std::f64::consts::PI;
+
+/// `v` reduced to `(-pi, pi]`.
+pub(crate) fn wrap(v: f64) -> f64 {
+    let t = 2.0 * PI;
+    v - t * ((v + PI) / t).ceil() + t
+}
+
+fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+/// The tangent angle and signed curvature at point `which` (0, 1, 2) of the circle through
+/// `a, b, c` traversed in that order (the line through `a` and `c` if they are collinear).
+pub(crate) fn circle(a: [f64; 2], b: [f64; 2], c: [f64; 2], which: usize) -> (f64, f64) {
+    let u = sub(b, a);
+    let v = sub(c, b);
+    let cr = u[0] * v[1] - u[1] * v[0];
+    let size = (u[0].hypot(u[1])) * (v[0].hypot(v[1]));
+    if cr.abs() <= 1e-12 * size {
+        let w = sub(c, a);
+        return (w[1].atan2(w[0]), 0.0);
+    }
+    let sq = |p: [f64; 2]| p[0] * p[0] + p[1] * p[1];
+    // centre relative to a (better rounding)
+    let (bx, by, cx, cy) = (u[0], u[1], c[0] - a[0], c[1] - a[1]);
+    let d = 2.0 * (bx * cy - by * cx);
+    let ux = (cy * sq([bx, by]) - by * sq([cx, cy])) / d;
+    let uy = (bx * sq([cx, cy]) - cx * sq([bx, by])) / d;
+    let p = match which {
+        0 => [0.0, 0.0],
+        1 => [bx, by],
+        _ => [cx, cy],
+    };
+    let r = [p[0] - ux, p[1] - uy];
+    let sg = cr.signum();
+    let t = [-sg * r[1], sg * r[0]];
+    (t[1].atan2(t[0]), sg / r[0].hypot(r[1]))
+}
+
+/// Tangent angle and curvature guessed at each side of each span: `(start, end)` per span.
+pub(crate) fn sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind]) -> Vec<[(f64, f64); 2]> {
+    let np = pins.len();
+    let m = if closed { np } else { np - 1 };
+    let at = |i: isize| pins[i.rem_euclid(np as isize) as usize];
+    let exists = |i: isize| closed || (i >= 0 && i < np as isize);
+    let smooth = |i: usize| !kinds[i].corner && (closed || (i > 0 && i + 1 < np));
+    let chord = |i: isize, j: isize| {
+        let w = sub(at(j), at(i));
+        (w[1].atan2(w[0]), 0.0)
+    };
+    let fix = |i: usize, g: (f64, f64)| {
+        (
+            kinds[i].angle.map_or(g.0, |a| a),
+            kinds[i].curvature.unwrap_or(g.1),
+        )
+    };
+    (0..m)
+        .map(|j| {
+            let a = j as isize;
+            let b = a + 1;
+            let start = if smooth(j) {
+                circle(at(a - 1), at(a), at(b), 1)
+            } else if exists(a + 2) {
+                circle(at(a), at(b), at(a + 2), 0)
+            } else {
+                chord(a, b)
+            };
+            let bi = (j + 1) % np;
+            let end = if smooth(bi) {
+                circle(at(a), at(b), at(b + 1), 1)
+            } else if exists(a - 1) {
+                circle(at(a - 1), at(a), at(b), 2)
+            } else {
+                chord(a, b)
+            };
+            [fix(j, start), fix(bi, end)]
+        })
+        .collect()
+}

@@ -1,0 +1,351 @@
+//! The span system: residuals of the pin conditions and their Jacobian.
+//!
+//! Unknowns, span by span: `(lambda^(0..d-1)(start), fx, fy, L)` (scaled, `beta = 1`), then the
+//! common `H` when the length is given. Rows: the start conditions of an open curve, then for
+//! each span its end position (2), `H = h` (1) and the conditions of the pin at its end (`d`
+//! between two spans, `n + 1` at an open end); with a given length, `sum L = length` last.
+
+use super::problem::PinKind;
+use super::span::{hamiltonian, march, Dims, SpanParams};
+use std::f64::consts::PI;
+
+/// One scalar condition at a pin between the end values `left` of one span and the start
+/// values `right` of the next.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Cond {
+    /// `right_k - left_k = 0`.
+    Cont(usize),
+    /// `left_k = v`.
+    Left(usize, f64),
+    /// `right_k = v`.
+    Right(usize, f64),
+}
+
+/// The conditions at a pin between two spans (`d` of them).
+pub(crate) fn interior(kind: &PinKind, n: usize) -> Vec<Cond> {
+    let top = 2 * n + 1;
+    let mut out = Vec::new();
+    if kind.corner {
+        for k in n + 1..=top {
+            out.push(Cond::Left(k, 0.0));
+            out.push(Cond::Right(k, 0.0));
+        }
+        return out;
+    }
+    // a prescribed tangent releases the moment (lambda^(2n+1)), a prescribed curvature its
+    // conjugate lambda^(2n)
+    let mut skip = Vec::new();
+    if let Some(a) = kind.angle {
+        out.push(Cond::Left(0, a));
+        out.push(Cond::Right(0, a));
+        skip.extend([0, top]);
+    }
+    if let Some(c) = kind.curvature {
+        out.push(Cond::Left(1, c));
+        out.push(Cond::Right(1, c));
+        skip.extend([1, 2 * n]);
+    }
+    for k in 0..=top {
+        if !skip.contains(&k) {
+            out.push(Cond::Cont(k));
+        }
+    }
+    out
+}
+
+/// The `n + 1` conditions at an open end, as `Left` (`right == false`) or `Right`.
+pub(crate) fn open_end(kind: &PinKind, n: usize, right: bool) -> Vec<Cond> {
+    let top = 2 * n + 1;
+    let mk = |k, v| {
+        if right {
+            Cond::Right(k, v)
+        } else {
+            Cond::Left(k, v)
+        }
+    };
+    (n + 1..=top)
+        .map(|k| {
+            if k == top {
+                if let Some(a) = kind.angle {
+                    return mk(0, a);
+                }
+            }
+            if k == 2 * n && n >= 1 {
+                if let Some(c) = kind.curvature {
+                    return mk(1, c);
+                }
+            }
+            mk(k, 0.0)
+        })
+        .collect()
+}
+
+/// The assembled problem in scaled form.
+#[derive(Clone, Debug)]
+pub(crate) struct System {
+    pub dims: Dims,
+    /// Pins, scaled.
+    pub pins: Vec<[f64; 2]>,
+    pub closed: bool,
+    /// Conditions per pin (open curve: pin 0 only `Right`, the last only `Left`).
+    pub conds: Vec<Vec<Cond>>,
+    /// Turns of the tangent around a closed curve.
+    pub winding: f64,
+    /// `H` on every span (scaled tension), or `None` when the length is given (then `H` is an
+    /// unknown and `sum L = length`).
+    pub h: Option<f64>,
+    /// The scaled total length, when given.
+    pub length: Option<f64>,
+    /// Integration steps per span.
+    pub steps: usize,
+    /// Spans between two free sides (open ends or corners) without tension: their `H = 0` holds
+    /// along the whole family of zero-energy arcs through their two pins, so `kappa(start) = 0`
+    /// (the straight line, the limit of vanishing tension) replaces it.
+    pub straight: Vec<bool>,
+}
+
+impl System {
+    pub fn spans(&self) -> usize {
+        if self.closed {
+            self.pins.len()
+        } else {
+            self.pins.len() - 1
+        }
+    }
+    pub fn unknowns(&self) -> usize {
+        self.spans() * self.dims.params() + usize::from(self.length.is_some())
+    }
+    pub fn span(&self, z: &[f64], j: usize) -> SpanParams {
+        let p = self.dims.params();
+        let d = self.dims.d;
+        let o = j * p;
+        let mut lam = [0.0; 2 * crate::MAX_ORDER + 2];
+        lam[..d].copy_from_slice(&z[o..o + d]);
+        SpanParams {
+            lam,
+            f: [z[o + d], z[o + d + 1]],
+            l: z[o + d + 2],
+        }
+    }
+
+    /// Residuals, and with `jac` the row-major Jacobian.
+    #[allow(clippy::needless_range_loop)]
+    pub fn eval(&self, z: &[f64], mut jac: Option<&mut Vec<f64>>) -> Vec<f64> {
+        let dims = self.dims;
+        let (d, p, ns) = (dims.d, dims.params(), dims.state());
+        let m = self.spans();
+        let nu = self.unknowns();
+        let np = self.pins.len();
+        if let Some(j) = jac.as_deref_mut() {
+            j.clear();
+            j.resize(nu * nu, 0.0);
+        }
+        let mut r = Vec::with_capacity(nu);
+        let sens = jac.is_some();
+        let ends: Vec<_> = (0..m)
+            .map(|j| march(dims, &self.span(z, j), self.pins[j], self.steps, sens))
+            .collect();
+        // a condition at pin i: left span a (end values), right span b (start values)
+        let put = |r: &mut Vec<f64>,
+                   jac: &mut Option<&mut Vec<f64>>,
+                   c: Cond,
+                   a: usize,
+                   b: usize,
+                   shift: f64| {
+            let row = r.len();
+            match c {
+                Cond::Cont(k) => {
+                    let off = if k == 0 { shift } else { 0.0 };
+                    r.push(z[b * p + k] - (ends[a][2 + k] - off));
+                    if let Some(jm) = jac.as_deref_mut() {
+                        jm[row * nu + b * p + k] += 1.0;
+                        for q in 0..p {
+                            jm[row * nu + a * p + q] -= ends[a][ns * (q + 1) + 2 + k];
+                        }
+                    }
+                }
+                Cond::Left(k, _) if k == 2 && self.straight[a] => {
+                    // with the line fixed, kappa'(L) = 0 repeats kappa''(L) = 0: the axial
+                    // force F.T = 0 (the H of the free-length line) instead
+                    let o = a * p;
+                    let (sn, cs) = z[o].sin_cos();
+                    r.push(z[o + d] * cs + z[o + d + 1] * sn);
+                    if let Some(jm) = jac.as_deref_mut() {
+                        jm[row * nu + o] += -z[o + d] * sn + z[o + d + 1] * cs;
+                        jm[row * nu + o + d] += cs;
+                        jm[row * nu + o + d + 1] += sn;
+                    }
+                }
+                Cond::Left(k, v) => {
+                    let off = if k == 0 { shift } else { 0.0 };
+                    r.push(ends[a][2 + k] - off - v);
+                    if let Some(jm) = jac.as_deref_mut() {
+                        for q in 0..p {
+                            jm[row * nu + a * p + q] += ends[a][ns * (q + 1) + 2 + k];
+                        }
+                    }
+                }
+                Cond::Right(k, v) => {
+                    r.push(z[b * p + k] - v);
+                    if let Some(jm) = jac.as_deref_mut() {
+                        jm[row * nu + b * p + k] += 1.0;
+                    }
+                }
+            }
+        };
+        if !self.closed {
+            for &c in &self.conds[0] {
+                put(&mut r, &mut jac, c, 0, 0, 0.0);
+            }
+        }
+        let mut hrows = Vec::new();
+        for j in 0..m {
+            let pin = self.pins[(j + 1) % np];
+            // end position and H: rows pushed via the same counter
+            for c in 0..2 {
+                let v = ends[j][c] - pin[c];
+                let rr = r.len();
+                r.push(v);
+                hrows.push((rr, j, c));
+            }
+            let rr = r.len();
+            r.push(0.0);
+            hrows.push((rr, j, 2));
+            let i = (j + 1) % np;
+            if self.closed || i + 1 < np {
+                let b = (j + 1) % m;
+                let shift = if self.closed && i == 0 {
+                    2.0 * PI * self.winding
+                } else {
+                    0.0
+                };
+                for &c in &self.conds[i] {
+                    put(&mut r, &mut jac, c, j, b, shift);
+                }
+            } else {
+                for &c in &self.conds[i] {
+                    put(&mut r, &mut jac, c, j, j, 0.0);
+                }
+            }
+        }
+        // the position and H rows
+        for &(rr, j, c) in &hrows {
+            if c < 2 {
+                if let Some(jm) = jac.as_deref_mut() {
+                    for q in 0..p {
+                        jm[rr * nu + j * p + q] = ends[j][ns * (q + 1) + c];
+                    }
+                }
+            } else if self.straight[j] {
+                r[rr] = z[j * p + 1];
+                if let Some(jm) = jac.as_deref_mut() {
+                    jm[rr * nu + j * p + 1] = 1.0;
+                }
+            } else {
+                let (hv, g) = hamiltonian(dims, &self.span(z, j));
+                let target = match self.h {
+                    Some(h) => h,
+                    None => z[nu - 1],
+                };
+                r[rr] = hv - target;
+                if let Some(jm) = jac.as_deref_mut() {
+                    for q in 0..d + 2 {
+                        jm[rr * nu + j * p + q] = g[q];
+                    }
+                    if self.h.is_none() {
+                        jm[rr * nu + nu - 1] = -1.0;
+                    }
+                }
+            }
+        }
+        if let Some(l) = self.length {
+            let rr = r.len();
+            r.push((0..m).map(|j| z[j * p + d + 2]).sum::<f64>() - l);
+            if let Some(jm) = jac {
+                for j in 0..m {
+                    jm[rr * nu + j * p + d + 2] = 1.0;
+                }
+            }
+        }
+        debug_assert_eq!(r.len(), nu);
+        r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spline::problem::PinKind;
+
+    #[test]
+    fn jacobian_matches_finite_differences() {
+        let free = PinKind {
+            corner: false,
+            angle: None,
+            curvature: None,
+        };
+        let corner = PinKind {
+            corner: true,
+            ..free
+        };
+        let n = 1;
+        let dims = Dims::new(n);
+        for (closed, length) in [(false, None), (false, Some(4.0)), (true, None)] {
+            let pins = vec![[0.0, 0.0], [1.0, 0.4], [2.0, 0.3], [2.5, -0.6]];
+            let np = pins.len();
+            let conds: Vec<Vec<Cond>> = (0..np)
+                .map(|i| {
+                    if !closed && i == 0 {
+                        open_end(&free, n, true)
+                    } else if !closed && i + 1 == np {
+                        open_end(&free, n, false)
+                    } else if i == 2 {
+                        interior(&corner, n)
+                    } else {
+                        interior(&free, n)
+                    }
+                })
+                .collect();
+            let sys = System {
+                dims,
+                pins,
+                closed,
+                conds,
+                winding: 1.0,
+                h: if length.is_some() { None } else { Some(0.3) },
+                length,
+                steps: 6,
+                straight: vec![false; np],
+            };
+            let nu = sys.unknowns();
+            let z: Vec<f64> = (0..nu)
+                .map(|i| {
+                    if i % 7 == 6 {
+                        1.1 + 0.1 * (i as f64).sin()
+                    } else {
+                        0.3 * (1.7 * i as f64).cos()
+                    }
+                })
+                .collect();
+            let mut jac = Vec::new();
+            let r = sys.eval(&z, Some(&mut jac));
+            assert_eq!(r.len(), nu);
+            for c in 0..nu {
+                let h = 1e-6;
+                let mut zp = z.clone();
+                zp[c] += h;
+                let mut zm = z.clone();
+                zm[c] -= h;
+                let (rp, rm) = (sys.eval(&zp, None), sys.eval(&zm, None));
+                for row in 0..nu {
+                    let fd = (rp[row] - rm[row]) / (2.0 * h);
+                    let an = jac[row * nu + c];
+                    assert!(
+                        (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
+                        "closed {closed} length {length:?}: ({row}, {c}) fd {fd} vs {an}"
+                    );
+                }
+            }
+        }
+    }
+}

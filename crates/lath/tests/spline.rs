@@ -1,0 +1,263 @@
+//! Splines through pins: zero-energy shapes, continuity orders at pins, corners, tension,
+//! given length, the libspiro glyph, bad input.
+
+use lath::spline::{solve, Params, SplineProblem, SplineSolution};
+use lath::{Energy, Error, PlaneCurve};
+
+fn run(p: &SplineProblem) -> SplineSolution {
+    match solve(p, &Params::default()) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+fn pins_met(p: &SplineProblem, s: &SplineSolution) -> f64 {
+    p.pins
+        .iter()
+        .zip(&s.pin_s)
+        .map(|(q, t)| {
+            let r = s.curve.eval(*t).point;
+            (r[0] - q[0]).hypot(r[1] - q[1])
+        })
+        .fold(0.0, f64::max)
+}
+
+fn open(pins: &[[f64; 2]]) -> SplineProblem {
+    SplineProblem {
+        pins: pins.to_vec(),
+        ..SplineProblem::default()
+    }
+}
+
+#[test]
+fn three_pins_give_the_circular_arc() {
+    let c = [0.3, -0.2];
+    let r = 2.0;
+    let at = |t: f64| [c[0] + r * t.cos(), c[1] + r * t.sin()];
+    let p = open(&[at(-0.4), at(0.5), at(1.9)]);
+    let s = run(&p);
+    assert!(pins_met(&p, &s) < 1e-10);
+    assert!((s.length - r * 2.3).abs() < 1e-9, "{}", s.length);
+    for st in s.curve.samples(40) {
+        let d = (st.point[0] - c[0]).hypot(st.point[1] - c[1]);
+        assert!((d - r).abs() < 1e-9, "{d}");
+        assert!((st.curvature[0] - 1.0 / r).abs() < 1e-8);
+    }
+    assert!(s.energy.abs() < 1e-16);
+    assert!((s.pin_s[1] - r * 0.9).abs() < 1e-9);
+}
+
+#[test]
+fn collinear_pins_give_the_line_and_a_corner_gives_two_lines() {
+    let p = open(&[[0.0, 0.0], [1.0, 0.5], [3.0, 1.5], [3.5, 1.75]]);
+    let s = run(&p);
+    assert!(pins_met(&p, &s) < 1e-10);
+    assert!((s.length - 3.5f64.hypot(1.75)).abs() < 1e-9);
+    let mut p = open(&[[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]]);
+    p.corners = vec![1];
+    let s = run(&p);
+    assert!((s.length - 2.0 * 2f64.sqrt()).abs() < 1e-9, "{}", s.length);
+    assert!(s.energy.abs() < 1e-16);
+}
+
+#[test]
+fn cocircular_closed_pins_give_the_circle() {
+    let r = 1.5;
+    let pins: Vec<[f64; 2]> = [0.1, 1.0, 2.5, 3.1, 4.4, 5.5]
+        .iter()
+        .map(|t: &f64| [2.0 + r * t.cos(), -1.0 + r * t.sin()])
+        .collect();
+    let p = SplineProblem {
+        pins,
+        closed: true,
+        ..SplineProblem::default()
+    };
+    let s = run(&p);
+    assert!((s.length - 2.0 * std::f64::consts::PI * r).abs() < 1e-9);
+    for st in s.curve.samples(50) {
+        assert!(
+            (st.curvature[0] - 1.0 / r).abs() < 1e-8,
+            "{}",
+            st.curvature[0]
+        );
+    }
+}
+
+const GLYPH: [[f64; 2]; 15] = [
+    [334.0, 117.0],
+    [305.0, 176.0],
+    [212.0, 142.0],
+    [159.0, 171.0],
+    [224.0, 237.0],
+    [347.0, 335.0],
+    [202.0, 467.0],
+    [81.0, 429.0],
+    [114.0, 368.0],
+    [201.0, 402.0],
+    [276.0, 369.0],
+    [218.0, 308.0],
+    [91.0, 211.0],
+    [124.0, 111.0],
+    [229.0, 82.0],
+];
+
+/// Jumps of `kappa^(j)` at pin `i`, relative to the largest `|kappa^(j)|` on the curve, from
+/// one-sided states `h` before and after.
+fn jumps(s: &SplineSolution, i: usize, h: f64) -> [f64; 4] {
+    let t = s.pin_s[i];
+    let (a, b) = (s.curve.eval(t - h), s.curve.eval(t + h));
+    let samples = s.curve.samples(400);
+    let mut out = [0.0; 4];
+    for (j, o) in out.iter_mut().enumerate() {
+        let scale = samples
+            .iter()
+            .fold(0.0f64, |m, st| m.max(st.curvature[j].abs()));
+        *o = (b.curvature[j] - a.curvature[j]).abs() / scale;
+    }
+    out
+}
+
+#[test]
+fn glyph_smooth_des_continuity_orders_at_pins() {
+    let p = SplineProblem {
+        pins: GLYPH.to_vec(),
+        closed: true,
+        ..SplineProblem::default()
+    };
+    let s = run(&p);
+    assert!(pins_met(&p, &s) < 1e-10 * 300.0);
+    assert!(s.report.residual < 1e-10);
+    let mut third = 0.0f64;
+    for i in 1..15 {
+        let [k0, k1, k2, k3] = jumps(&s, i, 1e-6);
+        assert!(
+            k0 < 1e-7 && k1 < 1e-7 && k2 < 1e-6,
+            "pin {i}: {k0:e} {k1:e} {k2:e}"
+        );
+        third = third.max(k3);
+    }
+    assert!(third > 1e-3, "kappa''' jumps somewhere: {third:e}");
+    // the reaction at a pin is perpendicular to the tangent
+    for i in 1..15 {
+        let t = s.curve.eval(s.pin_s[i]).tangent();
+        let (f0, f1) = (s.forces[i - 1], s.forces[i]);
+        let dot = (f1[0] - f0[0]) * t[0] + (f1[1] - f0[1]) * t[1];
+        let size = (f1[0] - f0[0]).hypot(f1[1] - f0[1]);
+        assert!(dot.abs() <= 1e-6 * size, "pin {i}: {dot:e} vs {size:e}");
+    }
+}
+
+#[test]
+fn glyph_with_corners_breaks_the_tangent_only_there() {
+    let p = SplineProblem {
+        pins: GLYPH.to_vec(),
+        closed: true,
+        corners: vec![0, 1, 7, 8],
+        ..SplineProblem::default()
+    };
+    let s = run(&p);
+    assert!(pins_met(&p, &s) < 1e-10 * 300.0);
+    let (a, b) = (
+        s.curve.eval(s.pin_s[1] - 1e-6),
+        s.curve.eval(s.pin_s[1] + 1e-6),
+    );
+    assert!((a.angle - b.angle).abs() > 1e-3);
+    // natural conditions on both sides of a corner: kappa' = kappa'' = 0
+    let after = s.curve.eval(s.pin_s[1]);
+    assert!(after.curvature[1].abs() < 1e-12 && after.curvature[2].abs() < 1e-12);
+    // spans between two corners are straight
+    let mid = s.curve.eval(0.5 * (s.pin_s[0] + s.pin_s[1]));
+    assert!(mid.curvature[0].abs() < 1e-12);
+    let [k0, k1, k2, _] = jumps(&s, 4, 1e-6);
+    assert!(k0 < 1e-7 && k1 < 1e-7 && k2 < 1e-6);
+}
+
+#[test]
+fn tension_shortens_and_length_is_met() {
+    let base = SplineProblem {
+        pins: vec![[0.0, 0.0], [1.0, 0.5], [2.0, 0.7], [3.0, 0.6], [4.0, 0.2]],
+        ..SplineProblem::default()
+    };
+    let s0 = run(&base);
+    let s1 = run(&SplineProblem {
+        tension: 1.0,
+        ..base.clone()
+    });
+    assert!(s0.hamiltonian.abs() < 1e-9);
+    assert!((s1.hamiltonian - 1.0).abs() < 1e-9, "{}", s1.hamiltonian);
+    assert!(s1.length < s0.length);
+    // a given length (the glyph, 1% longer than its free spline)
+    let glyph = SplineProblem {
+        pins: GLYPH.to_vec(),
+        closed: true,
+        ..SplineProblem::default()
+    };
+    let g0 = run(&glyph);
+    let target = g0.length * 1.01;
+    let with = |l: f64| {
+        run(&SplineProblem {
+            length: Some(l),
+            ..glyph.clone()
+        })
+    };
+    let g1 = with(target);
+    assert!((g1.length - target).abs() < 1e-9 * target);
+    assert!(pins_met(&glyph, &g1) < 1e-10 * 300.0);
+    assert!(g1.energy > g0.energy);
+    // dE/dlength = -H at the stationary curve (central difference in the given length)
+    let dl = 2e-4 * target;
+    let fd = (with(target + dl).energy - with(target - dl).energy) / (2.0 * dl);
+    assert!(
+        (fd + g1.hamiltonian).abs() < 1e-3 * g1.hamiltonian.abs(),
+        "{fd} {}",
+        g1.hamiltonian
+    );
+}
+
+#[test]
+fn elastica_spline_has_curvature_continuous_and_kappa_prime_jumping() {
+    let p = SplineProblem {
+        pins: vec![[0.0, 0.0], [1.0, 0.5], [2.0, 0.7], [3.0, 0.6], [4.0, 0.2]],
+        energy: Energy::ELASTICA,
+        tension: 0.5,
+        ..SplineProblem::default()
+    };
+    let s = run(&p);
+    assert!(pins_met(&p, &s) < 1e-10);
+    let [k0, k1, _, _] = jumps(&s, 2, 1e-7);
+    assert!(k0 < 1e-5 && k1 > 1e-3, "{k0:e} {k1:e}");
+    // free ends of the elastica: kappa = 0
+    assert!(s.curve.eval(0.0).curvature[0].abs() < 1e-9);
+}
+
+#[test]
+fn prescribed_end_tangents_are_met() {
+    let p = SplineProblem {
+        pins: vec![[0.0, 0.0], [1.0, 0.3], [2.0, 0.0]],
+        tangents: vec![(0, 0.6), (2, -0.2)],
+        tension: 0.1,
+        ..SplineProblem::default()
+    };
+    let s = run(&p);
+    assert!((s.curve.eval(0.0).angle - 0.6).abs() < 1e-10);
+    assert!((s.curve.eval(s.length).angle + 0.2).abs() < 1e-10);
+}
+
+#[test]
+fn bad_input_is_an_input_error() {
+    let key = |p: SplineProblem| match solve(&p, &Params::default()) {
+        Err(Error::Input { key, .. }) => key,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(key(open(&[[0.0, 0.0]])), "pins");
+    assert_eq!(key(open(&[[0.0, 0.0], [0.0, 0.0], [1.0, 0.0]])), "pins");
+    let mut p = open(&[[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]]);
+    p.corners = vec![3];
+    assert_eq!(key(p), "corners");
+    let mut p = open(&[[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]]);
+    p.tension = -1.0;
+    assert_eq!(key(p), "tension");
+    let mut p = open(&[[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]]);
+    p.length = Some(1.0);
+    assert_eq!(key(p), "length");
+}
