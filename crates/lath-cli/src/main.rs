@@ -296,7 +296,19 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
     };
     let text = match method {
         Method::Solve | Method::Fem => {
-            match lath_io::read_any_solve(file).map_err(|e| read_error(file, e))? {
+            let format_in =
+                lath_io::InputFormat::from_path(file).map_err(|e| read_error(file, e))?;
+            let text = lath_io::read_text(file).map_err(|e| read_error(file, e))?;
+            if let Some(input) = lath_io::parse_pins(&text, format_in) {
+                let input = input.map_err(|e| read_error(file, e))?;
+                let sol = lath::spline::solve(&input.problem, &input.params())
+                    .map_err(|e| core_error(file, Method::Solve, e))?;
+                let text = lath_io::pins::render(&sol, &sampling(input.samples), format, args.comb)
+                    .map_err(|e| render_error(file, e))?;
+                emit(args.output.as_deref(), text.as_bytes())?;
+                return Ok(ExitCode::SUCCESS);
+            }
+            match lath_io::parse_any_solve(&text, format_in).map_err(|e| read_error(file, e))? {
                 AnySolve::Plane(input) => {
                     let sol = lath::solve(&input.problem, &input.params())
                         .map_err(|e| core_error(file, Method::Solve, e))?;
@@ -347,6 +359,19 @@ fn emit(out: Option<&Path>, bytes: &[u8]) -> anyhow::Result<()> {
 /// One line of a batch: the compact JSON result, or the error message.
 fn batch_line(line: &str) -> Result<String, String> {
     let compute = || -> Result<String, String> {
+        if let Some(input) = lath_io::parse_pins(line, lath_io::InputFormat::Json) {
+            let input = input.map_err(|e| e.to_string())?;
+            let sol =
+                lath::spline::solve(&input.problem, &input.params()).map_err(|e| match e {
+                    lath::Error::Input { key, reason } => format!("{key}: {reason}"),
+                    other => format!("solve failed: {other}"),
+                })?;
+            let output = lath_io::pins::output(&sol, None, input.samples);
+            if !output.is_finite() {
+                return Err("the result has non-finite numbers".into());
+            }
+            return Ok(output.to_json_line());
+        }
         let input =
             lath_io::parse_any(line, lath_io::InputFormat::Json).map_err(|e| e.to_string())?;
         let failed = |method: Method, e: lath::Error| match e {

@@ -88,6 +88,12 @@ pub struct Output {
     pub curvature_rate: Vec<f64>,
     /// Internal moment `M(s)` of each sample.
     pub moment: Vec<f64>,
+    /// Splines through pins only: the arc length at each pin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pin_s: Option<Vec<f64>>,
+    /// Splines through pins only: the constant force `[Fx, Fy]` of each span.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub span_forces: Option<Vec<[f64; 2]>>,
 }
 
 fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
@@ -135,6 +141,8 @@ impl Output {
             curvature: states.iter().map(|st| st.curvature[0]).collect(),
             curvature_rate: states.iter().map(|st| st.curvature[1]).collect(),
             moment: states.iter().map(|st| st.moment).collect(),
+            pin_s: None,
+            span_forces: None,
         }
     }
 

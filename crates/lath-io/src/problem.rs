@@ -933,7 +933,7 @@ fn energy(raw: &RawProblem) -> Result<Energy, Error> {
     }
 }
 
-fn energy_by_name(name: &str) -> Result<Energy, Error> {
+pub(crate) fn energy_by_name(name: &str) -> Result<Energy, Error> {
     let lower = name.trim().to_ascii_lowercase();
     let bad = || {
         Error::input(

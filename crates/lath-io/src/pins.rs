@@ -1,0 +1,327 @@
+//! Spline problems through pins (`lath::spline`), read from TOML or JSON:
+//!
+//! ```toml
+//! pins = [[0, 0], [1, 0.5], [2, 0.7]]   # at least two; [x, y] (3-vectors: not yet)
+//! closed = false                        # close the curve back to the first pin
+//! corners = [1]                         # pins where the tangent may break
+//! tangents = [[0, 0.3]]                 # [pin, angle in radians]: prescribed tangents
+//! curvatures = [[2, 0.0]]               # [pin, kappa]: prescribed curvatures
+//! energy = "des"                        # as elsewhere ("des", "elastica", "order-n")
+//! stiffness = 1.0
+//! tension = 0.0                         # adds tension * length to the energy
+//! length = 3.0                          # the total length (free if omitted)
+//! samples = 101
+//! tolerance = 1e-10
+//! ```
+//!
+//! A file is a spline problem when it has the key `pins`; the result is the plane output with
+//! `pin_s` (arc length at each pin) and `span_forces` (the constant force of each span).
+
+use crate::output::{Method, Output};
+use crate::problem::{
+    energy_by_name, InputFormat, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES,
+};
+use crate::write::{render_sampled, OutputFormat};
+use crate::Error;
+use crate::Sampling;
+use lath::spline::{Params, SplineProblem, SplineSolution};
+use serde_json::Value;
+
+/// A spline problem read from a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PinsInput {
+    /// The problem.
+    pub problem: SplineProblem,
+    /// Output samples, uniform in arc length (`>= 2`).
+    pub samples: usize,
+    /// Target accuracy relative to the mean chord, in `(0, 1)`.
+    pub tolerance: f64,
+}
+
+impl PinsInput {
+    /// The solver parameters: the file's tolerance, the solver's defaults otherwise.
+    pub fn params(&self) -> Params {
+        Params {
+            tolerance: self.tolerance,
+            ..Params::default()
+        }
+    }
+}
+
+fn to_value(text: &str, format: InputFormat) -> Option<Value> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    match format {
+        InputFormat::Json => serde_json::from_str(text).ok(),
+        InputFormat::Toml => toml::from_str::<toml::Value>(text)
+            .ok()
+            .and_then(|v| serde_json::to_value(v).ok()),
+    }
+}
+
+/// The spline problem in `text`, if it is one (has `pins`); `None` for any other problem (or
+/// text that does not parse: the other readers report that).
+pub fn parse_pins(text: &str, format: InputFormat) -> Option<Result<PinsInput, Error>> {
+    let v = to_value(text, format)?;
+    let obj = v.as_object()?;
+    obj.get("pins")?;
+    Some(from_object(obj))
+}
+
+fn num(v: &Value, key: &str) -> Result<f64, Error> {
+    v.as_f64()
+        .ok_or_else(|| Error::input(key, format!("must be a number, got {v}")))
+}
+
+fn index(v: &Value, key: &str) -> Result<usize, Error> {
+    let x = num(v, key)?;
+    if x.is_finite() && x >= 0.0 && x.fract() == 0.0 {
+        Ok(x as usize)
+    } else {
+        Err(Error::input(
+            key,
+            format!("must be a pin index (integer >= 0), got {x}"),
+        ))
+    }
+}
+
+fn pairs(obj: &serde_json::Map<String, Value>, key: &str) -> Result<Vec<(usize, f64)>, Error> {
+    let Some(v) = obj.get(key) else {
+        return Ok(Vec::new());
+    };
+    let arr = v
+        .as_array()
+        .ok_or_else(|| Error::input(key, "must be a list of [pin, value] pairs"))?;
+    arr.iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let k = format!("{key}[{i}]");
+            match p.as_array().map(|a| a.as_slice()) {
+                Some([a, b]) => Ok((index(a, &k)?, num(b, &k)?)),
+                _ => Err(Error::input(k, "must be a pair [pin, value]")),
+            }
+        })
+        .collect()
+}
+
+const KEYS: [&str; 12] = [
+    "pins",
+    "closed",
+    "corners",
+    "tangents",
+    "curvatures",
+    "energy",
+    "stiffness",
+    "tension",
+    "length",
+    "samples",
+    "tolerance",
+    "order",
+];
+
+fn from_object(obj: &serde_json::Map<String, Value>) -> Result<PinsInput, Error> {
+    for k in obj.keys() {
+        if !KEYS.contains(&k.as_str()) {
+            return Err(Error::input(
+                k.clone(),
+                format!("unknown key in a spline (pins) problem; expected one of {KEYS:?}"),
+            ));
+        }
+    }
+    let list = obj["pins"]
+        .as_array()
+        .ok_or_else(|| Error::input("pins", "must be a list of points [x, y]"))?;
+    let mut dims = None;
+    let mut pins = Vec::with_capacity(list.len());
+    for (i, p) in list.iter().enumerate() {
+        let key = format!("pins[{i}]");
+        let a = p
+            .as_array()
+            .ok_or_else(|| Error::input(&key, "must be a point [x, y]"))?;
+        if a.len() != 2 && a.len() != 3 {
+            return Err(Error::input(
+                &key,
+                format!("must have 2 (or 3) coordinates, got {}", a.len()),
+            ));
+        }
+        match dims {
+            None => dims = Some(a.len()),
+            Some(d) if d != a.len() => {
+                return Err(Error::input(
+                    "pins",
+                    format!(
+                        "mixed dimensions: pin 0 has {d} coordinates, pin {i} has {}",
+                        a.len()
+                    ),
+                ))
+            }
+            _ => {}
+        }
+        let x = num(&a[0], &key)?;
+        let y = num(&a[1], &key)?;
+        pins.push([x, y]);
+    }
+    if dims == Some(3) {
+        return Err(Error::input(
+            "pins",
+            "3D splines are not available yet: give [x, y] pins",
+        ));
+    }
+    let closed = match obj.get("closed") {
+        None => false,
+        Some(v) => v
+            .as_bool()
+            .ok_or_else(|| Error::input("closed", "must be true or false"))?,
+    };
+    let corners = match obj.get("corners") {
+        None => Vec::new(),
+        Some(v) => v
+            .as_array()
+            .ok_or_else(|| Error::input("corners", "must be a list of pin indices"))?
+            .iter()
+            .map(|c| index(c, "corners"))
+            .collect::<Result<_, _>>()?,
+    };
+    let energy = match (obj.get("energy"), obj.get("order")) {
+        (Some(_), Some(_)) => {
+            return Err(Error::input(
+                "order",
+                "give either `energy` or `order`, not both",
+            ))
+        }
+        (Some(e), None) => energy_by_name(
+            e.as_str()
+                .ok_or_else(|| Error::input("energy", "must be a name such as \"des\""))?,
+        )?,
+        (None, Some(n)) => lath::Energy::Order(index(n, "order")?),
+        (None, None) => lath::Energy::DES,
+    };
+    let opt = |k: &str| obj.get(k).map(|v| num(v, k)).transpose();
+    let samples = match opt("samples")? {
+        None => DEFAULT_SAMPLES,
+        Some(s) if s.fract() == 0.0 && (2.0..=MAX_SAMPLES as f64).contains(&s) => s as usize,
+        Some(s) => {
+            return Err(Error::input(
+                "samples",
+                format!("must be an integer in 2..={MAX_SAMPLES}, got {s}"),
+            ))
+        }
+    };
+    let problem = SplineProblem {
+        pins,
+        closed,
+        corners,
+        tangents: pairs(obj, "tangents")?,
+        curvatures: pairs(obj, "curvatures")?,
+        energy,
+        stiffness: opt("stiffness")?.unwrap_or(1.0),
+        tension: opt("tension")?.unwrap_or(0.0),
+        length: opt("length")?,
+    };
+    Ok(PinsInput {
+        problem,
+        samples,
+        tolerance: opt("tolerance")?.unwrap_or(DEFAULT_TOLERANCE),
+    })
+}
+
+/// The plane output of a spline (sampled at `s`, or uniformly when `s` is `None`), with
+/// `pin_s` and `span_forces`.
+pub fn output(solution: &SplineSolution, s: Option<&[f64]>, samples: usize) -> Output {
+    let plane = solution.as_plane_solution();
+    let mut out = match s {
+        Some(s) => Output::at(&plane, Method::Solve, s),
+        None => Output::new(&plane, Method::Solve, samples),
+    };
+    out.pin_s = Some(solution.pin_s.clone());
+    out.span_forces = Some(solution.forces.clone());
+    out
+}
+
+/// Renders a spline as `lath solve` does a plane curve; JSON carries `pin_s` and
+/// `span_forces`, the other formats are those of a plane curve.
+pub fn render(
+    solution: &SplineSolution,
+    sampling: &Sampling,
+    format: OutputFormat,
+    comb: bool,
+) -> Result<String, Error> {
+    if format == OutputFormat::Json {
+        let s = sampling.plane_positions(&solution.curve)?;
+        let out = output(solution, Some(&s), sampling.samples);
+        if !out.is_finite() {
+            return Err(Error::Output(
+                "the result has non-finite numbers; nothing written".into(),
+            ));
+        }
+        Ok(out.to_json())
+    } else {
+        render_sampled(
+            &solution.as_plane_solution(),
+            Method::Solve,
+            sampling,
+            format,
+            comb,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn key(text: &str, format: InputFormat) -> String {
+        match parse_pins(text, format) {
+            Some(Err(Error::Input { key, .. })) => key,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn reads_a_pins_problem_and_only_that() {
+        let t = "pins = [[0, 0], [1, 0.5], [2, 0]]\ncorners = [1]\ntangents = [[0, 0.25]]\n\
+                 tension = 2\n";
+        let p = parse_pins(t, InputFormat::Toml).unwrap().unwrap();
+        assert_eq!(p.problem.pins, vec![[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]]);
+        assert_eq!(p.problem.corners, vec![1]);
+        assert_eq!(p.problem.tangents, vec![(0, 0.25)]);
+        assert_eq!(p.problem.tension, 2.0);
+        assert!(!p.problem.closed);
+        assert!(parse_pins("length = 1\n", InputFormat::Toml).is_none());
+        let j = r#"{"pins": [[0, 0], [1, 1], [2, 0]], "closed": true, "energy": "elastica"}"#;
+        let p = parse_pins(j, InputFormat::Json).unwrap().unwrap();
+        assert!(p.problem.closed);
+        assert_eq!(p.problem.energy, lath::Energy::ELASTICA);
+    }
+
+    #[test]
+    fn bad_pins_files_name_the_key() {
+        let toml = InputFormat::Toml;
+        assert_eq!(key("pins = [[0, 0, 1], [1, 0, 0]]\n", toml), "pins");
+        assert_eq!(key("pins = [[0, 0], [1, 0, 0]]\n", toml), "pins");
+        assert_eq!(key("pins = [[0, 0], [1, 0]]\nwobble = 1\n", toml), "wobble");
+        assert_eq!(
+            key("pins = [[0, 0], [1, 0]]\ncorners = [0.5]\n", toml),
+            "corners"
+        );
+        let e = parse_pins("pins = [[0, 0, 1], [1, 0, 0]]\n", toml)
+            .unwrap()
+            .unwrap_err();
+        assert!(
+            e.to_string().contains("3D splines are not available yet"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn output_carries_pin_s_and_span_forces() {
+        let t = "pins = [[0, 0], [1, 0.5], [2, 0.7], [3, 0.6]]\nsamples = 5\n";
+        let p = parse_pins(t, InputFormat::Toml).unwrap().unwrap();
+        let sol = lath::spline::solve(&p.problem, &p.params()).unwrap();
+        let out = output(&sol, None, p.samples);
+        assert_eq!(out.pin_s.as_ref().map(|v| v.len()), Some(4));
+        assert_eq!(out.span_forces.as_ref().map(|v| v.len()), Some(3));
+        let json = out.to_json();
+        let back: Output = serde_json::from_str(&json).unwrap();
+        assert_eq!(back.pin_s, out.pin_s);
+    }
+}
