@@ -119,9 +119,7 @@ fn step(dims: Dims, p: &SpanParams, ndir: usize, y: &mut [f64; MAX_AUG], h: f64)
                 }
             }
         }
-        let mut out = [0.0; MAX_AUG];
-        rhs(dims, p, ndir, &yi, &mut out);
-        k[i] = out;
+        rhs(dims, p, ndir, &yi, &mut k[i]);
     }
     for (j, kj) in k.iter().enumerate() {
         let b = B[j];
