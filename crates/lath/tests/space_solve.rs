@@ -651,6 +651,39 @@ fn fig7_agrees_with_the_finite_elements() {
     }
 }
 
+/// Beyond the fold of the torque continuation (near 96) the finite element curve starts the
+/// collocation Newton: Fig. 7 at torque 100 solves, on the finite elements' branch, with the
+/// symmetry of the set-up and within their error.
+#[test]
+fn fig7_beyond_the_torque_fold_starts_from_the_finite_elements() {
+    let p = fig7(0.6, 100.0, Energy::DES);
+    let sol = solve(&p);
+    assert!(
+        sol.report
+            .notes
+            .iter()
+            .any(|n| n.contains("finite element curve")),
+        "{:?}",
+        sol.report.notes
+    );
+    let c = &sol.curve;
+    let n = 101;
+    let st = c.samples(n);
+    let (mut plan, mut elev) = (0.0f64, 0.0f64);
+    for i in 0..n {
+        let (a, b) = (st[i].point, st[n - 1 - i].point);
+        plan = plan.max((a.x + b.x).abs()).max((a.y - b.y).abs());
+        elev = elev.max((a.z + b.z).abs());
+    }
+    assert!(plan < 1e-9 && elev < 1e-9, "{plan} {elev}");
+    let f = fem(&p, 24);
+    let half = |v: DVec3| DVec3::new(v.x, -v.y, -v.z);
+    let err = distance(&f.curve, c, &|v| v).min(distance(&f.curve, c, &half));
+    assert!(err < 1e-4, "{err}");
+    assert!((f.energy - sol.energy).abs() < 1e-4 * sol.energy);
+    check_invariants(&sol);
+}
+
 /// The finite elements agree on R1, R6 and a random clamped problem.
 #[test]
 fn agrees_with_the_finite_elements() {

@@ -62,17 +62,23 @@
 //! Unlike the plane solver there is no stability check, no pseudo-arclength continuation and no
 //! restart along the modes of the second variation: the result is the equilibrium the
 //! continuation reaches. Where a continuation meets a fold of its path (the step halved below
-//! 1/1024), Newton is tried at the target from each curve passed, latest first; this does not
-//! always succeed (the paper's Fig. 7 set-up of `examples/space-fig7.toml` is solved up to a
-//! torque of about 96, where the torque path folds; at 100 the search fails after some seconds,
-//! while the finite elements reach another branch).
+//! 1/1024), Newton is tried at the target from each curve passed, latest first. Where nothing
+//! reaches the data, the last resort is the paper's finite elements ([`crate::fem`], quintic,
+//! 24 spans, with their own torque continuation): their curve, turned about the symmetry axis
+//! into the midpoint gauge where there is one, starts the collocation Newton, which polishes it
+//! to the tolerance, on the finite elements' branch. The paper's Fig. 7 set-up
+//! (`examples/space-fig7.toml`) is reached by the torque continuation up to a torque of about
+//! 96, where the path folds; at 100 it comes from the finite elements (about 8 s in release on
+//! the project's VM under load, nearly all of it in the failing continuations; the notes say
+//! which start was used).
 //!
-//! Cost: a dense LU of the `6N + 4n + 12` unknowns per Newton step (about 0.8 ms at `N = 24`,
-//! DES, on the project's 2-core VM); the continuations take 7 to 50 Newton steps on the
-//! benchmark problems (`benches/space.rs`), nearly all of them on the coarse grid, and the
-//! working grid one Jacobian and LU (plus a few residuals) where the coarse curve is close.
-//! The coarse search can reach another equilibrium than a search on the working grid would
-//! (on 8 nodes the reversed R6 of the tests does).
+//! Cost (`benches/space.rs`, criterion medians on the project's 2-core VM at load 1.5): a
+//! random clamped problem 0.93 ms (12 Newton steps, most on the coarse grid), the clamped R5
+//! helix 1.46 ms, R6 under torque 2.36 ms, Fig. 7 at torque 30 7.0 ms, R1 in 3D 0.32 ms. One
+//! Newton step on the working grid is a dense in-place LU of the `6N + 4n + 12` unknowns (about
+//! 0.3 ms at `N = 24`, DES) and one Jacobian evaluation (about 0.14 ms); the coarse search can
+//! reach another equilibrium than a search on the working grid would (on 8 nodes the reversed
+//! R6 of the tests does).
 
 // index loops over frame vectors and quaternion components read as the formulas
 #![allow(clippy::needless_range_loop)]
@@ -187,8 +193,9 @@ pub fn solve(
     };
     let no_equilibrium = |count: &Counter| {
         fail(
-            "no equilibrium meets the end conditions (Newton from the plane curve or the marched \
-             curve and continuation in the torque or the end data all failed)"
+            "no equilibrium meets the end conditions (Newton from the plane curve, the marched \
+             curve and the finite element curve, with continuation in the torque or the end \
+             data, all failed)"
                 .into(),
             count,
             count.best_residual,

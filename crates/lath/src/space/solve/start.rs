@@ -78,6 +78,28 @@ pub(super) fn state_from(sys: &System, samples: &[Sample], f: DVec3) -> Vec<f64>
     z
 }
 
+/// A known curve sampled at the grid nodes, scaled to `L = 1`.
+fn sample(curve: &impl SpaceCurve, sys: &System) -> Vec<Sample> {
+    let l = curve.length();
+    sys.grid
+        .sigma
+        .iter()
+        .map(|&sigma| {
+            let st = curve.eval(sigma * l);
+            Sample {
+                k: (0..sys.m)
+                    .map(|j| {
+                        let p = l.powi(j as i32 + 1);
+                        [st.natural[j][0] * p, st.natural[j][1] * p]
+                    })
+                    .collect(),
+                frame: [st.tangent, st.frame[0], st.frame[1]],
+                point: st.point / l,
+            }
+        })
+        .collect()
+}
+
 /// Interpolates a state to another grid.
 pub(super) fn regrid(from: &System, to: &System, z: &[f64]) -> Vec<f64> {
     let (n0, n1) = (from.nodes(), to.nodes());
@@ -226,24 +248,7 @@ pub(super) fn march_start(problem: &SpaceProblem, sys: &System) -> Result<Vec<f6
     };
     let params = crate::march::Params { tolerance: 1e-13 };
     let sol = march(&mp, &params)?;
-    let samples: Vec<Sample> = sys
-        .grid
-        .sigma
-        .iter()
-        .map(|&sigma| {
-            let st = sol.curve.eval(sigma * l);
-            Sample {
-                k: (0..sys.m)
-                    .map(|j| {
-                        let p = l.powi(j as i32 + 1);
-                        [st.natural[j][0] * p, st.natural[j][1] * p]
-                    })
-                    .collect(),
-                frame: [st.tangent, st.frame[0], st.frame[1]],
-                point: st.point / l,
-            }
-        })
-        .collect();
+    let samples = sample(&sol.curve, sys);
     Ok(state_from(sys, &samples, DVec3::ZERO))
 }
 
@@ -339,7 +344,19 @@ pub(super) fn search(
             }
         }
     }
-    // 2. the curve marched from the start data, then the end data
+    // 2. the curve marched from the start data, then the end data; 3. the finite elements
+    march_search(problem, &target, base, max_it, count)
+        .or_else(|| fem_search(problem, base, max_it, count))
+}
+
+/// The curve marched from the start data (no force), continued in the end data.
+fn march_search(
+    problem: &SpaceProblem,
+    target: &[super::conditions::Cond],
+    base: &System,
+    max_it: usize,
+    count: &mut Counter,
+) -> Option<(Vec<f64>, DVec3, Vec<String>)> {
     let z0 = march_start(problem, base).ok()?;
     let q0: Quat = std::array::from_fn(|c| z0[base.q0() + c]);
     let g0 = quat::frame(&q0)[1];
@@ -350,7 +367,7 @@ pub(super) fn search(
     };
     let known = plain.measure(&z0);
     let make = |t: f64| System {
-        conds: blend(&known, &target, t),
+        conds: blend(&known, target, t),
         gauge: g0,
         axis: if t >= 1.0 { base.axis } else { None },
         ..base.clone()
@@ -364,5 +381,61 @@ pub(super) fn search(
             "started from the curve marched from the start data (no force), continued in the end \
              data in {steps} steps"
         )],
+    ))
+}
+
+/// The last resort where no continuation reaches the data (a fold in the torque, as in Fig. 7
+/// beyond torque 96): the paper's finite elements (quintic, 24 spans, their own torque
+/// continuation) give a curve, possibly on another branch, that the collocation Newton polishes.
+/// For data symmetric about an axis the curve is first turned about it into the midpoint gauge.
+fn fem_search(
+    problem: &SpaceProblem,
+    base: &System,
+    max_it: usize,
+    count: &mut Counter,
+) -> Option<(Vec<f64>, DVec3, Vec<String>)> {
+    let params = crate::fem::Params {
+        degree: 5,
+        elements: 24,
+        error_estimate: false,
+        ..crate::fem::Params::default()
+    };
+    let sol = crate::fem::solve(problem, &params).ok()?;
+    let l = problem.length;
+    // the rotation about the symmetry axis that puts r(L/2) in the gauge plane (scaled units)
+    let turn = base.axis.map(|ax| {
+        let [n1, n2] = perpendiculars(ax.axis);
+        let mid = sol.curve.eval(0.5 * l).point / l - ax.center;
+        let angle = -mid.dot(n2).atan2(mid.dot(n1));
+        (
+            glam::DQuat::from_axis_angle(ax.axis.normalize(), angle),
+            ax.center,
+        )
+    });
+    let (rotate, center) = turn.unwrap_or((glam::DQuat::IDENTITY, DVec3::ZERO));
+    let samples: Vec<Sample> = sample(&sol.curve, base)
+        .into_iter()
+        .map(|s| Sample {
+            frame: s.frame.map(|v| rotate * v),
+            point: center + rotate * (s.point - center),
+            k: s.k,
+        })
+        .collect();
+    let n = base.energy.order();
+    let f = rotate * sol.force * (l.powi(2 * n as i32 + 2) / problem.stiffness);
+    let g0 = samples[0].frame[1];
+    let sys = System {
+        gauge: g0,
+        ..base.clone()
+    };
+    let z = count.take(newton(&sys, state_from(base, &samples, f), max_it))?;
+    Some((
+        z,
+        g0,
+        vec![
+            "started from the finite element curve (degree 5, 24 spans): no continuation from \
+             the plane or marched curve reached the data"
+                .into(),
+        ],
     ))
 }
