@@ -46,6 +46,7 @@ mod error;
 pub mod fem;
 mod grid;
 pub mod march;
+mod norms;
 mod problem;
 mod rk;
 mod solution;

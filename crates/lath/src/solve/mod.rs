@@ -36,16 +36,12 @@ mod variation;
 pub use curve::ChebCurve;
 
 use crate::grid::Grid;
+use crate::norms::max_abs;
 use crate::{Error, PlaneProblem, Report, Solution};
 use newton::{newton, scaled_residual};
 use search::{attempt, regrid, tail_estimate, Counter};
 use system::{scale_conditions, System};
 use variation::strain_energy;
-
-/// The largest absolute value.
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
-}
 
 /// Parameters of [`solve`].
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -2,6 +2,7 @@
 
 use super::max_abs;
 use super::system::{Kind, System};
+use crate::norms::norm;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 
@@ -10,10 +11,6 @@ pub(super) struct Newton {
     pub(super) z: Vec<f64>,
     pub(super) iterations: usize,
     pub(super) residual: f64,
-}
-
-pub(super) fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
 
 /// Row weights that make every residual relative to the size of its own terms: collocation

@@ -33,6 +33,7 @@ mod system;
 pub use curve::SplineCurve;
 pub use problem::SplineProblem;
 
+use crate::norms::max_abs;
 use crate::{Energy, Error, Report};
 use span::{march, Dims, SpanParams};
 use system::{interior, open_end, Cond, System};
@@ -112,10 +113,6 @@ fn fail(reason: String, iterations: usize, residual: f64) -> Error {
 
 const SUGGEST: &str = "without tension a spline can drift towards ever longer loops: \
                        add `tension` (> 0) or give `length`";
-
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
-}
 
 /// Damped Newton from `z`; returns the iterations used and the final residual, or `None`.
 fn newton(

@@ -4,15 +4,12 @@
 
 use super::newton::{newton, Newton};
 use super::system::System;
+use crate::norms::max_abs;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 
 /// Chord steps before giving up on the frozen Jacobian.
 const MAX_CHORD: usize = 8;
-
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
-}
 
 /// Solves `sys` from `z` by chord steps, each counted as an iteration; converged on the same
 /// tests as [`newton`] (a step at round-off size with the weighted residual below `1e-9`, or a

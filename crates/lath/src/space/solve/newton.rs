@@ -1,6 +1,7 @@
 //! Damped Newton (Gauss-Newton where the midpoint gauge adds a row) with row weighting.
 
 use super::system::System;
+use crate::norms::{max_abs, norm};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::linalg::solvers::SolveLstsq;
@@ -93,14 +94,6 @@ pub(super) struct Newton {
     /// The largest weighted residual at `z`.
     #[allow(dead_code)]
     pub residual: f64,
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
-}
-
-fn max_abs(v: &[f64]) -> f64 {
-    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
 /// The largest weighted residual ([`System::row_scales`]).
