@@ -1,8 +1,11 @@
 //! Tests of `lath::fem`, the B-spline finite element method in 3D.
 
+mod common;
+
+use common::{clamped, fig7, r1};
 use lath::fem::{self, FemSolution, Params};
 use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
-use lath::{End, Energy, Error, PlaneCurve, PlaneProblem, N_DERIV};
+use lath::{Energy, Error, PlaneCurve, PlaneProblem};
 
 /// Least-squares slope of `log err` against `log elements`, negated: the observed order.
 fn order(es: &[usize], errs: &[f64]) -> f64 {
@@ -13,53 +16,6 @@ fn order(es: &[usize], errs: &[f64]) -> f64 {
     let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
     let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
     -sxy / sxx
-}
-
-fn plane_end(point: [f64; 2], angle: f64, kappa: f64) -> End {
-    let mut curvature = [None; N_DERIV];
-    curvature[0] = Some(kappa);
-    End {
-        point: Some(point),
-        angle: Some(angle),
-        curvature,
-        ..Default::default()
-    }
-}
-
-fn space_end(point: [f64; 2], angle: f64, kappa: f64) -> SpaceEnd {
-    let (s, c) = angle.sin_cos();
-    SpaceEnd {
-        point: Some(DVec3::new(point[0], point[1], 0.0)),
-        tangent: Some(DVec3::new(c, s, 0.0)),
-        curvature: Some(DVec3::new(-s, c, 0.0) * kappa),
-        ..Default::default()
-    }
-}
-
-/// A plane problem clamped in position, angle and curvature at both ends, and its 3D form.
-fn clamped(a: ([f64; 2], f64, f64), b: ([f64; 2], f64, f64)) -> (PlaneProblem, SpaceProblem) {
-    let plane = PlaneProblem {
-        start: plane_end(a.0, a.1, a.2),
-        end: plane_end(b.0, b.1, b.2),
-        ..Default::default()
-    };
-    let space = SpaceProblem {
-        length: 1.0,
-        stiffness: 1.0,
-        energy: Energy::DES,
-        start: space_end(a.0, a.1, a.2),
-        end: space_end(b.0, b.1, b.2),
-        torque: 0.0,
-    };
-    (plane, space)
-}
-
-/// R1, the Euler spiral `lambda = 0.1 + 0.5 s + 1.5 s^2`.
-fn r1() -> (PlaneProblem, SpaceProblem) {
-    clamped(
-        ([0.0, 0.0], 0.1, 0.5),
-        ([0.5639404407930605, 0.6183675279793057], 2.1, 3.5),
-    )
 }
 
 /// R3, the buckled arch with `d = 0.9`.
@@ -239,25 +195,6 @@ fn bad_input_is_refused() {
         fem::solve(&space, &few),
         Err(Error::Numerical { .. })
     ));
-}
-
-/// The paper's Fig. 7 set-up: `L = 2`, ends at `(-a, 0, 0)` and `(a, 0, 0)`, tangents free,
-/// `kappa = kappa' = 0` at both ends (the non-variational mix), a torque `mu`.
-fn fig7(a: f64, mu: f64, energy: Energy) -> SpaceProblem {
-    let end = |x: f64| SpaceEnd {
-        point: Some(DVec3::new(x, 0.0, 0.0)),
-        curvature: Some(DVec3::ZERO),
-        curvature_rate: Some(DVec3::ZERO),
-        ..Default::default()
-    };
-    SpaceProblem {
-        length: 2.0,
-        stiffness: 1.0,
-        energy,
-        start: end(-a),
-        end: end(a),
-        torque: mu,
-    }
 }
 
 /// Continuation in the torque from the plane curve (`mu = 0`).
