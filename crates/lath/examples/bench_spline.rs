@@ -60,7 +60,7 @@ fn main() {
         }
         let us = t.elapsed().as_secs_f64() * 1e6 / count as f64;
         println!(
-            "corners {corners:?}: {us:.1} us/solve, {} Newton iterations, {} steps/span, residual {:.1e}, error {:.1e}, pins missed by {miss:.1e}, length {:.3}, energy {:.4e}",
+            "corners {corners:?}: {us:.1} us/solve, {} Newton iterations, {} nodes/span, residual {:.1e}, error {:.1e}, pins missed by {miss:.1e}, length {:.3}, energy {:.4e}",
             sol.report.iterations,
             sol.report.nodes,
             sol.report.residual,

@@ -1,14 +1,95 @@
-//! The solved spline as a piecewise curve.
+//! The solved spline as a piecewise curve: each span's collocation polynomial, evaluated
+//! exactly (the Chebyshev series of its integrals, [`mod@super::span`]).
 
-use super::span::{advance, nodes, Dims, SpanParams, MAX_AUG};
-use crate::{Energy, PlaneCurve, PlaneState, N_DERIV};
+use super::colloc::Grid;
+use super::span::{Dims, SpanParams};
+use crate::{cheb, Energy, PlaneCurve, PlaneState, N_DERIV};
 
-/// One span in dimensional form: start `s`, its parameters (scaled) and the marched states.
+/// One span in dimensional form: start `s`, its parameters and start point (scaled), and the
+/// Chebyshev series (in `t = 2 sigma - 1`) of `J^j w` (`j = 1..=d`) and of
+/// `integral_0^sigma (cos, sin) lambda`.
 #[derive(Clone, Debug)]
 pub(crate) struct Piece {
     pub s0: f64,
     pub params: SpanParams,
-    pub states: Vec<[f64; MAX_AUG]>,
+    r0: [f64; 2],
+    ints: Vec<Vec<f64>>,
+    pos: [Vec<f64>; 2],
+}
+
+fn half_integral(a: &[f64]) -> Vec<f64> {
+    cheb::integrate(a).iter().map(|v| 0.5 * v).collect()
+}
+
+impl Piece {
+    fn new(dims: Dims, grid: &Grid, params: SpanParams, w: &[f64], r0: [f64; 2], s0: f64) -> Piece {
+        let mut a = grid.coeffs(w);
+        let ints = (0..dims.d)
+            .map(|_| {
+                a = half_integral(&a);
+                a.clone()
+            })
+            .collect();
+        let mut piece = Piece {
+            s0,
+            params,
+            r0,
+            ints,
+            pos: [Vec::new(), Vec::new()],
+        };
+        let (mut c, mut s) = (Vec::new(), Vec::new());
+        for &sig in &grid.sigma {
+            let (sn, cs) = piece.lam(dims, 0, sig).sin_cos();
+            c.push(cs);
+            s.push(sn);
+        }
+        piece.pos = [
+            half_integral(&grid.coeffs(&c)),
+            half_integral(&grid.coeffs(&s)),
+        ];
+        piece
+    }
+
+    /// `lambda^(k)(sigma)` for `k < d` (scaled).
+    fn lam(&self, dims: Dims, k: usize, sigma: f64) -> f64 {
+        let d = dims.d;
+        self.params.taylor(d, k, sigma).0
+            + self.params.l.powi((d - k) as i32)
+                * cheb::eval(&self.ints[d - k - 1], 2.0 * sigma - 1.0)
+    }
+
+    /// `lambda^(k)(sigma)` for all `k < d` (scaled).
+    fn derivs(&self, dims: Dims, sigma: f64) -> [f64; 2 * crate::MAX_ORDER + 2] {
+        let mut out = [0.0; 2 * crate::MAX_ORDER + 2];
+        for (k, v) in out.iter_mut().enumerate().take(dims.d) {
+            *v = self.lam(dims, k, sigma);
+        }
+        out
+    }
+
+    /// The scaled position at `sigma`.
+    fn point(&self, sigma: f64) -> [f64; 2] {
+        let t = 2.0 * sigma - 1.0;
+        let l = self.params.l;
+        [
+            self.r0[0] + l * cheb::eval(&self.pos[0], t),
+            self.r0[1] + l * cheb::eval(&self.pos[1], t),
+        ]
+    }
+
+    /// `integral (lambda^(n+1))^2 ds` over the span (scaled), exact for the polynomial.
+    pub fn energy(&self, dims: Dims, grid_n: usize) -> f64 {
+        let q = Grid::get(2 * (grid_n + dims.n) + 1, 1);
+        q.sigma
+            .iter()
+            .zip(&q.weights)
+            .map(|(s, w)| {
+                let v = self.lam(dims, dims.n + 1, *s);
+                0.5 * w * v * v
+            })
+            .sum::<f64>()
+            * self.params.l
+    }
 }
 
 /// A spline through pins, piecewise over its spans, parametrised by arc length.
@@ -29,27 +110,28 @@ pub struct SplineCurve {
 }
 
 impl SplineCurve {
+    /// The curve of the spans `spans` with collocation values `w` (span `j` at
+    /// `w[j * N..(j + 1) * N]`) starting at the scaled pins `starts`.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         dims: Dims,
-        spans: Vec<SpanParams>,
+        grid: &Grid,
+        spans: &[SpanParams],
+        w: &[f64],
         starts: &[[f64; 2]],
-        steps: usize,
         scale: f64,
         origin: [f64; 2],
         stiffness: f64,
         energy: Energy,
     ) -> SplineCurve {
+        let n = grid.n;
         let mut s0 = 0.0;
         let pieces = spans
-            .into_iter()
+            .iter()
             .zip(starts)
-            .map(|(p, r0)| {
-                let piece = Piece {
-                    s0,
-                    params: p,
-                    states: nodes(dims, &p, *r0, steps),
-                };
+            .enumerate()
+            .map(|(j, (p, r0))| {
+                let piece = Piece::new(dims, grid, *p, &w[j * n..(j + 1) * n], *r0, s0);
                 s0 += p.l * scale;
                 piece
             })
@@ -82,34 +164,26 @@ impl PlaneCurve for SplineCurve {
         let piece = &self.pieces[j];
         let l = piece.params.l * self.scale;
         let sigma = ((s - piece.s0) / l).clamp(0.0, 1.0);
-        let k = piece.states.len() - 1;
-        let i = ((sigma * k as f64).floor() as usize).min(k);
-        let y = advance(
-            self.dims,
-            &piece.params,
-            &piece.states[i],
-            sigma - i as f64 / k as f64,
-        );
+        let y = piece.derivs(self.dims, sigma);
         let d = self.dims.d;
         let mut der = [0.0; 2 * crate::MAX_ORDER + 2];
         for (q, v) in der.iter_mut().enumerate().take(d) {
-            *v = y[2 + q] / self.scale.powi(q as i32);
+            *v = y[q] / self.scale.powi(q as i32);
         }
         let mut curvature = [0.0; N_DERIV];
         let top = (d - 1).min(N_DERIV);
         curvature[..top].copy_from_slice(&der[1..top + 1]);
         // lambda^(2n+2) from the equilibrium (the first derivative that jumps at a pin)
         if d - 1 < N_DERIV {
-            let (sn, cs) = y[2].sin_cos();
-            let f = piece.params.f;
-            curvature[d - 1] = crate::energy::sign(self.dims.n) * (f[0] * sn - f[1] * cs)
-                / self.scale.powi(d as i32);
+            let (sn, cs) = y[0].sin_cos();
+            curvature[d - 1] = piece.params.g(self.dims, sn, cs).0 / self.scale.powi(d as i32);
         }
+        let p = piece.point(sigma);
         PlaneState {
             s,
             point: [
-                self.origin[0] + self.scale * y[0],
-                self.origin[1] + self.scale * y[1],
+                self.origin[0] + self.scale * p[0],
+                self.origin[1] + self.scale * p[1],
             ],
             angle: der[0],
             curvature,

@@ -82,3 +82,48 @@ pub(crate) fn sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind]) -> Vec<[
         })
         .collect()
 }
+
+/// Smoother start values of `kappa'` and `kappa''` (order >= 1) in the span parameters `z`
+/// (`p` a span, `lambda, kappa, kappa', kappa''` first, lengths last): at each smooth pin
+/// `kappa'` is the slope of the parabola through the curvatures of it and its neighbours (zero
+/// at a free side, where DES has `kappa' = 0`), and `kappa''` at a span start is that of the
+/// cubic with these end values and slopes. Each span's force starts along its start tangent,
+/// so that `H = kappa kappa'' - kappa'^2 / 2 + F.T` starts at zero.
+pub(crate) fn smooth_curvature(
+    z: &mut [f64],
+    sides: &[[(f64, f64); 2]],
+    p: usize,
+    closed: bool,
+    free: impl Fn(usize) -> bool,
+) {
+    let m = sides.len();
+    let np = if closed { m } else { m + 1 };
+    let lens: Vec<f64> = (0..m).map(|j| z[j * p + p - 1]).collect();
+    let len = |j: usize| lens[j];
+    let slope = |j: usize| (sides[j][1].1 - sides[j][0].1) / len(j);
+    // kappa' at pin i
+    let rate: Vec<f64> = (0..np)
+        .map(|i| {
+            if free(i) {
+                return 0.0;
+            }
+            let (a, b) = ((i + m - 1) % m, i % m);
+            let (la, lb) = (len(a), len(b));
+            (lb * slope(a) + la * slope(b)) / (la + lb)
+        })
+        .collect();
+    let d = p - 3;
+    for j in 0..m {
+        let o = j * p;
+        let l = len(j);
+        let (ks, ke) = (sides[j][0].1, sides[j][1].1);
+        let (m0, m1) = (rate[j], rate[(j + 1) % np]);
+        let k2 = (6.0 * (ke - ks) / l - 4.0 * m0 - 2.0 * m1) / l;
+        z[o + 2] = m0;
+        z[o + 3] = k2;
+        let axial = z[o + 1] * k2 - 0.5 * m0 * m0;
+        let (sn, cs) = z[o].sin_cos();
+        z[o + d] = axial * cs;
+        z[o + d + 1] = axial * sn;
+    }
+}

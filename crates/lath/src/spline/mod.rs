@@ -13,29 +13,35 @@
 //! (DES: `kappa' = kappa'' = 0`, SPEC §4); a prescribed tangent replaces the moment condition,
 //! a prescribed curvature `lambda^(2n) = 0`. A corner has the conditions of two free ends.
 //!
-//! Numerics: multiple shooting. Every span is marched from its start derivatives with force
-//! `F_j` over length `L_j` by a fixed number of 8th order Dormand-Prince steps, its
-//! sensitivities alongside; the block bidiagonal (cyclic when closed) system of the `2n + 5`
-//! span parameters is solved by damped Newton with a zero-skipping LU. The step count doubles
-//! until two step counts agree to the tolerance. The start: the circle through each pin and
-//! its neighbours gives the tangents and curvatures, the arcs the lengths, `F = 0`.
+//! Numerics: each span is a Chebyshev collocation polynomial in integral form
+//! ([`mod@span`]): its unknowns are `lambda^(2n+2)` at `N` Lobatto points and the `2n + 5` span
+//! parameters `(lambda^(0..2n+1)(start), F_j, L_j)`. Damped Newton on the whole spline
+//! eliminates each span's collocation block first, leaving the block bidiagonal (cyclic when
+//! closed) system of the span parameters, solved by a zero-skipping LU. The grid grows by half
+//! until the spans' Chebyshev tails are below a tenth of the tolerance. The start: the circle
+//! through each pin and its neighbours gives the tangents and curvatures, the arcs the
+//! lengths, `F = 0`.
 //! The solve refuses (no curve) when Newton fails or a span turns by more than `pi` or grows
 //! longer than [`Params::max_stretch`] times its chord (without tension a DES spline can drift
 //! towards ever longer loops): add `tension` or fix `length`.
 
+mod colloc;
 mod curve;
 mod guess;
 mod linear;
 mod problem;
+#[cfg(test)]
+mod shoot;
 mod span;
 mod system;
 
 pub use curve::SplineCurve;
 pub use problem::SplineProblem;
 
-use crate::norms::max_abs;
+use crate::norms::{max_abs, norm};
 use crate::{Energy, Error, Report};
-use span::{march, Dims, SpanParams};
+use colloc::Grid;
+use span::{Dims, Eval, SpanParams, SpanWork, MAX_AUG};
 use system::{interior, open_end, Cond, System};
 
 /// Parameters of [`solve`].
@@ -43,10 +49,10 @@ use system::{interior, open_end, Cond, System};
 pub struct Params {
     /// Target accuracy of positions relative to the mean chord (default `1e-10`).
     pub tolerance: f64,
-    /// Integration steps per span to start with (default 4).
-    pub min_steps: usize,
-    /// Most integration steps per span (default 256).
-    pub max_steps: usize,
+    /// Collocation points per span on the first grid (default 8).
+    pub min_nodes: usize,
+    /// Most collocation points per span (default 64).
+    pub max_nodes: usize,
     /// Most Newton iterations per solve (default 60).
     pub max_iterations: usize,
     /// Refuse a span longer than this many times its chord (default 4).
@@ -57,8 +63,8 @@ impl Default for Params {
     fn default() -> Self {
         Params {
             tolerance: 1e-10,
-            min_steps: 4,
-            max_steps: 256,
+            min_nodes: 8,
+            max_nodes: 64,
             max_iterations: 60,
             max_stretch: 4.0,
         }
@@ -84,7 +90,7 @@ pub struct SplineSolution {
     pub energy: f64,
     /// Total length.
     pub length: f64,
-    /// Diagnostics (`nodes`: integration steps per span).
+    /// Diagnostics (`nodes`: collocation points per span).
     pub report: Report,
 }
 
@@ -114,41 +120,136 @@ fn fail(reason: String, iterations: usize, residual: f64) -> Error {
 const SUGGEST: &str = "without tension a spline can drift towards ever longer loops: \
                        add `tension` (> 0) or give `length`";
 
-/// Damped Newton from `z`; returns the iterations used and the final residual, or `None`.
+/// The unknowns of the spline: span parameters `z` (and `H`), collocation values `w`
+/// (`N` a span), and the spans evaluated at them.
+#[derive(Clone, Debug)]
+struct Iterate {
+    z: Vec<f64>,
+    w: Vec<f64>,
+    evals: Vec<Eval>,
+    /// The pin conditions, then the collocation residuals.
+    residual: Vec<f64>,
+}
+
+impl Iterate {
+    fn new(sys: &System, grid: &Grid, z: Vec<f64>, w: Vec<f64>) -> Iterate {
+        let mut it = Iterate {
+            z,
+            w,
+            evals: vec![Eval::default(); sys.spans()],
+            residual: Vec::new(),
+        };
+        it.update(sys, grid);
+        it
+    }
+
+    /// Evaluates the spans and the residual at `(z, w)`.
+    fn update(&mut self, sys: &System, grid: &Grid) {
+        let n = grid.n;
+        let mut ends = Vec::with_capacity(sys.spans());
+        for (j, ev) in self.evals.iter_mut().enumerate() {
+            let sp = sys.span(&self.z, j);
+            span::eval(
+                sys.dims,
+                grid,
+                &sp,
+                &self.w[j * n..(j + 1) * n],
+                sys.pins[j],
+                ev,
+            );
+            let mut e = [0.0; MAX_AUG];
+            e[..sys.dims.d + 2].copy_from_slice(&ev.end[..sys.dims.d + 2]);
+            ends.push(e);
+        }
+        self.residual = sys.eval(&self.z, &ends, None);
+        for ev in &self.evals {
+            self.residual.extend_from_slice(&ev.res);
+        }
+    }
+}
+
+/// Buffers of [`newton`], kept for a whole solve.
+#[derive(Default)]
+struct Workspace {
+    jac: linear::Matrix,
+    lu: linear::Lu,
+    spans: Vec<SpanWork>,
+    ends: Vec<[f64; MAX_AUG]>,
+    dz: Vec<f64>,
+    dw: Vec<f64>,
+    trial: Option<Iterate>,
+}
+
+/// How a [`newton`] run ends: the residual to reach and the iterations it must at least take.
+#[derive(Clone, Copy, Debug)]
+struct Stop {
+    target: f64,
+    min_iterations: usize,
+}
+
+/// Damped Newton from `x` until `stop`; returns the final residual, or `None`.
+#[allow(clippy::too_many_arguments)]
 fn newton(
     sys: &System,
-    z: &mut Vec<f64>,
+    grid: &Grid,
+    x: &mut Iterate,
+    ws: &mut Workspace,
+    stop: Stop,
     params: &Params,
     it: &mut usize,
     best: &mut f64,
 ) -> Option<f64> {
-    let nu = sys.unknowns();
-    let p = sys.dims.params();
+    let (p, n, m) = (sys.dims.params(), grid.n, sys.spans());
     let l_of = |z: &[f64], j: usize| z[j * p + sys.dims.d + 2];
-    let mut jac = Vec::new();
-    let mut r = sys.eval(z, Some(&mut jac));
-    let target = 1e-3 * params.tolerance;
-    let mut norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
-    for _ in 0..params.max_iterations {
-        let res = max_abs(&r);
+    ws.spans.resize_with(m, SpanWork::default);
+    ws.ends.resize(m, [0.0; MAX_AUG]);
+    ws.dw.resize(m * n, 0.0);
+    let mut trial = match ws.trial.take() {
+        Some(t) if t.evals.len() == m => t,
+        _ => x.clone(),
+    };
+    for k in 0..=params.max_iterations {
+        let res = max_abs(&x.residual);
         *best = best.min(res);
-        if res <= target {
+        if res <= stop.target && k >= stop.min_iterations {
+            ws.trial = Some(trial);
             return Some(res);
         }
-        *it += 1;
-        let mut dz: Vec<f64> = r.iter().map(|v| -v).collect();
-        if !linear::solve(&mut jac, &mut dz, nu) {
+        if k == params.max_iterations {
             return None;
         }
+        *it += 1;
+        for j in 0..m {
+            let sp = sys.span(&x.z, j);
+            let w = &x.w[j * n..(j + 1) * n];
+            ws.ends[j] = span::linearise(sys.dims, grid, &sp, w, &x.evals[j], &mut ws.spans[j])?;
+        }
+        let r = sys.eval(&x.z, &ws.ends, Some(&mut ws.jac));
+        ws.dz.clear();
+        ws.dz.extend(r.iter().map(|v| -v));
+        if !linear::solve(&mut ws.lu, &ws.jac, &mut ws.dz) {
+            return None;
+        }
+        for j in 0..m {
+            let dp = &ws.dz[j * p..(j + 1) * p];
+            span::step_w(n, p, &ws.spans[j], dp, &mut ws.dw[j * n..(j + 1) * n]);
+        }
+        let now = norm(&x.residual);
         let mut t = 1.0;
         loop {
-            let trial: Vec<f64> = z.iter().zip(&dz).map(|(a, b)| a + t * b).collect();
-            let ok_len = (0..sys.spans()).all(|j| l_of(&trial, j) > 0.0);
-            if ok_len {
-                let rt = sys.eval(&trial, None);
-                let nt = rt.iter().map(|v| v * v).sum::<f64>().sqrt();
-                if nt.is_finite() && (nt < norm || t < 1e-3) {
-                    *z = trial;
+            trial.z.clear();
+            trial
+                .z
+                .extend(x.z.iter().zip(&ws.dz).map(|(a, b)| a + t * b));
+            if (0..m).all(|j| l_of(&trial.z, j) > 0.0) {
+                trial.w.clear();
+                trial
+                    .w
+                    .extend(x.w.iter().zip(&ws.dw).map(|(a, b)| a + t * b));
+                trial.update(sys, grid);
+                let nt = norm(&trial.residual);
+                if nt.is_finite() && (nt < now || t < 1e-3) {
+                    std::mem::swap(x, &mut trial);
                     break;
                 }
             }
@@ -157,23 +258,50 @@ fn newton(
                 return None;
             }
         }
-        r = sys.eval(z, Some(&mut jac));
-        norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !norm.is_finite() {
-            return None;
-        }
         // a span that runs away: stop early
-        if (0..sys.spans()).any(|j| {
+        if (0..m).any(|j| {
             let a = sys.pins[j];
             let b = sys.pins[(j + 1) % sys.pins.len()];
-            l_of(z, j) > 4.0 * params.max_stretch * (a[0] - b[0]).hypot(a[1] - b[1])
+            l_of(&x.z, j) > 4.0 * params.max_stretch * (a[0] - b[0]).hypot(a[1] - b[1])
         }) {
             return None;
         }
     }
-    let res = max_abs(&r);
-    *best = best.min(res);
-    (res <= target).then_some(res)
+    None
+}
+
+/// How far the curve moves between two solutions `a`, `b` of the span parameters: per span the
+/// displacement their differences cause over the span, `|dL| + sum_k |d lambda^(k)| L^(k+1) /
+/// (k+1)! + |dF| L^(d+1) / (d+1)!`, the largest over the spans (scaled).
+fn level_difference(sys: &System, a: &[f64], b: &[f64]) -> f64 {
+    let d = sys.dims.d;
+    (0..sys.spans())
+        .map(|j| {
+            let (pa, pb) = (sys.span(a, j), sys.span(b, j));
+            let l = pb.l;
+            let mut v = (pa.l - pb.l).abs();
+            for k in 0..d {
+                v += (pa.lam[k] - pb.lam[k]).abs() * l.powi(k as i32 + 1) * span::inv_fact(k + 1);
+            }
+            let df = (pa.f[0] - pb.f[0]).hypot(pa.f[1] - pb.f[1]);
+            v + df * l.powi(d as i32 + 1) * span::inv_fact(d + 1)
+        })
+        .fold(0.0f64, f64::max)
+}
+
+/// `w` of every span carried from `from` to the points of `to` (the interpolants).
+fn regrid(from: &Grid, to: &Grid, w: &[f64]) -> Vec<f64> {
+    let m = w.len() / from.n;
+    let mut out = Vec::with_capacity(m * to.n);
+    for j in 0..m {
+        let a = from.coeffs(&w[j * from.n..(j + 1) * from.n]);
+        out.extend(
+            to.sigma
+                .iter()
+                .map(|s| crate::cheb::eval(&a, 2.0 * s - 1.0)),
+        );
+    }
+    out
 }
 
 /// Solves a spline problem ([`SplineProblem`]): the curve through the pins in order that is
@@ -188,6 +316,15 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         return Err(Error::input(
             "tolerance",
             format!("must lie in (0, 1), got {}", params.tolerance),
+        ));
+    }
+    if params.min_nodes < 4 || params.min_nodes > params.max_nodes {
+        return Err(Error::input(
+            "min_nodes",
+            format!(
+                "must be at least 4 and at most max_nodes ({}), got {}",
+                params.max_nodes, params.min_nodes
+            ),
         ));
     }
     let n = problem.energy.order();
@@ -256,6 +393,11 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         lam_s += delta;
         lam_ends.push(lam_s);
     }
+    if d >= 4 {
+        guess::smooth_curvature(&mut z, &sides, p, closed, |i| {
+            kinds[i].corner || (!closed && (i == 0 || i + 1 == np))
+        });
+    }
     let winding = if closed {
         let back = lam_ends[m - 1] + guess::wrap(sides[0][0].0 - sides[m - 1][1].0);
         ((back - lam_starts[0]) / (2.0 * std::f64::consts::PI)).round()
@@ -321,41 +463,137 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         winding,
         h,
         length,
-        steps: params.min_steps.max(1),
     };
+    let mut grid = Grid::get(params.min_nodes, d);
     let mut iterations = 0;
     let mut best = f64::INFINITY;
-    let mut residual;
-    let mut est;
+    let zeros = |grid: &Grid| vec![0.0; m * grid.n];
+    let mut ws = Workspace::default();
+    // the final residual, and the looser one of a coarse grid (its error is far larger),
+    // reached after at least one step on the grid
+    let exact = Stop {
+        target: 1e-3 * params.tolerance,
+        min_iterations: 0,
+    };
+    let coarse = Stop {
+        target: exact.target.max(1e-5),
+        min_iterations: 1,
+    };
+    let mut w0 = None;
     if let Some(target) = sys.length {
         // continuation in the length from the free-length spline, where that one exists
         let mut free = sys.clone();
         free.length = None;
         free.h = Some(0.0);
         free.straight = straight_for(free.h);
-        let mut z0 = z[..z.len() - 1].to_vec();
-        if newton(&free, &mut z0, params, &mut iterations, &mut best).is_some() {
-            let l0: f64 = (0..m).map(|j| z0[j * p + d + 2]).sum();
-            z0.push(0.0);
+        let mut x0 = Iterate::new(&free, &grid, z[..z.len() - 1].to_vec(), zeros(&grid));
+        let run = newton(
+            &free,
+            &grid,
+            &mut x0,
+            &mut ws,
+            exact,
+            params,
+            &mut iterations,
+            &mut best,
+        );
+        if run.is_some() {
+            let l0: f64 = (0..m).map(|j| x0.z[j * p + d + 2]).sum();
+            x0.z.push(0.0);
             let mut ok = true;
             let parts = 8;
             for k in 1..=parts {
                 sys.length = Some(l0 + (target - l0) * k as f64 / parts as f64);
-                if newton(&sys, &mut z0, params, &mut iterations, &mut best).is_none() {
+                x0 = Iterate::new(&sys, &grid, x0.z, x0.w);
+                let run = newton(
+                    &sys,
+                    &grid,
+                    &mut x0,
+                    &mut ws,
+                    exact,
+                    params,
+                    &mut iterations,
+                    &mut best,
+                );
+                if run.is_none() {
                     ok = false;
                     break;
                 }
             }
             if ok {
-                z = z0;
+                z = x0.z;
+                w0 = Some(x0.w);
             }
             sys.length = Some(target);
         }
     }
-    loop {
-        residual = match newton(&sys, &mut z, params, &mut iterations, &mut best) {
-            Some(r) => r,
-            None => {
+    // nested grids: each level's solution starts the next; the differences between levels
+    // estimate the error (module docs)
+    let start = z.clone();
+    let w0 = w0.unwrap_or_else(|| zeros(&grid));
+    let mut x = Iterate::new(&sys, &grid, z, w0);
+    let mut previous: Option<Vec<f64>> = None;
+    let mut last_diff: Option<f64> = None;
+    let (residual, est) = loop {
+        let outcome = newton(
+            &sys,
+            &grid,
+            &mut x,
+            &mut ws,
+            coarse,
+            params,
+            &mut iterations,
+            &mut best,
+        );
+        let finer = (grid.n + grid.n / 2).min(params.max_nodes);
+        let est = match (outcome, &previous) {
+            (Some(residual), Some(prev)) => {
+                let diff = level_difference(&sys, prev, &x.z);
+                let est = match last_diff {
+                    Some(before) if diff <= 0.1 * before => diff * diff / before,
+                    _ => diff,
+                };
+                if est <= params.tolerance {
+                    let polish = if residual <= exact.target {
+                        Some(residual)
+                    } else {
+                        newton(
+                            &sys,
+                            &grid,
+                            &mut x,
+                            &mut ws,
+                            exact,
+                            params,
+                            &mut iterations,
+                            &mut best,
+                        )
+                    };
+                    match polish {
+                        Some(residual) => break (residual, est),
+                        None => {
+                            return Err(fail(
+                                format!(
+                                    "no spline through the pins was found near the natural start; {SUGGEST}"
+                                ),
+                                iterations,
+                                best,
+                            ))
+                        }
+                    }
+                }
+                last_diff = Some(diff);
+                est
+            }
+            (Some(_), None) => f64::INFINITY,
+            (None, _) if finer > grid.n => {
+                // a coarse grid that fails: start again on the next one
+                previous = None;
+                last_diff = None;
+                grid = Grid::get(finer, d);
+                x = Iterate::new(&sys, &grid, start.clone(), zeros(&grid));
+                continue;
+            }
+            (None, _) => {
                 return Err(fail(
                     format!(
                         "no spline through the pins was found near the natural start; {SUGGEST}"
@@ -365,37 +603,27 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
                 ))
             }
         };
-        // error estimate: the same spans with twice the steps
-        est = 0.0f64;
-        for j in 0..m {
-            let sp = sys.span(&z, j);
-            let a = march(dims, &sp, sys.pins[j], sys.steps, false);
-            let b = march(dims, &sp, sys.pins[j], 2 * sys.steps, false);
-            for c in 0..2 + d {
-                let sc = if c >= 2 { sp.l.powi(c as i32 - 2) } else { 1.0 };
-                est = est.max((a[c] - b[c]).abs() * sc);
-            }
-        }
-        if est <= 0.1 * params.tolerance {
-            break;
-        }
-        if 2 * sys.steps > params.max_steps {
+        if finer == grid.n {
             return Err(fail(
                 format!(
-                    "the spans need more than {} integration steps for tolerance {:e} (estimated error {est:.1e})",
-                    params.max_steps, params.tolerance
+                    "the spans need more than {} collocation points for tolerance {:e} (estimated error {est:.1e})",
+                    params.max_nodes, params.tolerance
                 ),
                 iterations,
                 est,
             ));
         }
-        sys.steps *= 2;
-    }
+        previous = Some(x.z.clone());
+        let next = Grid::get(finer, d);
+        let w = regrid(&grid, &next, &x.w);
+        grid = next;
+        x = Iterate::new(&sys, &grid, x.z, w);
+    };
+    let z = x.z;
     // refuse loops and runaway spans
     for j in 0..m {
         let sp = sys.span(&z, j);
-        let end = march(dims, &sp, sys.pins[j], sys.steps, false);
-        let turn = end[2] - sp.lam[0];
+        let turn = x.evals[j].end[2] - sp.lam[0];
         if turn.abs() > std::f64::consts::PI {
             return Err(fail(
                 format!(
@@ -428,23 +656,24 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         Some(h) => h,
         None => z[z.len() - 1],
     } / h_scale;
-    let energy: f64 = spans
-        .iter()
-        .enumerate()
-        .map(|(j, s)| march(dims, s, sys.pins[j], sys.steps, false)[dims.energy()])
-        .sum::<f64>()
-        * beta
-        / ell.powi(2 * n as i32 + 1);
     let curve = SplineCurve::new(
         dims,
-        spans,
+        &grid,
+        &spans,
+        &x.w,
         &sys.pins[..m],
-        sys.steps,
         ell,
         origin,
         beta,
         problem.energy,
     );
+    let energy: f64 = curve
+        .pieces
+        .iter()
+        .map(|piece| piece.energy(dims, grid.n))
+        .sum::<f64>()
+        * beta
+        / ell.powi(2 * n as i32 + 1);
     let mut pin_s = curve.span_starts();
     let total = crate::PlaneCurve::length(&curve);
     if !closed {
@@ -478,7 +707,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
             iterations,
             residual,
             error_estimate: est,
-            nodes: sys.steps,
+            nodes: grid.n,
             notes,
         },
     })

@@ -1,26 +1,35 @@
-//! One span between consecutive pins: the equilibrium marched in `sigma = s / L` with its
-//! sensitivities to the span's parameters.
+//! One span between consecutive pins, by Chebyshev collocation in integral form, and its
+//! linearisation condensed to the span's parameters.
 //!
-//! State `y = (x, y, lambda, lambda', ..., lambda^(2n+1), e)` (scaled, `beta = 1`) with
+//! Scaled (`beta = 1`), in `sigma = s / L in [0, 1]`, the span's parameters are
+//! `p = (lambda^(0..d-1)(0), fx, fy, L)` with `d = 2n + 2`, and the unknown is
+//! `w = lambda^(d)` at the `N` points of the [`Grid`]. With `u = L sigma`
 //!
 //! ```text
-//! dr/dsigma = L (cos, sin) lambda,  d lambda^(k)/dsigma = L lambda^(k+1)  (k < 2n+1),
-//! d lambda^(2n+1)/dsigma = L (-1)^n (fx sin lambda - fy cos lambda),  de/dsigma = L (lambda^(n+1))^2 / 2
+//! lambda^(k)(sigma) = sum_{m < d-k} lambda^(k+m)(0) u^m / m! + L^(d-k) (J^(d-k) w)(sigma),
+//! w_i = G(lambda_i),   G = (-1)^n (fx sin lambda - fy cos lambda)
 //! ```
 //!
-//! (SPEC §3, `M = (-1)^n beta kappa^(2n)` and `M' = Fx sin lambda - Fy cos lambda`). The span's
-//! parameters are `p = (lambda^(0..2n+1)(0), fx, fy, L)`; the tangent equations for
-//! `d y / d p_q` are marched alongside (forward sensitivities), all by fixed steps of the
-//! 8th order Dormand-Prince method (the coefficients of [`crate::rk`]).
+//! (SPEC §3: `M = (-1)^n beta kappa^(2n)` and `M' = Fx sin lambda - Fy cos lambda`), and the
+//! end position `r(1) = r(0) + L sum_i W_i (cos, sin) lambda_i` by the Clenshaw-Curtis weights
+//! `W` (the integral of the interpolant of the tangent). Newton on the whole spline takes the
+//! collocation rows `R = w - G(lambda)` with the pin conditions; the collocation block
+//! `A = dR/dw = I - diag(G'(lambda)) L^d S_d` of each span is eliminated first:
+//! `dw = -A^(-1) (R + B dp)`, `B = dR/dp`, so the end values `E(w, p)` enter the pin
+//! conditions as the condensed `E - E_w A^(-1) R + (E_p - E_w A^(-1) B) dp` ([`linearise`]),
+//! exactly the Newton step of the full system.
 
-use crate::rk::{A, B, STAGES};
+use super::colloc::Grid;
+use super::linear::dense_solve;
 
 /// Largest state: `2 + (2 MAX_ORDER + 2) + 1`.
 pub(crate) const MAX_STATE: usize = 2 + 2 * crate::MAX_ORDER + 2 + 1;
 /// Largest number of parameters of a span: `(2 MAX_ORDER + 2) + 3`.
 pub(crate) const MAX_PARAMS: usize = 2 * crate::MAX_ORDER + 2 + 3;
-/// Storage for the state and all its sensitivities.
+/// Storage for the end state and its sensitivities to the parameters (`state` values each).
 pub(crate) const MAX_AUG: usize = MAX_STATE * (1 + MAX_PARAMS);
+/// Largest `d`.
+const MAX_D: usize = 2 * crate::MAX_ORDER + 2;
 
 /// The dimensions of a span's equations at order `n`.
 #[derive(Clone, Copy, Debug)]
@@ -35,7 +44,7 @@ impl Dims {
     pub fn new(n: usize) -> Dims {
         Dims { n, d: 2 * n + 2 }
     }
-    /// State size `d + 3`.
+    /// End state size `d + 3` (`x, y, lambda^(0..d-1)` and a spare slot).
     pub fn state(&self) -> usize {
         self.d + 3
     }
@@ -43,11 +52,7 @@ impl Dims {
     pub fn params(&self) -> usize {
         self.d + 3
     }
-    /// Index of the energy integral in the state.
-    pub fn energy(&self) -> usize {
-        self.d + 2
-    }
-    fn sign(&self) -> f64 {
+    pub fn sign(&self) -> f64 {
         crate::energy::sign(self.n)
     }
 }
@@ -55,133 +60,229 @@ impl Dims {
 /// A span's parameters: start derivatives `lam[0..d]`, force `f`, length `l`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct SpanParams {
-    pub lam: [f64; 2 * crate::MAX_ORDER + 2],
+    pub lam: [f64; MAX_D],
     pub f: [f64; 2],
     pub l: f64,
 }
 
-/// The right-hand side of the state (and, for `ndir > 0`, of its `ndir` sensitivities laid out
-/// after it, `state` values each).
-fn rhs(dims: Dims, p: &SpanParams, ndir: usize, y: &[f64; MAX_AUG], out: &mut [f64; MAX_AUG]) {
-    let d = dims.d;
-    let ns = dims.state();
-    let l = p.l;
-    let lam = y[2];
-    let (sn, cs) = lam.sin_cos();
-    let sg = dims.sign();
-    let g = sg * (p.f[0] * sn - p.f[1] * cs);
-    let mid = y[2 + dims.n + 1];
-    let e = 0.5 * mid * mid;
-    out[0] = l * cs;
-    out[1] = l * sn;
-    for k in 0..d - 1 {
-        out[2 + k] = l * y[3 + k];
-    }
-    out[2 + d - 1] = l * g;
-    out[ns - 1] = l * e;
-    if ndir == 0 {
-        return;
-    }
-    let dg_dlam = sg * (p.f[0] * cs + p.f[1] * sn);
-    for q in 0..ndir {
-        let o = ns * (q + 1);
-        let dl = if q == d + 2 { 1.0 } else { 0.0 };
-        let (dfx, dfy) = if q == d {
-            (1.0, 0.0)
-        } else if q == d + 1 {
-            (0.0, 1.0)
-        } else {
-            (0.0, 0.0)
-        };
-        let dlam = y[o + 2];
-        out[o] = dl * cs - l * sn * dlam;
-        out[o + 1] = dl * sn + l * cs * dlam;
-        for k in 0..d - 1 {
-            out[o + 2 + k] = dl * y[3 + k] + l * y[o + 3 + k];
-        }
-        out[o + 2 + d - 1] = dl * g + l * (dg_dlam * dlam + sg * (dfx * sn - dfy * cs));
-        out[o + ns - 1] = dl * e + l * mid * y[o + 2 + dims.n + 1];
-    }
+/// `1 / m!`.
+pub(crate) fn inv_fact(m: usize) -> f64 {
+    (1..=m).fold(1.0, |a, k| a / k as f64)
 }
 
-/// One 8th order step of size `h` in `sigma`, over the first `len` components.
-fn step(dims: Dims, p: &SpanParams, ndir: usize, y: &mut [f64; MAX_AUG], h: f64) {
-    let len = dims.state() * (1 + ndir);
-    let mut k = [[0.0; MAX_AUG]; STAGES];
-    let mut yi = [0.0; MAX_AUG];
-    for i in 0..STAGES {
-        yi[..len].copy_from_slice(&y[..len]);
-        for (j, kj) in k.iter().enumerate().take(i) {
-            let a = A[i][j];
-            if a != 0.0 {
-                for c in 0..len {
-                    yi[c] += h * a * kj[c];
-                }
+impl SpanParams {
+    /// The Taylor part of `lambda^(k)` at `sigma` and its derivative with respect to `L`:
+    /// `sum_{m < d-k} lam[k+m] (L sigma)^m / m!`.
+    pub fn taylor(&self, d: usize, k: usize, sigma: f64) -> (f64, f64) {
+        let u = self.l * sigma;
+        let (mut v, mut dv) = (0.0, 0.0);
+        for m in (0..d - k).rev() {
+            // Horner in u for the value, and for d/du = sum_{m>=1} lam[k+m] u^(m-1)/(m-1)!
+            v = v * u + self.lam[k + m] * inv_fact(m);
+            if m >= 1 {
+                dv = dv * u + self.lam[k + m] * inv_fact(m - 1);
             }
         }
-        rhs(dims, p, ndir, &yi, &mut k[i]);
+        (v, dv * sigma)
     }
-    for (j, kj) in k.iter().enumerate() {
-        let b = B[j];
-        if b != 0.0 {
-            for c in 0..len {
-                y[c] += h * b * kj[c];
-            }
-        }
+
+    /// `G(lambda) = (-1)^n (fx sin lambda - fy cos lambda)` and `dG / dlambda` from `sin`, `cos`.
+    pub fn g(&self, dims: Dims, sn: f64, cs: f64) -> (f64, f64) {
+        let sg = dims.sign();
+        (
+            sg * (self.f[0] * sn - self.f[1] * cs),
+            sg * (self.f[0] * cs + self.f[1] * sn),
+        )
     }
 }
 
-/// The initial state at the span start `r0` (with unit sensitivities to the start derivatives
-/// when `ndir > 0`).
-pub(crate) fn initial(dims: Dims, p: &SpanParams, r0: [f64; 2], ndir: usize) -> [f64; MAX_AUG] {
-    let mut y = [0.0; MAX_AUG];
-    y[0] = r0[0];
-    y[1] = r0[1];
-    y[2..2 + dims.d].copy_from_slice(&p.lam[..dims.d]);
-    let ns = dims.state();
-    for q in 0..ndir.min(dims.d) {
-        y[ns * (q + 1) + 2 + q] = 1.0;
-    }
-    y
+/// A span evaluated on its grid: the values at the points, the collocation residual and the
+/// end values `E = (x, y, lambda^(0..d-1))(sigma = 1)`.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Eval {
+    /// `lambda_i`.
+    pub lam: Vec<f64>,
+    pub sn: Vec<f64>,
+    pub cs: Vec<f64>,
+    /// `(S_d w)_i`.
+    pub sw: Vec<f64>,
+    /// `R_i = w_i - G(lambda_i)`.
+    pub res: Vec<f64>,
+    /// End values (the first `d + 2` entries).
+    pub end: [f64; MAX_STATE],
 }
 
-/// Marches the span from `r0` over `sigma in [0, 1]` in `steps` equal steps; with `sens`, the
-/// sensitivities to all `d + 3` parameters too. Returns the end state (augmented).
-pub(crate) fn march(
+/// Evaluates the span with parameters `p` and collocation values `w` from the start `r0`.
+pub(crate) fn eval(
     dims: Dims,
+    grid: &Grid,
     p: &SpanParams,
+    w: &[f64],
     r0: [f64; 2],
-    steps: usize,
-    sens: bool,
-) -> [f64; MAX_AUG] {
-    let ndir = if sens { dims.params() } else { 0 };
-    let mut y = initial(dims, p, r0, ndir);
-    let h = 1.0 / steps as f64;
-    for _ in 0..steps {
-        step(dims, p, ndir, &mut y, h);
+    ev: &mut Eval,
+) {
+    let (n, d) = (grid.n, dims.d);
+    let s = grid.int(d);
+    let ld = p.l.powi(d as i32);
+    for v in [&mut ev.lam, &mut ev.sn, &mut ev.cs, &mut ev.sw, &mut ev.res] {
+        v.clear();
+        v.resize(n, 0.0);
     }
-    y
+    let (mut x, mut y) = (0.0, 0.0);
+    for i in 0..n {
+        let row = &s[i * n..i * n + n];
+        let sw: f64 = row.iter().zip(w).map(|(a, b)| a * b).sum();
+        let lam = p.taylor(d, 0, grid.sigma[i]).0 + ld * sw;
+        let (sn, cs) = lam.sin_cos();
+        ev.lam[i] = lam;
+        ev.sn[i] = sn;
+        ev.cs[i] = cs;
+        ev.sw[i] = sw;
+        ev.res[i] = w[i] - p.g(dims, sn, cs).0;
+        x += grid.weights[i] * cs;
+        y += grid.weights[i] * sn;
+    }
+    ev.end = [0.0; MAX_STATE];
+    ev.end[0] = r0[0] + p.l * x;
+    ev.end[1] = r0[1] + p.l * y;
+    for k in 0..d {
+        let e = &grid.int(d - k)[(n - 1) * n..];
+        let ew: f64 = e.iter().zip(w).map(|(a, b)| a * b).sum();
+        ev.end[2 + k] = p.taylor(d, k, 1.0).0 + p.l.powi((d - k) as i32) * ew;
+    }
 }
 
-/// The states at `sigma = i / steps`, `i = 0..=steps` (no sensitivities).
-pub(crate) fn nodes(dims: Dims, p: &SpanParams, r0: [f64; 2], steps: usize) -> Vec<[f64; MAX_AUG]> {
-    let mut y = initial(dims, p, r0, 0);
-    let h = 1.0 / steps as f64;
-    let mut out = vec![y];
-    for _ in 0..steps {
-        step(dims, p, 0, &mut y, h);
-        out.push(y);
-    }
-    out
+/// Buffers of [`linearise`].
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SpanWork {
+    a: Vec<f64>,
+    /// `A^(-1) [R | B]`, row-major (`N` rows of `1 + params`).
+    pub x: Vec<f64>,
+    /// `E_w` (row-major, `d + 2` rows of `N`).
+    ew: Vec<f64>,
 }
 
-/// The state a step of size `h` (in `sigma`) after `y`.
-pub(crate) fn advance(dims: Dims, p: &SpanParams, y: &[f64; MAX_AUG], h: f64) -> [f64; MAX_AUG] {
-    let mut y = *y;
-    if h > 0.0 {
-        step(dims, p, 0, &mut y, h);
+/// The condensed linearisation of the span at `(p, w)` (evaluated in `ev`): returns the
+/// condensed end values `E - E_w A^(-1) R` with their sensitivities `E_p - E_w A^(-1) B` in
+/// the [`MAX_AUG`] layout (value `c` at `c`, sensitivity to `p_q` at `state (q + 1) + c`),
+/// leaving `A^(-1) [R | B]` in `work.x` for [`step_w`]. `None` if `A` is singular.
+pub(crate) fn linearise(
+    dims: Dims,
+    grid: &Grid,
+    p: &SpanParams,
+    w: &[f64],
+    ev: &Eval,
+    work: &mut SpanWork,
+) -> Option<[f64; MAX_AUG]> {
+    let (n, d, np, ns) = (grid.n, dims.d, dims.params(), dims.state());
+    let nc = 1 + np;
+    let s = grid.int(d);
+    let l = p.l;
+    let ld = l.powi(d as i32);
+    let dld = d as f64 * l.powi(d as i32 - 1);
+    // A = I - diag(G') L^d S_d and the right-hand sides [R | B]
+    work.a.clear();
+    work.a.resize(n * n, 0.0);
+    work.x.clear();
+    work.x.resize(n * (1 + np), 0.0);
+    let x = &mut work.x;
+    let mut dlam_dl = [0.0; 64];
+    let mut dlam_dl_v = Vec::new();
+    let dl: &mut [f64] = if n <= 64 {
+        &mut dlam_dl[..n]
+    } else {
+        dlam_dl_v.resize(n, 0.0);
+        &mut dlam_dl_v
+    };
+    for i in 0..n {
+        let gp = p.g(dims, ev.sn[i], ev.cs[i]).1;
+        let row = &mut work.a[i * n..i * n + n];
+        for (a, sv) in row.iter_mut().zip(&s[i * n..i * n + n]) {
+            *a = -gp * ld * sv;
+        }
+        row[i] += 1.0;
+        let sig = grid.sigma[i];
+        let xr = &mut x[i * nc..(i + 1) * nc];
+        xr[0] = ev.res[i];
+        let u = l * sig;
+        let mut um = 1.0;
+        for m in 0..d {
+            xr[1 + m] = -gp * um * inv_fact(m);
+            um *= u;
+        }
+        let sg = dims.sign();
+        xr[1 + d] = -sg * ev.sn[i];
+        xr[2 + d] = sg * ev.cs[i];
+        dl[i] = p.taylor(d, 0, sig).1 + dld * ev.sw[i];
+        xr[3 + d] = -gp * dl[i];
     }
-    y
+    if !dense_solve(&mut work.a, n, x, nc) {
+        return None;
+    }
+    // E_p and E_w
+    let mut out = [0.0; MAX_AUG];
+    out[..d + 2].copy_from_slice(&ev.end[..d + 2]);
+    work.ew.clear();
+    work.ew.resize((d + 2) * n, 0.0);
+    let ew = &mut work.ew;
+    // positions: x(1) = x0 + L sum W_i cos(lambda_i), dlambda_i/dw_j = L^d S_d[i, j]
+    let (mut sx, mut sy) = (0.0, 0.0);
+    for i in 0..n {
+        let (wsn, wcs) = (grid.weights[i] * ev.sn[i], grid.weights[i] * ev.cs[i]);
+        sx += wcs;
+        sy += wsn;
+        let row = &s[i * n..i * n + n];
+        for j in 0..n {
+            ew[j] -= l * ld * wsn * row[j];
+            ew[n + j] += l * ld * wcs * row[j];
+        }
+        let u = l * grid.sigma[i];
+        let mut um = 1.0;
+        for m in 0..d {
+            let t = um * inv_fact(m);
+            out[ns * (1 + m)] -= l * wsn * t;
+            out[ns * (1 + m) + 1] += l * wcs * t;
+            um *= u;
+        }
+        out[ns * (1 + d + 2)] -= l * wsn * dl[i];
+        out[ns * (1 + d + 2) + 1] += l * wcs * dl[i];
+    }
+    out[ns * (1 + d + 2)] += sx;
+    out[ns * (1 + d + 2) + 1] += sy;
+    for k in 0..d {
+        let e = &grid.int(d - k)[(n - 1) * n..];
+        let lk = l.powi((d - k) as i32);
+        let ewv: f64 = e.iter().zip(w).map(|(a, b)| a * b).sum();
+        for j in 0..n {
+            ew[(2 + k) * n + j] = lk * e[j];
+        }
+        for m in 0..d - k {
+            out[ns * (1 + k + m) + 2 + k] += l.powi(m as i32) * inv_fact(m);
+        }
+        out[ns * (1 + d + 2) + 2 + k] +=
+            p.taylor(d, k, 1.0).1 + (d - k) as f64 * l.powi((d - k) as i32 - 1) * ewv;
+    }
+    // condense: out -= E_w X
+    for c in 0..d + 2 {
+        let row = &ew[c * n..(c + 1) * n];
+        let mut acc = [0.0; 1 + MAX_PARAMS];
+        for (e, xr) in row.iter().zip(x.chunks_exact(nc)) {
+            for (a, v) in acc.iter_mut().zip(xr) {
+                *a += e * v;
+            }
+        }
+        for (q, a) in acc.iter().enumerate().take(nc) {
+            out[ns * q + c] -= a;
+        }
+    }
+    Some(out)
+}
+
+/// The collocation update `dw = -A^(-1) (R + B dp)` after [`linearise`].
+pub(crate) fn step_w(n: usize, np: usize, work: &SpanWork, dp: &[f64], dw: &mut [f64]) {
+    for (d, xr) in dw.iter_mut().zip(work.x.chunks_exact(1 + np)).take(n) {
+        *d = -(xr[0] + xr[1..].iter().zip(dp).map(|(a, b)| a * b).sum::<f64>());
+    }
 }
 
 /// The conserved `H / beta` (scaled) from the start derivatives and force, with its gradient
@@ -211,4 +312,99 @@ pub(crate) fn hamiltonian(dims: Dims, p: &SpanParams) -> (f64, [f64; MAX_PARAMS]
     g[dims.d] = cs;
     g[dims.d + 1] = sn;
     (h, g)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spline::shoot;
+
+    /// Newton on the collocation rows alone (the span as an initial value problem).
+    fn settle(dims: Dims, grid: &Grid, p: &SpanParams, r0: [f64; 2]) -> (Vec<f64>, Eval) {
+        let n = grid.n;
+        let mut w = vec![0.0; n];
+        let mut ev = Eval::default();
+        let mut work = SpanWork::default();
+        let mut dw = vec![0.0; n];
+        for _ in 0..30 {
+            eval(dims, grid, p, &w, r0, &mut ev);
+            if ev.res.iter().all(|r| r.abs() < 1e-15) {
+                break;
+            }
+            linearise(dims, grid, p, &w, &ev, &mut work).unwrap();
+            step_w(n, dims.params(), &work, &[0.0; MAX_PARAMS], &mut dw);
+            for (a, b) in w.iter_mut().zip(&dw) {
+                *a += b;
+            }
+        }
+        eval(dims, grid, p, &w, r0, &mut ev);
+        (w, ev)
+    }
+
+    fn params(d: usize) -> SpanParams {
+        let mut lam = [0.0; MAX_D];
+        for (k, v) in lam.iter_mut().enumerate().take(d) {
+            *v = 0.4 * (1.3 * k as f64 + 0.2).cos();
+        }
+        SpanParams {
+            lam,
+            f: [0.7, -1.1],
+            l: 1.3,
+        }
+    }
+
+    #[test]
+    #[allow(clippy::needless_range_loop)]
+    fn agrees_with_shooting_and_condenses_to_the_total_derivative() {
+        for n in 0..=2 {
+            let dims = Dims::new(n);
+            let grid = Grid::get(24, dims.d);
+            let p = params(dims.d);
+            let r0 = [0.3, -0.2];
+            let (w, ev) = settle(dims, &grid, &p, r0);
+            let shot = shoot::march(dims, &p, r0, 64, false);
+            for c in 0..dims.d + 2 {
+                assert!(
+                    (ev.end[c] - shot[c]).abs() < 1e-12,
+                    "n {n} c {c}: {} vs {}",
+                    ev.end[c],
+                    shot[c]
+                );
+            }
+            let mut work = SpanWork::default();
+            let lin = linearise(dims, &grid, &p, &w, &ev, &mut work).unwrap();
+            let ns = dims.state();
+            for q in 0..dims.params() {
+                let h = 1e-6;
+                let mut pp = p;
+                let mut pm = p;
+                match q {
+                    q if q < dims.d => {
+                        pp.lam[q] += h;
+                        pm.lam[q] -= h;
+                    }
+                    q if q < dims.d + 2 => {
+                        pp.f[q - dims.d] += h;
+                        pm.f[q - dims.d] -= h;
+                    }
+                    _ => {
+                        pp.l += h;
+                        pm.l -= h;
+                    }
+                }
+                let (ep, em) = (
+                    settle(dims, &grid, &pp, r0).1,
+                    settle(dims, &grid, &pm, r0).1,
+                );
+                for c in 0..dims.d + 2 {
+                    let fd = (ep.end[c] - em.end[c]) / (2.0 * h);
+                    let an = lin[ns * (q + 1) + c];
+                    assert!(
+                        (fd - an).abs() < 1e-7 * (1.0 + an.abs()),
+                        "n {n} q {q} c {c}: fd {fd} vs {an}"
+                    );
+                }
+            }
+        }
+    }
 }

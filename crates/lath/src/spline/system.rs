@@ -5,8 +5,9 @@
 //! each span its end position (2), `H = h` (1) and the conditions of the pin at its end (`d`
 //! between two spans, `n + 1` at an open end); with a given length, `sum L = length` last.
 
+use super::linear::Matrix;
 use super::problem::PinKind;
-use super::span::{hamiltonian, march, Dims, SpanParams};
+use super::span::{hamiltonian, Dims, SpanParams, MAX_AUG};
 use std::f64::consts::PI;
 
 /// One scalar condition at a pin between the end values `left` of one span and the start
@@ -96,8 +97,6 @@ pub(crate) struct System {
     pub h: Option<f64>,
     /// The scaled total length, when given.
     pub length: Option<f64>,
-    /// Integration steps per span.
-    pub steps: usize,
     /// Spans between two free sides (open ends or corners) without tension: their `H = 0` holds
     /// along the whole family of zero-energy arcs through their two pins, so `kappa(start) = 0`
     /// (the straight line, the limit of vanishing tension) replaces it.
@@ -128,26 +127,27 @@ impl System {
         }
     }
 
-    /// Residuals, and with `jac` the row-major Jacobian.
+    /// Residuals, and with `jac` the Jacobian, from the spans' end values `ends`
+    /// (with their sensitivities to the span parameters when `jac` is asked for).
     #[allow(clippy::needless_range_loop)]
-    pub fn eval(&self, z: &[f64], mut jac: Option<&mut Vec<f64>>) -> Vec<f64> {
+    pub fn eval(
+        &self,
+        z: &[f64],
+        ends: &[[f64; MAX_AUG]],
+        mut jac: Option<&mut Matrix>,
+    ) -> Vec<f64> {
         let dims = self.dims;
         let (d, p, ns) = (dims.d, dims.params(), dims.state());
         let m = self.spans();
         let nu = self.unknowns();
         let np = self.pins.len();
         if let Some(j) = jac.as_deref_mut() {
-            j.clear();
-            j.resize(nu * nu, 0.0);
+            j.reset(nu);
         }
         let mut r = Vec::with_capacity(nu);
-        let sens = jac.is_some();
-        let ends: Vec<_> = (0..m)
-            .map(|j| march(dims, &self.span(z, j), self.pins[j], self.steps, sens))
-            .collect();
         // a condition at pin i: left span a (end values), right span b (start values)
         let put = |r: &mut Vec<f64>,
-                   jac: &mut Option<&mut Vec<f64>>,
+                   jac: &mut Option<&mut Matrix>,
                    c: Cond,
                    a: usize,
                    b: usize,
@@ -158,9 +158,9 @@ impl System {
                     let off = if k == 0 { shift } else { 0.0 };
                     r.push(z[b * p + k] - (ends[a][2 + k] - off));
                     if let Some(jm) = jac.as_deref_mut() {
-                        jm[row * nu + b * p + k] += 1.0;
+                        jm[(row, b * p + k)] += 1.0;
                         for q in 0..p {
-                            jm[row * nu + a * p + q] -= ends[a][ns * (q + 1) + 2 + k];
+                            jm[(row, a * p + q)] -= ends[a][ns * (q + 1) + 2 + k];
                         }
                     }
                 }
@@ -171,9 +171,9 @@ impl System {
                     let (sn, cs) = z[o].sin_cos();
                     r.push(z[o + d] * cs + z[o + d + 1] * sn);
                     if let Some(jm) = jac.as_deref_mut() {
-                        jm[row * nu + o] += -z[o + d] * sn + z[o + d + 1] * cs;
-                        jm[row * nu + o + d] += cs;
-                        jm[row * nu + o + d + 1] += sn;
+                        jm[(row, o)] += -z[o + d] * sn + z[o + d + 1] * cs;
+                        jm[(row, o + d)] += cs;
+                        jm[(row, o + d + 1)] += sn;
                     }
                 }
                 Cond::Left(k, v) => {
@@ -181,14 +181,14 @@ impl System {
                     r.push(ends[a][2 + k] - off - v);
                     if let Some(jm) = jac.as_deref_mut() {
                         for q in 0..p {
-                            jm[row * nu + a * p + q] += ends[a][ns * (q + 1) + 2 + k];
+                            jm[(row, a * p + q)] += ends[a][ns * (q + 1) + 2 + k];
                         }
                     }
                 }
                 Cond::Right(k, v) => {
                     r.push(z[b * p + k] - v);
                     if let Some(jm) = jac.as_deref_mut() {
-                        jm[row * nu + b * p + k] += 1.0;
+                        jm[(row, b * p + k)] += 1.0;
                     }
                 }
             }
@@ -233,13 +233,13 @@ impl System {
             if c < 2 {
                 if let Some(jm) = jac.as_deref_mut() {
                     for q in 0..p {
-                        jm[rr * nu + j * p + q] = ends[j][ns * (q + 1) + c];
+                        jm[(rr, j * p + q)] = ends[j][ns * (q + 1) + c];
                     }
                 }
             } else if self.straight[j] {
                 r[rr] = z[j * p + 1];
                 if let Some(jm) = jac.as_deref_mut() {
-                    jm[rr * nu + j * p + 1] = 1.0;
+                    jm[(rr, j * p + 1)] = 1.0;
                 }
             } else {
                 let (hv, g) = hamiltonian(dims, &self.span(z, j));
@@ -250,10 +250,10 @@ impl System {
                 r[rr] = hv - target;
                 if let Some(jm) = jac.as_deref_mut() {
                     for q in 0..d + 2 {
-                        jm[rr * nu + j * p + q] = g[q];
+                        jm[(rr, j * p + q)] = g[q];
                     }
                     if self.h.is_none() {
-                        jm[rr * nu + nu - 1] = -1.0;
+                        jm[(rr, nu - 1)] = -1.0;
                     }
                 }
             }
@@ -263,7 +263,7 @@ impl System {
             r.push((0..m).map(|j| z[j * p + d + 2]).sum::<f64>() - l);
             if let Some(jm) = jac {
                 for j in 0..m {
-                    jm[rr * nu + j * p + d + 2] = 1.0;
+                    jm[(rr, j * p + d + 2)] = 1.0;
                 }
             }
         }
@@ -276,6 +276,7 @@ impl System {
 mod tests {
     use super::*;
     use crate::spline::problem::PinKind;
+    use crate::spline::shoot::march;
 
     #[test]
     fn jacobian_matches_finite_differences() {
@@ -314,7 +315,6 @@ mod tests {
                 winding: 1.0,
                 h: if length.is_some() { None } else { Some(0.3) },
                 length,
-                steps: 6,
                 straight: vec![false; np],
             };
             let nu = sys.unknowns();
@@ -327,8 +327,13 @@ mod tests {
                     }
                 })
                 .collect();
-            let mut jac = Vec::new();
-            let r = sys.eval(&z, Some(&mut jac));
+            let ends = |z: &[f64], sens: bool| -> Vec<[f64; MAX_AUG]> {
+                (0..sys.spans())
+                    .map(|j| march(dims, &sys.span(z, j), sys.pins[j], 6, sens))
+                    .collect()
+            };
+            let mut jac = Matrix::default();
+            let r = sys.eval(&z, &ends(&z, true), Some(&mut jac));
             assert_eq!(r.len(), nu);
             for c in 0..nu {
                 let h = 1e-6;
@@ -336,10 +341,13 @@ mod tests {
                 zp[c] += h;
                 let mut zm = z.clone();
                 zm[c] -= h;
-                let (rp, rm) = (sys.eval(&zp, None), sys.eval(&zm, None));
+                let (rp, rm) = (
+                    sys.eval(&zp, &ends(&zp, false), None),
+                    sys.eval(&zm, &ends(&zm, false), None),
+                );
                 for row in 0..nu {
                     let fd = (rp[row] - rm[row]) / (2.0 * h);
-                    let an = jac[row * nu + c];
+                    let an = jac[(row, c)];
                     assert!(
                         (fd - an).abs() < 1e-6 * (1.0 + an.abs()),
                         "closed {closed} length {length:?}: ({row}, {c}) fd {fd} vs {an}"

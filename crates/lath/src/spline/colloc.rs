@@ -1,0 +1,106 @@
+//! The collocation grid of a span: `N` Chebyshev-Lobatto points in `sigma = s / L in [0, 1]`,
+//! Clenshaw-Curtis weights, and the matrices of repeated integration from `sigma = 0`.
+//!
+//! A polynomial `w` of degree `< N` given by its values at the points has the `j`-fold
+//! integral `(J^j w)(sigma) = integral_0^sigma (sigma - t)^(j-1) / (j-1)! w(t) dt`, a
+//! polynomial of degree `< N + j` whose values at the points are `S_j w` exactly (built
+//! through the Chebyshev coefficients, [`crate::cheb`]). The last point is `sigma = 1`, so
+//! the last row of `S_j` gives the span's end values.
+
+use crate::cheb;
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// Points, weights and integration matrices for `N` points and up to `d`-fold integrals.
+#[derive(Debug)]
+pub(crate) struct Grid {
+    /// Number of points `N`.
+    pub n: usize,
+    /// The points `sigma_i` in `[0, 1]`, ascending (`sigma_0 = 0`, `sigma_{N-1} = 1`).
+    pub sigma: Vec<f64>,
+    /// Clenshaw-Curtis weights on `[0, 1]`.
+    pub weights: Vec<f64>,
+    /// `ints[j - 1]` is `S_j` (row-major `N x N`), `j = 1..=d`.
+    pub ints: Vec<Vec<f64>>,
+    /// Values at the points to Chebyshev coefficients (row-major, coefficient `k` in row `k`).
+    pub to_coeffs: Vec<f64>,
+}
+
+impl Grid {
+    fn build(n: usize, d: usize) -> Grid {
+        let t = cheb::lobatto(n);
+        let to_coeffs = cheb::values_to_coeffs(n);
+        let sigma = t.iter().map(|t| 0.5 * (t + 1.0)).collect();
+        let weights = cheb::clenshaw_curtis(n).iter().map(|w| 0.5 * w).collect();
+        let mut ints = vec![vec![0.0; n * n]; d];
+        for c in 0..n {
+            let mut a: Vec<f64> = (0..n).map(|k| to_coeffs[k * n + c]).collect();
+            for s in ints.iter_mut() {
+                // integral in sigma = half the integral in t, zero at t = -1
+                a = cheb::integrate(&a).iter().map(|v| 0.5 * v).collect();
+                for (i, ti) in t.iter().enumerate() {
+                    s[i * n + c] = cheb::eval(&a, *ti);
+                }
+            }
+        }
+        Grid {
+            n,
+            sigma,
+            weights,
+            ints,
+            to_coeffs,
+        }
+    }
+
+    /// The grid of `n` points with integrals up to `d`-fold (built once per thread).
+    pub fn get(n: usize, d: usize) -> Rc<Grid> {
+        thread_local! {
+            static CACHE: RefCell<Vec<(usize, usize, Rc<Grid>)>> = const { RefCell::new(Vec::new()) };
+        }
+        CACHE.with(|c| {
+            let mut c = c.borrow_mut();
+            if let Some((_, _, g)) = c.iter().find(|(a, b, _)| *a == n && *b == d) {
+                return g.clone();
+            }
+            let g = Rc::new(Grid::build(n, d));
+            c.push((n, d, g.clone()));
+            g
+        })
+    }
+
+    /// `S_j` (`j >= 1`).
+    pub fn int(&self, j: usize) -> &[f64] {
+        &self.ints[j - 1]
+    }
+
+    /// The Chebyshev coefficients (in `t = 2 sigma - 1`) of the values `v` at the points.
+    pub fn coeffs(&self, v: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        (0..n)
+            .map(|k| (0..n).map(|j| self.to_coeffs[k * n + j] * v[j]).sum())
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn integrates_polynomials_exactly() {
+        let g = Grid::build(9, 4);
+        // w = sigma^3: J^j w = 3! sigma^(3+j) / (3+j)!
+        let w: Vec<f64> = g.sigma.iter().map(|s| s.powi(3)).collect();
+        let fact = |k: i32| (1..=k).map(f64::from).product::<f64>();
+        for j in 1..=4usize {
+            let s = g.int(j);
+            for i in 0..g.n {
+                let v: f64 = (0..g.n).map(|c| s[i * g.n + c] * w[c]).sum();
+                let exact = 6.0 * g.sigma[i].powi(3 + j as i32) / fact(3 + j as i32);
+                assert!((v - exact).abs() < 1e-15, "j {j} i {i}: {v} vs {exact}");
+            }
+        }
+        let area: f64 = g.weights.iter().zip(&w).map(|(a, b)| a * b).sum();
+        assert!((area - 0.25).abs() < 1e-15);
+    }
+}
