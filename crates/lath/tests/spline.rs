@@ -261,3 +261,67 @@ fn bad_input_is_an_input_error() {
     p.length = Some(1.0);
     assert_eq!(key(p), "length");
 }
+
+#[test]
+fn the_error_estimate_bounds_the_distance_to_a_finer_solution() {
+    for corners in [vec![], vec![0, 1, 7, 8]] {
+        let p = SplineProblem {
+            pins: GLYPH.to_vec(),
+            closed: true,
+            corners,
+            ..SplineProblem::default()
+        };
+        let s = run(&p);
+        let fine = solve(
+            &p,
+            &Params {
+                tolerance: 1e-14,
+                min_nodes: 40,
+                max_nodes: 90,
+                ..Params::default()
+            },
+        )
+        .unwrap();
+        // the estimate is relative to the mean chord
+        let ell = s.length / 15.0;
+        let est = s.report.error_estimate;
+        assert!(est <= 1e-10, "{est}");
+        let mut worst = 0.0f64;
+        for k in 0..=3000 {
+            let t = k as f64 / 3000.0;
+            let a = s.curve.eval(t * s.length).point;
+            let b = fine.curve.eval(t * fine.length).point;
+            worst = worst.max((a[0] - b[0]).hypot(a[1] - b[1]) / ell);
+        }
+        assert!(worst <= est, "true {worst:e} above the estimate {est:e}");
+        assert!((s.length - fine.length).abs() <= est * ell * 15.0);
+    }
+}
+
+#[test]
+fn a_steep_zigzag_needs_tension_and_gets_it() {
+    let zig = vec![
+        [0.0, 0.0],
+        [1.0, 1.0],
+        [2.0, 0.0],
+        [3.0, 1.0],
+        [4.0, 0.0],
+        [5.0, 1.0],
+    ];
+    // without tension the spline runs away into loops: refused, with the suggestion
+    match solve(&open(&zig), &Params::default()) {
+        Err(Error::Numerical { reason, .. }) => assert!(reason.contains("`tension`"), "{reason}"),
+        other => panic!("expected a refusal, got {other:?}"),
+    }
+    for tension in [10.0, 100.0] {
+        let p = SplineProblem {
+            tension,
+            ..open(&zig)
+        };
+        let s = run(&p);
+        assert!(pins_met(&p, &s) < 1e-10);
+        assert!((s.hamiltonian - tension).abs() < 1e-8 * tension);
+        // more tension: shorter, towards the polygon (7.07)
+        assert!(s.length > 50f64.sqrt() && s.length < 8.2, "{}", s.length);
+    }
+}

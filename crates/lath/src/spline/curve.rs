@@ -12,7 +12,8 @@ use crate::{cheb, Energy, PlaneCurve, PlaneState, N_DERIV};
 pub(crate) struct Piece {
     pub s0: f64,
     pub params: SpanParams,
-    r0: [f64; 2],
+    /// The scaled start point (the pin).
+    pub r0: [f64; 2],
     ints: Vec<Vec<f64>>,
     pos: [Vec<f64>; 2],
 }

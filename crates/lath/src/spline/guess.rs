@@ -2,6 +2,7 @@
 //! neighbours, span lengths from the arcs those tangents imply, no force.
 
 use super::problem::PinKind;
+use super::span::Dims;
 use std::f64::consts::PI;
 
 /// `v` reduced to `(-pi, pi]`.
@@ -125,5 +126,113 @@ pub(crate) fn smooth_curvature(
         let (sn, cs) = z[o].sin_cos();
         z[o + d] = axial * cs;
         z[o + d + 1] = axial * sn;
+    }
+}
+
+/// The start of a solve: span parameters `z`, the tangent angle at each span's start and end
+/// (on one continuous branch), and the turns of the tangent around a closed curve.
+pub(crate) struct Start {
+    pub z: Vec<f64>,
+    pub lam_starts: Vec<f64>,
+    pub lam_ends: Vec<f64>,
+    pub winding: f64,
+}
+
+/// The start for the scaled `pins`: tangents and curvatures from [`sides`], each span the arc
+/// those tangents imply, then [`smooth_curvature`] (order >= 1).
+pub(crate) fn start(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind], dims: Dims) -> Start {
+    let np = pins.len();
+    let m = if closed { np } else { np - 1 };
+    let (d, p) = (dims.d, dims.params());
+    let sides = sides(pins, closed, kinds);
+    let mut z = vec![0.0; m * p];
+    let mut lam_s = 0.0;
+    let mut lam_ends = Vec::with_capacity(m);
+    let mut lam_starts = Vec::with_capacity(m);
+    for j in 0..m {
+        let (a, b) = (pins[j], pins[(j + 1) % np]);
+        let phi = (b[1] - a[1]).atan2(b[0] - a[0]);
+        let chord = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let [(ts, ks), (te, ke)] = sides[j];
+        let als = wrap(ts - phi);
+        let ale = wrap(te - phi);
+        if j == 0 {
+            lam_s = phi + als;
+        } else {
+            lam_s += wrap(ts - sides[j - 1][1].0);
+        }
+        let delta = ale - als;
+        let l = if delta.abs() < 1e-8 {
+            chord
+        } else {
+            chord * (0.5 * delta) / (0.5 * delta).sin()
+        };
+        let o = j * p;
+        z[o] = lam_s;
+        if d > 1 {
+            z[o + 1] = ks;
+        }
+        if d > 2 {
+            z[o + 2] = (ke - ks) / l;
+        }
+        z[o + d + 2] = l;
+        lam_starts.push(lam_s);
+        lam_s += delta;
+        lam_ends.push(lam_s);
+    }
+    if d >= 4 {
+        smooth_curvature(&mut z, &sides, p, closed, |i| {
+            kinds[i].corner || (!closed && (i == 0 || i + 1 == np))
+        });
+    }
+    let winding = if closed {
+        let back = lam_ends[m - 1] + wrap(sides[0][0].0 - sides[m - 1][1].0);
+        ((back - lam_starts[0]) / (2.0 * PI)).round()
+    } else {
+        0.0
+    };
+    Start {
+        z,
+        lam_starts,
+        lam_ends,
+        winding,
+    }
+}
+
+/// Pins with a trivial spline, in the same order and spacing as `pins`: along the chord from the
+/// first to the last pin (open; the line), or on a circle about their centroid turning
+/// `winding` times (closed; the circle), at the polygon's arc-length fractions. The start of
+/// the homotopy `base + t (pins - base)`, `t` from 0 to 1.
+pub(crate) fn trivial_pins(pins: &[[f64; 2]], closed: bool, winding: f64) -> Vec<[f64; 2]> {
+    let np = pins.len();
+    let m = if closed { np } else { np - 1 };
+    let mut at = vec![0.0];
+    for j in 0..m {
+        let (a, b) = (pins[j], pins[(j + 1) % np]);
+        at.push(at[j] + (b[0] - a[0]).hypot(b[1] - a[1]));
+    }
+    let total = at[m];
+    if closed {
+        let c = pins
+            .iter()
+            .fold([0.0, 0.0], |s, q| [s[0] + q[0], s[1] + q[1]]);
+        let c = [c[0] / np as f64, c[1] / np as f64];
+        let r = total / (2.0 * PI * winding.abs().max(1.0));
+        let a0 = (pins[0][1] - c[1]).atan2(pins[0][0] - c[0]);
+        let turn = if winding < 0.0 { -1.0 } else { 1.0 };
+        (0..np)
+            .map(|i| {
+                let a = a0 + turn * 2.0 * PI * at[i] / total;
+                [c[0] + r * a.cos(), c[1] + r * a.sin()]
+            })
+            .collect()
+    } else {
+        let (a, b) = (pins[0], pins[np - 1]);
+        (0..np)
+            .map(|i| {
+                let f = at[i] / total;
+                [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])]
+            })
+            .collect()
     }
 }

@@ -41,6 +41,7 @@ pub use problem::SplineProblem;
 use crate::norms::{max_abs, norm};
 use crate::{Energy, Error, Report};
 use colloc::Grid;
+use problem::PinKind;
 use span::{Dims, Eval, SpanParams, SpanWork, MAX_AUG};
 use system::{interior, open_end, Cond, System};
 
@@ -117,8 +118,16 @@ fn fail(reason: String, iterations: usize, residual: f64) -> Error {
     }
 }
 
-const SUGGEST: &str = "without tension a spline can drift towards ever longer loops: \
-                       add `tension` (> 0) or give `length`";
+/// What to change when no loop-free spline was found.
+fn suggest(problem: &SplineProblem) -> &'static str {
+    if problem.length.is_some() {
+        "a shorter `length` (or none) may give one"
+    } else if problem.tension > 0.0 {
+        "more `tension` pulls the spline towards the polygon of the pins"
+    } else {
+        "without tension a spline can drift towards ever longer loops: add `tension` (> 0) or give `length`"
+    }
+}
 
 /// The unknowns of the spline: span parameters `z` (and `H`), collocation values `w`
 /// (`N` a span), and the spans evaluated at them.
@@ -187,6 +196,73 @@ struct Stop {
     min_iterations: usize,
 }
 
+/// The Newton runs of one solve: parameters, buffers, the iterations over all runs and the
+/// latest residual (for the report).
+struct Driver<'a> {
+    params: &'a Params,
+    ws: Workspace,
+    iterations: usize,
+    last: f64,
+}
+
+impl Driver<'_> {
+    fn newton(&mut self, sys: &System, grid: &Grid, x: &mut Iterate, stop: Stop) -> Option<f64> {
+        newton(
+            sys,
+            grid,
+            x,
+            &mut self.ws,
+            stop,
+            self.params,
+            &mut self.iterations,
+            &mut self.last,
+        )
+    }
+
+    /// The spline of `sys` by continuation from [`guess::trivial_pins`] (the line or the
+    /// circle, solved exactly by the start) to the pins, in steps that grow while Newton
+    /// converges and halve when it does not (free length only).
+    fn homotopy(
+        &mut self,
+        sys: &System,
+        grid: &Grid,
+        kinds: &[PinKind],
+        stop: Stop,
+    ) -> Option<Iterate> {
+        let base = guess::trivial_pins(&sys.pins, sys.closed, sys.winding);
+        let at = |t: f64| -> System {
+            let mut s = sys.clone();
+            for (q, (b, p)) in s.pins.iter_mut().zip(base.iter().zip(&sys.pins)) {
+                *q = [b[0] + t * (p[0] - b[0]), b[1] + t * (p[1] - b[1])];
+            }
+            s
+        };
+        let first = at(0.0);
+        let z = guess::start(&first.pins, sys.closed, kinds, sys.dims).z;
+        let mut x = Iterate::new(&first, grid, z, vec![0.0; sys.spans() * grid.n]);
+        self.newton(&first, grid, &mut x, stop)?;
+        let (mut t, mut step) = (0.0f64, 0.25f64);
+        while t < 1.0 {
+            let next = (t + step).min(1.0);
+            let s = at(next);
+            let mut trial = x.clone();
+            trial.update(&s, grid);
+            if self.newton(&s, grid, &mut trial, stop).is_some() {
+                x = trial;
+                t = next;
+                step *= 1.5;
+            } else {
+                step *= 0.5;
+                if step < 1.0 / 64.0 {
+                    return None;
+                }
+            }
+        }
+        x.update(sys, grid);
+        Some(x)
+    }
+}
+
 /// Damped Newton from `x` until `stop`; returns the final residual, or `None`.
 #[allow(clippy::too_many_arguments)]
 fn newton(
@@ -197,7 +273,7 @@ fn newton(
     stop: Stop,
     params: &Params,
     it: &mut usize,
-    best: &mut f64,
+    last: &mut f64,
 ) -> Option<f64> {
     let (p, n, m) = (sys.dims.params(), grid.n, sys.spans());
     let l_of = |z: &[f64], j: usize| z[j * p + sys.dims.d + 2];
@@ -210,7 +286,7 @@ fn newton(
     };
     for k in 0..=params.max_iterations {
         let res = max_abs(&x.residual);
-        *best = best.min(res);
+        *last = res;
         if res <= stop.target && k >= stop.min_iterations {
             ws.trial = Some(trial);
             return Some(res);
@@ -222,13 +298,25 @@ fn newton(
         for j in 0..m {
             let sp = sys.span(&x.z, j);
             let w = &x.w[j * n..(j + 1) * n];
-            ws.ends[j] = span::linearise(sys.dims, grid, &sp, w, &x.evals[j], &mut ws.spans[j])?;
+            let (ev, work, out) = (&x.evals[j], &mut ws.spans[j], &mut ws.ends[j]);
+            if !span::linearise(sys.dims, grid, &sp, w, ev, work, out) {
+                return None;
+            }
         }
         let r = sys.eval(&x.z, &ws.ends, Some(&mut ws.jac));
         ws.dz.clear();
         ws.dz.extend(r.iter().map(|v| -v));
         if !linear::solve(&mut ws.lu, &ws.jac, &mut ws.dz) {
             return None;
+        }
+        // at the round-off floor (large residual scales, e.g. strong tension): the step is
+        // below the last digits of the unknowns while the residual is near its target
+        if res <= (1e3 * stop.target).max(1e-11)
+            && k >= stop.min_iterations
+            && max_abs(&ws.dz) <= 1e-14 * (1.0 + max_abs(&x.z))
+        {
+            ws.trial = Some(trial);
+            return Some(res);
         }
         for j in 0..m {
             let dp = &ws.dz[j * p..(j + 1) * p];
@@ -356,54 +444,13 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
     }
 
     // initial guess
-    let sides = guess::sides(&pins, closed, &kinds);
     let p = dims.params();
-    let mut z = vec![0.0; m * p];
-    let mut lam_s = 0.0;
-    let mut lam_ends = Vec::with_capacity(m);
-    let mut lam_starts = Vec::with_capacity(m);
-    for j in 0..m {
-        let (a, b) = (pins[j], pins[(j + 1) % np]);
-        let phi = (b[1] - a[1]).atan2(b[0] - a[0]);
-        let [(ts, ks), (te, ke)] = sides[j];
-        let als = guess::wrap(ts - phi);
-        let ale = guess::wrap(te - phi);
-        if j == 0 {
-            lam_s = phi + als;
-        } else {
-            let prev_te = sides[j - 1][1].0;
-            lam_s += guess::wrap(ts - prev_te);
-        }
-        let delta = ale - als;
-        let l = if delta.abs() < 1e-8 {
-            scaled_chords[j]
-        } else {
-            scaled_chords[j] * (0.5 * delta) / (0.5 * delta).sin()
-        };
-        let o = j * p;
-        z[o] = lam_s;
-        if d > 1 {
-            z[o + 1] = ks;
-        }
-        if d > 2 {
-            z[o + 2] = (ke - ks) / l;
-        }
-        z[o + d + 2] = l;
-        lam_starts.push(lam_s);
-        lam_s += delta;
-        lam_ends.push(lam_s);
-    }
-    if d >= 4 {
-        guess::smooth_curvature(&mut z, &sides, p, closed, |i| {
-            kinds[i].corner || (!closed && (i == 0 || i + 1 == np))
-        });
-    }
-    let winding = if closed {
-        let back = lam_ends[m - 1] + guess::wrap(sides[0][0].0 - sides[m - 1][1].0);
-        ((back - lam_starts[0]) / (2.0 * std::f64::consts::PI)).round()
-    } else {
-        0.0
-    };
+    let guess::Start {
+        mut z,
+        lam_starts,
+        lam_ends,
+        winding,
+    } = guess::start(&pins, closed, &kinds, dims);
     // conditions per pin; prescribed angles to the branch of the guess
     let tau = 2.0 * std::f64::consts::PI;
     let near = |a: f64, r: f64| a + tau * ((r - a) / tau).round();
@@ -465,10 +512,13 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         length,
     };
     let mut grid = Grid::get(params.min_nodes, d);
-    let mut iterations = 0;
-    let mut best = f64::INFINITY;
     let zeros = |grid: &Grid| vec![0.0; m * grid.n];
-    let mut ws = Workspace::default();
+    let mut driver = Driver {
+        params,
+        ws: Workspace::default(),
+        iterations: 0,
+        last: f64::INFINITY,
+    };
     // the final residual, and the looser one of a coarse grid (its error is far larger),
     // reached after at least one step on the grid
     let exact = Stop {
@@ -480,6 +530,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         min_iterations: 1,
     };
     let mut w0 = None;
+    let mut free_length = None;
     if let Some(target) = sys.length {
         // continuation in the length from the free-length spline, where that one exists
         let mut free = sys.clone();
@@ -487,34 +538,17 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         free.h = Some(0.0);
         free.straight = straight_for(free.h);
         let mut x0 = Iterate::new(&free, &grid, z[..z.len() - 1].to_vec(), zeros(&grid));
-        let run = newton(
-            &free,
-            &grid,
-            &mut x0,
-            &mut ws,
-            exact,
-            params,
-            &mut iterations,
-            &mut best,
-        );
+        let run = driver.newton(&free, &grid, &mut x0, exact);
         if run.is_some() {
             let l0: f64 = (0..m).map(|j| x0.z[j * p + d + 2]).sum();
+            free_length = Some(l0 * ell);
             x0.z.push(0.0);
             let mut ok = true;
             let parts = 8;
             for k in 1..=parts {
                 sys.length = Some(l0 + (target - l0) * k as f64 / parts as f64);
                 x0 = Iterate::new(&sys, &grid, x0.z, x0.w);
-                let run = newton(
-                    &sys,
-                    &grid,
-                    &mut x0,
-                    &mut ws,
-                    exact,
-                    params,
-                    &mut iterations,
-                    &mut best,
-                );
+                let run = driver.newton(&sys, &grid, &mut x0, exact);
                 if run.is_none() {
                     ok = false;
                     break;
@@ -530,21 +564,39 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
     // nested grids: each level's solution starts the next; the differences between levels
     // estimate the error (module docs)
     let start = z.clone();
+    let not_found = |iterations: usize, residual: f64| {
+        match (problem.length, free_length) {
+        (Some(l), Some(l0)) => fail(
+            format!(
+                "no spline of length {l} through the pins was found near the free-length spline (length {l0:.6}): \
+                 a length closer to it may have one, or the extra length makes loops"
+            ),
+            iterations,
+            residual,
+        ),
+        (Some(l), None) => fail(
+            format!("no spline of length {l} through the pins was found near the natural start"),
+            iterations,
+            residual,
+        ),
+        _ => fail(
+            format!(
+                "no spline through the pins was found near the natural start; {}",
+                suggest(problem)
+            ),
+            iterations,
+            residual,
+        ),
+    }
+    };
     let w0 = w0.unwrap_or_else(|| zeros(&grid));
     let mut x = Iterate::new(&sys, &grid, z, w0);
     let mut previous: Option<Vec<f64>> = None;
     let mut last_diff: Option<f64> = None;
+    let mut tried_homotopy = false;
+    let mut continued = false;
     let (residual, est) = loop {
-        let outcome = newton(
-            &sys,
-            &grid,
-            &mut x,
-            &mut ws,
-            coarse,
-            params,
-            &mut iterations,
-            &mut best,
-        );
+        let outcome = driver.newton(&sys, &grid, &mut x, coarse);
         let finer = (grid.n + grid.n / 2).min(params.max_nodes);
         let est = match (outcome, &previous) {
             (Some(residual), Some(prev)) => {
@@ -557,34 +609,28 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
                     let polish = if residual <= exact.target {
                         Some(residual)
                     } else {
-                        newton(
-                            &sys,
-                            &grid,
-                            &mut x,
-                            &mut ws,
-                            exact,
-                            params,
-                            &mut iterations,
-                            &mut best,
-                        )
+                        driver.newton(&sys, &grid, &mut x, exact)
                     };
                     match polish {
                         Some(residual) => break (residual, est),
-                        None => {
-                            return Err(fail(
-                                format!(
-                                    "no spline through the pins was found near the natural start; {SUGGEST}"
-                                ),
-                                iterations,
-                                best,
-                            ))
-                        }
+                        None => return Err(not_found(driver.iterations, driver.last)),
                     }
                 }
                 last_diff = Some(diff);
                 est
             }
             (Some(_), None) => f64::INFINITY,
+            (None, None) if !tried_homotopy && sys.length.is_none() => {
+                // no convergence from the start: continue from the line or circle
+                tried_homotopy = true;
+                if let Some(h) = driver.homotopy(&sys, &grid, &kinds, coarse) {
+                    x = h;
+                    continued = true;
+                    continue;
+                }
+                x = Iterate::new(&sys, &grid, start.clone(), zeros(&grid));
+                continue;
+            }
             (None, _) if finer > grid.n => {
                 // a coarse grid that fails: start again on the next one
                 previous = None;
@@ -593,15 +639,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
                 x = Iterate::new(&sys, &grid, start.clone(), zeros(&grid));
                 continue;
             }
-            (None, _) => {
-                return Err(fail(
-                    format!(
-                        "no spline through the pins was found near the natural start; {SUGGEST}"
-                    ),
-                    iterations,
-                    best,
-                ))
-            }
+            (None, _) => return Err(not_found(driver.iterations, driver.last)),
         };
         if finer == grid.n {
             return Err(fail(
@@ -609,7 +647,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
                     "the spans need more than {} collocation points for tolerance {:e} (estimated error {est:.1e})",
                     params.max_nodes, params.tolerance
                 ),
-                iterations,
+                driver.iterations,
                 est,
             ));
         }
@@ -627,21 +665,23 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         if turn.abs() > std::f64::consts::PI {
             return Err(fail(
                 format!(
-                    "span {j} turns by {:.3} rad (more than pi): the spline loops; {SUGGEST}",
-                    turn
+                    "span {j} turns by {:.3} rad (more than pi): the spline loops; {}",
+                    turn,
+                    suggest(problem)
                 ),
-                iterations,
+                driver.iterations,
                 residual,
             ));
         }
         if sp.l > params.max_stretch * scaled_chords[j] {
             return Err(fail(
                 format!(
-                    "span {j} is {:.2} times its chord (more than {}): the spline runs into long loops; {SUGGEST}",
+                    "span {j} is {:.2} times its chord (more than {}): the spline runs into long loops; {}",
                     sp.l / scaled_chords[j],
-                    params.max_stretch
+                    params.max_stretch,
+                    suggest(problem)
                 ),
-                iterations,
+                driver.iterations,
                 residual,
             ));
         }
@@ -680,6 +720,12 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         pin_s.push(total);
     }
     let mut notes = Vec::new();
+    if continued {
+        notes.push(format!(
+            "reached by continuation from the {} through the pins' spacing",
+            if closed { "circle" } else { "line" }
+        ));
+    }
     if sys.straight.iter().any(|&b| b) {
         notes.push(
             "spans between two free sides (corners, free ends) are straight: without tension \
@@ -704,11 +750,61 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         length: total,
         report: Report {
             converged: true,
-            iterations,
+            iterations: driver.iterations,
             residual,
             error_estimate: est,
             nodes: grid.n,
             notes,
         },
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every span of a solved spline, marched from its start by the 8th order Runge-Kutta
+    /// steps of [`shoot`] (an independent discretisation), ends on the next pin.
+    #[test]
+    fn spans_marched_independently_end_on_the_next_pin() {
+        let glyph = [
+            [334.0, 117.0],
+            [305.0, 176.0],
+            [212.0, 142.0],
+            [159.0, 171.0],
+            [224.0, 237.0],
+            [347.0, 335.0],
+            [202.0, 467.0],
+            [81.0, 429.0],
+            [114.0, 368.0],
+            [201.0, 402.0],
+            [276.0, 369.0],
+            [218.0, 308.0],
+            [91.0, 211.0],
+            [124.0, 111.0],
+            [229.0, 82.0],
+        ];
+        for (corners, energy) in [
+            (vec![], Energy::DES),
+            (vec![0, 1, 7, 8], Energy::DES),
+            (vec![], Energy::Order(2)),
+        ] {
+            let p = SplineProblem {
+                pins: glyph.to_vec(),
+                closed: true,
+                corners,
+                energy,
+                ..SplineProblem::default()
+            };
+            let sol = solve(&p, &Params::default()).unwrap();
+            let c = &sol.curve;
+            let m = c.pieces.len();
+            for (j, piece) in c.pieces.iter().enumerate() {
+                let end = shoot::march(c.dims, &piece.params, piece.r0, 128, false);
+                let next = c.pieces[(j + 1) % m].r0;
+                let miss = (end[0] - next[0]).hypot(end[1] - next[1]);
+                assert!(miss < 1e-10, "{energy:?} span {j}: {miss:e}");
+            }
+        }
+    }
 }

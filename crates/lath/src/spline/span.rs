@@ -65,9 +65,20 @@ pub(crate) struct SpanParams {
     pub l: f64,
 }
 
-/// `1 / m!`.
+/// `1 / m!` for `m <= 2 MAX_ORDER + 3`.
+const INV_FACT: [f64; MAX_D + 2] = {
+    let mut t = [1.0; MAX_D + 2];
+    let mut m = 1;
+    while m < MAX_D + 2 {
+        t[m] = t[m - 1] / m as f64;
+        m += 1;
+    }
+    t
+};
+
+/// `1 / m!` (`m <= 2 MAX_ORDER + 3`).
 pub(crate) fn inv_fact(m: usize) -> f64 {
-    (1..=m).fold(1.0, |a, k| a / k as f64)
+    INV_FACT[m]
 }
 
 impl SpanParams {
@@ -110,6 +121,12 @@ pub(crate) struct Eval {
     pub res: Vec<f64>,
     /// End values (the first `d + 2` entries).
     pub end: [f64; MAX_STATE],
+}
+
+impl AsRef<[f64]> for Eval {
+    fn as_ref(&self) -> &[f64] {
+        &self.end
+    }
 }
 
 /// Evaluates the span with parameters `p` and collocation values `w` from the start `r0`.
@@ -160,12 +177,15 @@ pub(crate) struct SpanWork {
     pub x: Vec<f64>,
     /// `E_w` (row-major, `d + 2` rows of `N`).
     ew: Vec<f64>,
+    /// `(L sigma_i)^m / m!` (row-major, `N` rows of `d`).
+    pow: Vec<f64>,
 }
 
-/// The condensed linearisation of the span at `(p, w)` (evaluated in `ev`): returns the
-/// condensed end values `E - E_w A^(-1) R` with their sensitivities `E_p - E_w A^(-1) B` in
-/// the [`MAX_AUG`] layout (value `c` at `c`, sensitivity to `p_q` at `state (q + 1) + c`),
-/// leaving `A^(-1) [R | B]` in `work.x` for [`step_w`]. `None` if `A` is singular.
+/// The condensed linearisation of the span at `(p, w)` (evaluated in `ev`): writes the
+/// condensed end values `E - E_w A^(-1) R` with their sensitivities `E_p - E_w A^(-1) B` to
+/// `out` in the [`MAX_AUG`] layout (value `c` at `c`, sensitivity to `p_q` at
+/// `state (q + 1) + c`), leaving `A^(-1) [R | B]` in `work.x` for [`step_w`]. `false` if `A`
+/// is singular.
 pub(crate) fn linearise(
     dims: Dims,
     grid: &Grid,
@@ -173,7 +193,8 @@ pub(crate) fn linearise(
     w: &[f64],
     ev: &Eval,
     work: &mut SpanWork,
-) -> Option<[f64; MAX_AUG]> {
+    out: &mut [f64; MAX_AUG],
+) -> bool {
     let (n, d, np, ns) = (grid.n, dims.d, dims.params(), dims.state());
     let nc = 1 + np;
     let s = grid.int(d);
@@ -185,6 +206,8 @@ pub(crate) fn linearise(
     work.a.resize(n * n, 0.0);
     work.x.clear();
     work.x.resize(n * (1 + np), 0.0);
+    work.pow.clear();
+    work.pow.resize(n * d, 0.0);
     let x = &mut work.x;
     let mut dlam_dl = [0.0; 64];
     let mut dlam_dl_v = Vec::new();
@@ -207,7 +230,9 @@ pub(crate) fn linearise(
         let u = l * sig;
         let mut um = 1.0;
         for m in 0..d {
-            xr[1 + m] = -gp * um * inv_fact(m);
+            let t = um * INV_FACT[m];
+            work.pow[i * d + m] = t;
+            xr[1 + m] = -gp * t;
             um *= u;
         }
         let sg = dims.sign();
@@ -217,10 +242,10 @@ pub(crate) fn linearise(
         xr[3 + d] = -gp * dl[i];
     }
     if !dense_solve(&mut work.a, n, x, nc) {
-        return None;
+        return false;
     }
     // E_p and E_w
-    let mut out = [0.0; MAX_AUG];
+    out[..ns * (1 + np)].fill(0.0);
     out[..d + 2].copy_from_slice(&ev.end[..d + 2]);
     work.ew.clear();
     work.ew.resize((d + 2) * n, 0.0);
@@ -236,13 +261,10 @@ pub(crate) fn linearise(
             ew[j] -= l * ld * wsn * row[j];
             ew[n + j] += l * ld * wcs * row[j];
         }
-        let u = l * grid.sigma[i];
-        let mut um = 1.0;
         for m in 0..d {
-            let t = um * inv_fact(m);
+            let t = work.pow[i * d + m];
             out[ns * (1 + m)] -= l * wsn * t;
             out[ns * (1 + m) + 1] += l * wcs * t;
-            um *= u;
         }
         out[ns * (1 + d + 2)] -= l * wsn * dl[i];
         out[ns * (1 + d + 2) + 1] += l * wcs * dl[i];
@@ -275,7 +297,7 @@ pub(crate) fn linearise(
             out[ns * q + c] -= a;
         }
     }
-    Some(out)
+    true
 }
 
 /// The collocation update `dw = -A^(-1) (R + B dp)` after [`linearise`].
@@ -331,7 +353,15 @@ mod tests {
             if ev.res.iter().all(|r| r.abs() < 1e-15) {
                 break;
             }
-            linearise(dims, grid, p, &w, &ev, &mut work).unwrap();
+            assert!(linearise(
+                dims,
+                grid,
+                p,
+                &w,
+                &ev,
+                &mut work,
+                &mut [0.0; MAX_AUG]
+            ));
             step_w(n, dims.params(), &work, &[0.0; MAX_PARAMS], &mut dw);
             for (a, b) in w.iter_mut().zip(&dw) {
                 *a += b;
@@ -372,7 +402,8 @@ mod tests {
                 );
             }
             let mut work = SpanWork::default();
-            let lin = linearise(dims, &grid, &p, &w, &ev, &mut work).unwrap();
+            let mut lin = [0.0; MAX_AUG];
+            assert!(linearise(dims, &grid, &p, &w, &ev, &mut work, &mut lin));
             let ns = dims.state();
             for q in 0..dims.params() {
                 let h = 1e-6;

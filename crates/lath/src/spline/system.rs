@@ -7,7 +7,7 @@
 
 use super::linear::Matrix;
 use super::problem::PinKind;
-use super::span::{hamiltonian, Dims, SpanParams, MAX_AUG};
+use super::span::{hamiltonian, Dims, SpanParams};
 use std::f64::consts::PI;
 
 /// One scalar condition at a pin between the end values `left` of one span and the start
@@ -127,13 +127,14 @@ impl System {
         }
     }
 
-    /// Residuals, and with `jac` the Jacobian, from the spans' end values `ends`
-    /// (with their sensitivities to the span parameters when `jac` is asked for).
+    /// Residuals, and with `jac` the Jacobian, from the spans' end values `ends` (with their
+    /// sensitivities to the span parameters, in the layout of [`super::span::linearise`],
+    /// when `jac` is asked for).
     #[allow(clippy::needless_range_loop)]
-    pub fn eval(
+    pub fn eval<E: AsRef<[f64]>>(
         &self,
         z: &[f64],
-        ends: &[[f64; MAX_AUG]],
+        ends: &[E],
         mut jac: Option<&mut Matrix>,
     ) -> Vec<f64> {
         let dims = self.dims;
@@ -156,11 +157,11 @@ impl System {
             match c {
                 Cond::Cont(k) => {
                     let off = if k == 0 { shift } else { 0.0 };
-                    r.push(z[b * p + k] - (ends[a][2 + k] - off));
+                    r.push(z[b * p + k] - (ends[a].as_ref()[2 + k] - off));
                     if let Some(jm) = jac.as_deref_mut() {
                         jm[(row, b * p + k)] += 1.0;
                         for q in 0..p {
-                            jm[(row, a * p + q)] -= ends[a][ns * (q + 1) + 2 + k];
+                            jm[(row, a * p + q)] -= ends[a].as_ref()[ns * (q + 1) + 2 + k];
                         }
                     }
                 }
@@ -178,10 +179,10 @@ impl System {
                 }
                 Cond::Left(k, v) => {
                     let off = if k == 0 { shift } else { 0.0 };
-                    r.push(ends[a][2 + k] - off - v);
+                    r.push(ends[a].as_ref()[2 + k] - off - v);
                     if let Some(jm) = jac.as_deref_mut() {
                         for q in 0..p {
-                            jm[(row, a * p + q)] += ends[a][ns * (q + 1) + 2 + k];
+                            jm[(row, a * p + q)] += ends[a].as_ref()[ns * (q + 1) + 2 + k];
                         }
                     }
                 }
@@ -203,7 +204,7 @@ impl System {
             let pin = self.pins[(j + 1) % np];
             // end position and H: rows pushed via the same counter
             for c in 0..2 {
-                let v = ends[j][c] - pin[c];
+                let v = ends[j].as_ref()[c] - pin[c];
                 let rr = r.len();
                 r.push(v);
                 hrows.push((rr, j, c));
@@ -233,7 +234,7 @@ impl System {
             if c < 2 {
                 if let Some(jm) = jac.as_deref_mut() {
                     for q in 0..p {
-                        jm[(rr, j * p + q)] = ends[j][ns * (q + 1) + c];
+                        jm[(rr, j * p + q)] = ends[j].as_ref()[ns * (q + 1) + c];
                     }
                 }
             } else if self.straight[j] {
@@ -327,7 +328,7 @@ mod tests {
                     }
                 })
                 .collect();
-            let ends = |z: &[f64], sens: bool| -> Vec<[f64; MAX_AUG]> {
+            let ends = |z: &[f64], sens: bool| -> Vec<[f64; crate::spline::shoot::MAX_AUG]> {
                 (0..sys.spans())
                     .map(|j| march(dims, &sys.span(z, j), sys.pins[j], 6, sens))
                     .collect()
