@@ -39,7 +39,8 @@
 //! atomically; a progress bar is drawn on standard error only when it is a terminal.
 //!
 //! `lath plot` draws a result (a JSON output of `lath solve`/`lath march`, plane or 3D) or a
-//! problem file (solved or marched first, as `lath batch` decides): the curve (3D: plan,
+//! problem file (solved or marched first, as `lath batch` decides; a spline's pins are
+//! marked on the curve and at their arc lengths in the profiles): the curve (3D: plan,
 //! elevation and isometric views), with `--comb` its curvature comb, and the profiles of
 //! kappa, kappa', tau (3D) and the moment against arc length (`lath_io::plot`). SVG by default
 //! and on standard output without `-o`; PNG for `-o *.png`.
@@ -721,6 +722,15 @@ fn plot(args: &PlotArgs) -> anyhow::Result<ExitCode> {
                 ));
             }
             (output, true)
+        } else if let Some(input) = lath_io::parse_pins(&text, input_format) {
+            let input = input.map_err(|e| read_error(file, e))?;
+            let sol = lath::spline::solve(&input.problem, &input.params())
+                .map_err(|e| core_error(file, Method::Solve, e))?;
+            let output = lath_io::pins::output(&sol, None, input.samples);
+            if !output.is_finite() {
+                anyhow::bail!("{}: the result has non-finite numbers", file.display());
+            }
+            (AnyOutput::Plane(output), false)
         } else {
             let input = lath_io::parse_any(&text, input_format).map_err(|e| read_error(file, e))?;
             (compute(file, input)?, false)

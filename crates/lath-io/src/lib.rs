@@ -10,6 +10,9 @@
 //! - [`output`]: a solution as data ([`Output`], 3D [`SpaceOutput`], also of the finite
 //!   element solver: [`SpaceOutput::from_fem`]), written as JSON (the contract for other
 //!   tools) or CSV.
+//! - [`pins`]: spline problems through pins ([`parse_pins`], `lath::spline`);
+//!   [`pins_output`]: their outputs, every format through the pins (samples at each `pin_s`,
+//!   a CSV `pin` column, SVG fitted span by span with the pins drawn).
 //! - [`result_file`]: a JSON result read back ([`parse_output`], [`AnyOutput`]).
 //! - [`mod@sampling`]: uniform samples, or adaptive ones to a chord tolerance ([`Sampling`]),
 //!   for every sampled format.
@@ -56,6 +59,7 @@ mod error;
 pub mod figures;
 pub mod output;
 pub mod pins;
+pub mod pins_output;
 pub mod plot;
 pub mod problem;
 pub mod result_file;
@@ -76,8 +80,8 @@ pub use problem::{
 pub use result_file::{looks_like_output, parse_output, AnyOutput};
 pub use sampling::{check_chord_tolerance, Sampling, MAX_ADAPTIVE_VERTICES};
 pub use svg::{
-    check_accuracy, fit_curve, fit_curve_to, to_svg, to_svg_space, FitCurve, SvgOptions,
-    FIT_ACCURACY,
+    check_accuracy, fit_curve, fit_curve_through, fit_curve_to, to_svg, to_svg_space,
+    to_svg_through, FitCurve, SvgOptions, FIT_ACCURACY,
 };
 pub use write::{
     render, render_fem, render_fem_sampled, render_sampled, render_space, render_space_sampled,

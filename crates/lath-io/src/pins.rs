@@ -15,16 +15,14 @@
 //! ```
 //!
 //! A file is a spline problem when it has the key `pins`; the result is the plane output with
-//! `pin_s` (arc length at each pin) and `span_forces` (the constant force of each span).
+//! `pin_s` (arc length at each pin) and `span_forces` (the constant force of each span), its
+//! samples and drawings through the pins ([`crate::pins_output`]).
 
-use crate::output::{Method, Output};
 use crate::problem::{
     energy_by_name, InputFormat, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES,
 };
-use crate::write::{render_sampled, OutputFormat};
 use crate::Error;
-use crate::Sampling;
-use lath::spline::{Params, SplineProblem, SplineSolution};
+use lath::spline::{Params, SplineProblem};
 use serde_json::Value;
 
 /// A spline problem read from a file.
@@ -224,50 +222,12 @@ fn from_object(obj: &serde_json::Map<String, Value>) -> Result<PinsInput, Error>
     })
 }
 
-/// The plane output of a spline (sampled at `s`, or uniformly when `s` is `None`), with
-/// `pin_s` and `span_forces`.
-pub fn output(solution: &SplineSolution, s: Option<&[f64]>, samples: usize) -> Output {
-    let plane = solution.as_plane_solution();
-    let mut out = match s {
-        Some(s) => Output::at(&plane, Method::Solve, s),
-        None => Output::new(&plane, Method::Solve, samples),
-    };
-    out.pin_s = Some(solution.pin_s.clone());
-    out.span_forces = Some(solution.forces.clone());
-    out
-}
-
-/// Renders a spline as `lath solve` does a plane curve; JSON carries `pin_s` and
-/// `span_forces`, the other formats are those of a plane curve.
-pub fn render(
-    solution: &SplineSolution,
-    sampling: &Sampling,
-    format: OutputFormat,
-    comb: bool,
-) -> Result<String, Error> {
-    if format == OutputFormat::Json {
-        let s = sampling.plane_positions(&solution.curve)?;
-        let out = output(solution, Some(&s), sampling.samples);
-        if !out.is_finite() {
-            return Err(Error::Output(
-                "the result has non-finite numbers; nothing written".into(),
-            ));
-        }
-        Ok(out.to_json())
-    } else {
-        render_sampled(
-            &solution.as_plane_solution(),
-            Method::Solve,
-            sampling,
-            format,
-            comb,
-        )
-    }
-}
+pub use crate::pins_output::{output, render};
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::output::Output;
 
     fn key(text: &str, format: InputFormat) -> String {
         match parse_pins(text, format) {

@@ -91,6 +91,13 @@ pub fn fit_curve<C: PlaneCurve>(curve: &C) -> Result<BezPath, Error> {
 /// Fits cubic Beziers to `curve` as [`fit_curve`] does, to within `accuracy` times its length;
 /// an input error for `accuracy` unless it is positive and finite (see [`check_accuracy`]).
 pub fn fit_curve_to<C: PlaneCurve>(curve: &C, accuracy: f64) -> Result<BezPath, Error> {
+    let length = check_drawable(curve, accuracy)?;
+    Ok(fit_to_bezpath(&FitCurve::new(curve), accuracy * length))
+}
+
+/// The length of `curve` if it can be fitted to `accuracy`: the accuracy in range, the
+/// length and the points (257 samples) finite.
+fn check_drawable<C: PlaneCurve>(curve: &C, accuracy: f64) -> Result<f64, Error> {
     check_accuracy(accuracy)?;
     let length = curve.length();
     if !(length.is_finite() && length > 0.0) {
@@ -107,7 +114,89 @@ pub fn fit_curve_to<C: PlaneCurve>(curve: &C, accuracy: f64) -> Result<BezPath, 
             "cannot draw a curve with non-finite coordinates".into(),
         ));
     }
-    Ok(fit_to_bezpath(&FitCurve::new(curve), accuracy * length))
+    Ok(length)
+}
+
+/// One piece `[s0, s1]` of a curve as kurbo sees it: parameter `t` in `[0, 1]` is arc length
+/// `s0 + t (s1 - s0)`. At `t = 1` the tangent is taken just before `s1` (left-sided), so a
+/// piece ending at a corner ends along its own tangent, not the next piece's.
+struct PieceFit<'a, C> {
+    curve: &'a C,
+    s0: f64,
+    s1: f64,
+}
+
+impl<C: PlaneCurve> PieceFit<'_, C> {
+    fn point_tangent(&self, t: f64) -> (Point, Vec2) {
+        let h = self.s1 - self.s0;
+        let st = self.curve.eval(self.s0 + t * h);
+        let [tx, ty] = if t >= 1.0 {
+            // A relative step of 1e-10 changes the tangent by about kappa * 1e-10 * h.
+            self.curve.eval(self.s1 - 1e-10 * h).tangent()
+        } else {
+            st.tangent()
+        };
+        (Point::new(st.point[0], st.point[1]), Vec2::new(tx, ty))
+    }
+}
+
+impl<C: PlaneCurve> ParamCurveFit for PieceFit<'_, C> {
+    fn sample_pt_tangent(&self, t: f64, _sign: f64) -> CurveFitSample {
+        let (p, tangent) = self.point_tangent(t);
+        CurveFitSample { p, tangent }
+    }
+
+    fn sample_pt_deriv(&self, t: f64) -> (Point, Vec2) {
+        let (p, tangent) = self.point_tangent(t);
+        (p, tangent * (self.s1 - self.s0))
+    }
+
+    /// Within a piece (between pins) the curve is smooth.
+    fn break_cusp(&self, _range: std::ops::Range<f64>) -> Option<f64> {
+        None
+    }
+}
+
+/// Fits cubic Beziers to `curve` as [`fit_curve_to`] does, but piece by piece between the
+/// arc lengths `breaks` (pins, corners; those outside `(0, L)` are ignored), each piece to
+/// within `accuracy` times the whole length. The path is one subpath whose segment ends
+/// include the curve's point at every break exactly (`curve.eval(s).point`), so it passes
+/// through the pins whatever the accuracy, and at a corner each side keeps its own tangent.
+pub fn fit_curve_through<C: PlaneCurve>(
+    curve: &C,
+    breaks: &[f64],
+    accuracy: f64,
+) -> Result<BezPath, Error> {
+    let length = check_drawable(curve, accuracy)?;
+    let mut knots: Vec<f64> = breaks
+        .iter()
+        .copied()
+        .filter(|&s| s > 0.0 && s < length)
+        .collect();
+    if knots.is_empty() {
+        return Ok(fit_to_bezpath(&FitCurve::new(curve), accuracy * length));
+    }
+    knots.sort_by(f64::total_cmp);
+    knots.dedup();
+    knots.insert(0, 0.0);
+    knots.push(length);
+    let mut path = BezPath::new();
+    for w in knots.windows(2) {
+        let piece = PieceFit {
+            curve,
+            s0: w[0],
+            s1: w[1],
+        };
+        let fitted = fit_to_bezpath(&piece, accuracy * length);
+        for el in fitted.elements() {
+            match el {
+                // Each piece starts where the last ended (the same evaluation of the curve).
+                PathEl::MoveTo(_) if !path.elements().is_empty() => {}
+                el => path.push(*el),
+            }
+        }
+    }
+    Ok(path)
 }
 
 /// The smallest accuracy of the Bezier fit relative to the length: below it the fit would
@@ -168,7 +257,26 @@ impl Num {
 /// up (a `scale(1,-1)` group), so it looks as the mathematics says; the view box has a margin
 /// of 5% of the larger side, and the stroke width is relative to that side.
 pub fn to_svg<C: PlaneCurve>(curve: &C, options: &SvgOptions) -> Result<String, Error> {
-    let path = fit_curve_to(curve, options.accuracy)?;
+    to_svg_through(curve, &[], options)
+}
+
+/// Draws `curve` as [`to_svg`] does, with pins: the Beziers are fitted piece by piece between
+/// the arc lengths `pins` ([`fit_curve_through`]), so the path passes exactly through the
+/// curve's point at each, and each pin is drawn as a small filled circle (group `pins`, one
+/// `circle` per pin, in order, radius 1% of the drawing's larger side).
+pub fn to_svg_through<C: PlaneCurve>(
+    curve: &C,
+    pins: &[f64],
+    options: &SvgOptions,
+) -> Result<String, Error> {
+    let path = fit_curve_through(curve, pins, options.accuracy)?;
+    let pin_points: Vec<Point> = pins
+        .iter()
+        .map(|&s| {
+            let p = curve.eval(s).point;
+            Point::new(p[0], p[1])
+        })
+        .collect();
     let comb = |size0: f64| {
         let mut teeth = Vec::new();
         let states = curve.samples(options.comb_teeth.max(2));
@@ -192,6 +300,7 @@ pub fn to_svg<C: PlaneCurve>(curve: &C, options: &SvgOptions) -> Result<String, 
         &path,
         curve.length(),
         options.comb.then_some(&comb),
+        &pin_points,
         options,
     ))
 }
@@ -298,15 +407,22 @@ pub fn to_svg_space<C: SpaceCurve>(curve: &C, options: &SvgOptions) -> Result<St
         }
         teeth
     };
-    Ok(draw(&path, length, options.comb.then_some(&comb), options))
+    Ok(draw(
+        &path,
+        length,
+        options.comb.then_some(&comb),
+        &[],
+        options,
+    ))
 }
 
 /// Lays out and writes the SVG of a curve's `path` and, if `comb` is given, the comb whose
-/// teeth `(foot, tip)` it returns for a drawing of size `size0`.
+/// teeth `(foot, tip)` it returns for a drawing of size `size0`, and the `pins` as circles.
 fn draw(
     path: &BezPath,
     length: f64,
     comb: Option<&dyn Fn(f64) -> Vec<(Point, Point)>>,
+    pins: &[Point],
     options: &SvgOptions,
 ) -> String {
     let mut bbox = path.bounding_box();
@@ -373,6 +489,18 @@ fn draw(
         f.path(path),
         f.num(stroke)
     ));
+    if !pins.is_empty() {
+        svg.push_str("    <g id=\"pins\" fill=\"#2060d0\" stroke=\"none\">\n");
+        for p in pins {
+            svg.push_str(&format!(
+                "      <circle cx=\"{}\" cy=\"{}\" r=\"{}\"/>\n",
+                f.num(p.x),
+                f.num(p.y),
+                f.num(2.5 * stroke)
+            ));
+        }
+        svg.push_str("    </g>\n");
+    }
     svg.push_str("  </g>\n</svg>\n");
     svg
 }

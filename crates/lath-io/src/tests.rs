@@ -723,7 +723,7 @@ fn csv_round_trip() {
     }
 }
 
-fn svg_path<'a>(doc: &'a roxmltree::Document, id: &str) -> Option<&'a str> {
+pub(crate) fn svg_path<'a>(doc: &'a roxmltree::Document, id: &str) -> Option<&'a str> {
     doc.descendants()
         .find(|n| n.has_tag_name("path") && n.attribute("id") == Some(id))
         .and_then(|n| n.attribute("d"))
@@ -1527,7 +1527,7 @@ fn fem_output_has_the_space_keys_and_the_stretch() {
 // OBJ and DXF polylines, adaptive sampling.
 
 /// The vertices of an OBJ polyline, read back: every `v` line, and the `l` line's indices.
-fn read_obj(text: &str) -> Vec<[f64; 3]> {
+pub(crate) fn read_obj(text: &str) -> Vec<[f64; 3]> {
     let mut vertices = Vec::new();
     let mut line = None;
     for l in text.lines() {
@@ -1557,7 +1557,7 @@ fn read_obj(text: &str) -> Vec<[f64; 3]> {
 }
 
 /// The vertices of the one 3D polyline of a DXF file, read back by the `dxf` crate.
-fn read_dxf(text: &str) -> Vec<[f64; 3]> {
+pub(crate) fn read_dxf(text: &str) -> Vec<[f64; 3]> {
     let drawing = dxf::Drawing::load(&mut text.as_bytes()).expect("a readable DXF");
     assert_eq!(drawing.header.version, dxf::enums::AcadVersion::R12);
     let entities: Vec<&dxf::entities::Entity> = drawing.entities().collect();
@@ -1735,7 +1735,7 @@ fn adaptive_sampling_keeps_the_uniform_samples_and_its_limits() {
 
 /// The cubic segments `[p0, p1, p2, p3]` of the SVG path `id="curve"`, read with roxmltree and
 /// a plain parse of the path data (`M x,y` then `C x,y x,y x,y` ...; no other commands).
-fn svg_cubics(text: &str) -> Vec<[[f64; 2]; 4]> {
+pub(crate) fn svg_cubics(text: &str) -> Vec<[[f64; 2]; 4]> {
     let doc = roxmltree::Document::parse(text).expect("well-formed XML");
     let d = svg_path(&doc, "curve").expect("a curve path");
     let pt = |w: &str| -> [f64; 2] {
@@ -1771,7 +1771,11 @@ fn cubic_at(c: &[[f64; 2]; 4], t: f64) -> [f64; 2] {
 /// The largest distance from the points of the cubics (33 on each) to the curve `point(s)` on
 /// `[0, length]`: the nearest of 2001 samples, refined by golden-section search on `s` between
 /// its neighbours.
-fn cubics_deviation(cubics: &[[[f64; 2]; 4]], length: f64, point: impl Fn(f64) -> [f64; 2]) -> f64 {
+pub(crate) fn cubics_deviation(
+    cubics: &[[[f64; 2]; 4]],
+    length: f64,
+    point: impl Fn(f64) -> [f64; 2],
+) -> f64 {
     let n = 2000;
     let h = length / n as f64;
     let samples: Vec<[f64; 2]> = (0..=n).map(|i| point(i as f64 * h)).collect();

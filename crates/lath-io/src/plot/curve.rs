@@ -162,9 +162,10 @@ fn extent(points: impl Iterator<Item = [f64; 2]>) -> f64 {
 
 /// The figure of a plane result: the curve (equal scales; its start marked, inflections
 /// where `kappa` changes sign, and with `options.comb` the curvature comb), and the profiles
-/// of `kappa`, `kappa'` and the moment `M` against arc length. The title names the method and
-/// energy (and says NOT CONVERGED where the result did not meet its conditions); the caption
-/// gives the convergence report, energy, force and `M(0)`.
+/// of `kappa`, `kappa'` and the moment `M` against arc length. A spline's pins (`pin_s`) are
+/// marked on the curve and as vertical lines at their `s` in the profiles. The title names the
+/// method and energy (and says NOT CONVERGED where the result did not meet its conditions); the
+/// caption gives the convergence report, energy, force and `M(0)`.
 ///
 /// Fails on series of different lengths, fewer than 2 samples, or non-finite data (the
 /// report's residual and error estimate may be unknown: they are printed `n/a`).
@@ -243,14 +244,28 @@ pub fn curve_figure(out: &Output, options: PlotOptions) -> Result<Figure, PlotEr
             Color::ORANGE,
         ));
     }
-    let rate = profile(
+    let mut rate = profile(
         "curvature rate κ′",
         "κ′ = dκ/ds",
         &out.s,
         &out.curvature_rate,
         Color::BLUE,
     );
-    let moment = profile("moment M", "M", &out.s, &out.moment, Color::RED);
+    let mut moment = profile("moment M", "M", &out.s, &out.moment, Color::RED);
+    let pins = out.pin_s.as_deref().unwrap_or(&[]);
+    if !pins.is_empty() {
+        let points = pins.iter().map(|&s| point_at(out, s)).collect();
+        let mut markers = Markers::new(points, Color::PURPLE).with_label("pin");
+        markers.size = 4.0;
+        curve.markers.push(markers);
+        for (panel, values) in [
+            (&mut kappa, &out.curvature),
+            (&mut rate, &out.curvature_rate),
+            (&mut moment, &out.moment),
+        ] {
+            panel.segments.push(pin_lines(pins, values));
+        }
+    }
 
     let mut caption = vec![
         report_line(
@@ -268,6 +283,12 @@ pub fn curve_figure(out: &Output, options: PlotOptions) -> Result<Figure, PlotEr
             num(out.moment0)
         ),
     ];
+    if !pins.is_empty() {
+        caption.push(format!(
+            "{} pins (purple): on the curve, and vertical lines at their arc lengths s",
+            pins.len()
+        ));
+    }
     caption.extend(out.notes.iter().take(4).map(|n| format!("note: {n}")));
     Ok(Figure {
         title: Some(format!(
@@ -283,6 +304,32 @@ pub fn curve_figure(out: &Output, options: PlotOptions) -> Result<Figure, PlotEr
         columns: 2,
         panel_size: options.panel_size,
     })
+}
+
+/// The point of a plane result at arc length `s`: the sample's where one is at `s`, else
+/// interpolated linearly between the neighbouring samples (clamped to the ends).
+fn point_at(out: &Output, s: f64) -> [f64; 2] {
+    let n = out.s.len();
+    let j = out.s.partition_point(|&v| v < s);
+    if j >= n {
+        return out.point[n - 1];
+    }
+    if j == 0 || out.s[j] == s {
+        return out.point[j];
+    }
+    let (a, b) = (out.s[j - 1], out.s[j]);
+    lerp2(out.point[j - 1], out.point[j], (s - a) / (b - a))
+}
+
+/// Vertical lines at the arc lengths `pins` over the range of `values` (and zero).
+fn pin_lines(pins: &[f64], values: &[f64]) -> Segments {
+    let (lo, hi) = values
+        .iter()
+        .fold((0.0f64, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    Segments::new(
+        pins.iter().map(|&s| [[s, lo], [s, hi]]).collect(),
+        Color::PURPLE,
+    )
 }
 
 /// A warning for the title of a result that did not meet its conditions.

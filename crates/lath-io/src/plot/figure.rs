@@ -20,6 +20,8 @@ impl Color {
     pub const GREEN: Color = Color(0x2c, 0xa0, 0x2c);
     /// Orange.
     pub const ORANGE: Color = Color(0xff, 0x7f, 0x0e);
+    /// Purple, for pins.
+    pub const PURPLE: Color = Color(0x94, 0x67, 0xbd);
 }
 
 /// A polyline in a panel's data coordinates.
