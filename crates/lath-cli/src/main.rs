@@ -23,6 +23,10 @@
 //! format); with `--out-dir DIR` it also writes each line's curve to `DIR/line-N.FMT` (N the
 //! line number, `--format` default `json`).
 //!
+//! A problem with `pins` (`lath solve`, `lath batch`, `lath plot`) is a spline through them
+//! (`lath::spline`; `lath_io::pins`): its outputs pass through the pins (samples at every
+//! `pin_s`, a CSV `pin` column, the SVG fitted span by span with the pins drawn).
+//!
 //! `lath march` takes plane (2-vector) or spatial (3-vector) problems; a spatial curve's SVG
 //! is its plan view. `lath solve` takes plane problems (the spectral solver, `lath::solve`)
 //! and spatial ones (3-vectors; the torque as `[load] torque`): by default the spatial spectral

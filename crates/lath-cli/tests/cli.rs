@@ -901,6 +901,302 @@ fn numerical_failure_exits_1_and_prints_no_curve() {
 // ---------------------------------------------------------------------------------------------
 // 3D march (needs lath::space::march).
 
+// ---------------------------------------------------------------------------------------------
+// Splines through pins (needs lath::spline).
+
+/// The pins of examples/glyph.toml (libspiro's test glyph).
+const GLYPH: [[f64; 2]; 15] = [
+    [334.0, 117.0],
+    [305.0, 176.0],
+    [212.0, 142.0],
+    [159.0, 171.0],
+    [224.0, 237.0],
+    [347.0, 335.0],
+    [202.0, 467.0],
+    [81.0, 429.0],
+    [114.0, 368.0],
+    [201.0, 402.0],
+    [276.0, 369.0],
+    [218.0, 308.0],
+    [91.0, 211.0],
+    [124.0, 111.0],
+    [229.0, 82.0],
+];
+
+/// 1e-9 relative to the glyph's size.
+const GLYPH_TOL: f64 = 1e-9 * 467.0;
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// A spline result meets the pins: converged, `pin_s` one per pin, and the sample at each
+/// `pin_s` (there is one, exactly) within 1e-9 relative of the pin.
+#[track_caller]
+fn assert_meets_pins(out: &Value, pins: &[[f64; 2]]) {
+    assert_eq!(out["converged"], Value::Bool(true), "{out}");
+    let s: Vec<f64> = out["s"].as_array().unwrap().iter().map(f).collect();
+    let points: Vec<[f64; 2]> = out["point"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| [f(&p[0]), f(&p[1])])
+        .collect();
+    let pin_s: Vec<f64> = out["pin_s"].as_array().unwrap().iter().map(f).collect();
+    assert_eq!(pin_s.len(), pins.len());
+    assert!(pin_s.windows(2).all(|w| w[0] < w[1]), "{pin_s:?}");
+    for (j, (ps, pin)) in pin_s.iter().zip(pins).enumerate() {
+        let i = s
+            .iter()
+            .position(|v| v == ps)
+            .unwrap_or_else(|| panic!("no sample at pin_s[{j}] = {ps}"));
+        let d = dist(points[i], *pin);
+        assert!(
+            d <= GLYPH_TOL,
+            "pin {j}: {:?} is {d} from {pin:?}",
+            points[i]
+        );
+    }
+}
+
+/// examples/glyph.toml with extra lines, written to `dir`.
+fn glyph_file(dir: &Path, name: &str, extra: &str) -> PathBuf {
+    let text = std::fs::read_to_string(example("glyph.toml")).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, format!("{text}{extra}")).unwrap();
+    path
+}
+
+#[test]
+fn glyph_json_meets_the_pins_smooth_and_with_corners() {
+    let r = run([OsStr::new("solve"), example("glyph.toml").as_os_str()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_eq!(r.stderr, "");
+    let out = json(&r.stdout);
+    assert_meets_pins(&out, &GLYPH);
+    assert_eq!(out["span_forces"].as_array().unwrap().len(), 15);
+    // Closed: the curve ends back at pin 0.
+    assert!(dist(last_point(&out), GLYPH[0]) <= GLYPH_TOL);
+
+    let dir = tempfile::tempdir().unwrap();
+    let file = glyph_file(dir.path(), "corners.toml", "corners = [0, 1, 7, 8]\n");
+    let r = run([
+        OsStr::new("solve"),
+        file.as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let corners = json(&r.stdout);
+    assert_meets_pins(&corners, &GLYPH);
+    // The corners change the curve.
+    assert!((f(&corners["length"]) - f(&out["length"])).abs() > 1.0);
+}
+
+#[test]
+fn glyph_files_by_extension_pass_through_the_pins() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = glyph_file(dir.path(), "g.toml", "corners = [0, 1, 7, 8]\n");
+    // CSV: the pin column names each pin's row.
+    let csv = write_to(dir.path(), "solve", &file, "g.csv", &[]);
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("s,x,y,angle,curvature,curvature_rate,moment,pin")
+    );
+    let mut seen = [0; 15];
+    for line in lines {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells.len(), 8, "{line}");
+        if let Ok(j) = cells[7].parse::<usize>() {
+            let p = [cells[1].parse().unwrap(), cells[2].parse().unwrap()];
+            assert!(dist(p, GLYPH[j]) <= GLYPH_TOL, "{line}");
+            seen[j] += 1;
+        }
+    }
+    // Pin 0 starts and ends the closed curve.
+    let mut want = [1; 15];
+    want[0] = 2;
+    assert_eq!(seen, want);
+    // SVG: one circle per pin, at the pin; the path's segment ends include every pin.
+    let svg = write_to(dir.path(), "solve", &file, "g.svg", &["--comb"]);
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+    let circles: Vec<[f64; 2]> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("circle"))
+        .map(|n| {
+            let at = |k| n.attribute(k).unwrap().parse::<f64>().unwrap();
+            [at("cx"), at("cy")]
+        })
+        .collect();
+    assert_eq!(circles.len(), 15);
+    for (c, pin) in circles.iter().zip(&GLYPH) {
+        assert!(dist(*c, *pin) <= GLYPH_TOL);
+    }
+    assert!(doc.descendants().any(|n| n.attribute("id") == Some("comb")));
+    let d = doc
+        .descendants()
+        .find(|n| n.attribute("id") == Some("curve"))
+        .and_then(|n| n.attribute("d"))
+        .unwrap();
+    let ends: Vec<[f64; 2]> = d
+        .split_whitespace()
+        .filter(|w| w.starts_with('M') || w.starts_with('C') || w.contains(','))
+        .map(|w| {
+            let (x, y) = w.trim_start_matches(['M', 'C']).split_once(',').unwrap();
+            [x.parse().unwrap(), y.parse().unwrap()]
+        })
+        .collect();
+    for pin in &GLYPH {
+        assert!(ends.iter().any(|p| dist(*p, *pin) <= GLYPH_TOL), "{pin:?}");
+    }
+    // OBJ and DXF: the polyline has a vertex at each pin.
+    let obj = write_to(dir.path(), "solve", &file, "g.obj", &[]);
+    let (vertices, _) = obj_vertices(&obj);
+    for pin in &GLYPH {
+        assert!(vertices
+            .iter()
+            .any(|v| dist([v[0], v[1]], *pin) <= GLYPH_TOL));
+    }
+    let dxf = write_to(dir.path(), "solve", &file, "g.dxf", &[]);
+    let drawing = dxf::Drawing::load(&mut dxf.as_bytes()).expect("a readable DXF");
+    let entity = drawing.entities().next().unwrap();
+    let dxf::entities::EntityType::Polyline(poly) = &entity.specific else {
+        panic!("not a POLYLINE");
+    };
+    let vertices: Vec<[f64; 2]> = poly
+        .vertices()
+        .map(|v| [v.location.x, v.location.y])
+        .collect();
+    for pin in &GLYPH {
+        assert!(vertices.iter().any(|v| dist(*v, *pin) <= GLYPH_TOL));
+    }
+}
+
+/// Bad pins files: (contents, what the message says after the file name).
+const BAD_PINS: &[(&str, &str)] = &[
+    ("pins = [[0, 0]]\n", "pins: at least two pins are needed"),
+    ("pins = []\n", "pins: at least two pins are needed"),
+    (
+        "pins = [[0, 0], [1, 1], [1, 1], [2, 0]]\n",
+        "pins: pins 1 and 2 coincide",
+    ),
+    (
+        "pins = [[0, 0], [1, 1], [2, 0]]\ncorners = [3]\n",
+        "corners: pin index 3 is out of range",
+    ),
+    (
+        "pins = [[0, 0], [1, 1], [2, 0]]\ncorners = [0]\n",
+        "corners: pin 0 is an end of the open curve",
+    ),
+    (
+        "pins = [[0, 0], [1, 1, 0], [2, 0]]\n",
+        "pins: mixed dimensions",
+    ),
+    ("pins = [[0, 0], [1, 1]]\ncorners = [0.5]\n", "corners: "),
+    (
+        "pins = [[0, 0], [1, 1]]\nwobble = 1\n",
+        "wobble: unknown key",
+    ),
+    ("pins = [[0, 0], [1, 1]]\ntension = -1\n", "tension: "),
+];
+
+#[test]
+fn bad_pins_exit_2_naming_the_key_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    for (i, (text, prefix)) in BAD_PINS.iter().enumerate() {
+        let file = dir.path().join(format!("bad{i}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let name = file.display().to_string();
+        assert_bad_input(&run(["solve", name.as_str()]), &name, prefix);
+        let out_dir = tempfile::tempdir().unwrap();
+        for ext in ["json", "csv", "svg", "obj", "dxf"] {
+            let out = out_dir.path().join(format!("out.{ext}"));
+            let r = run([
+                OsStr::new("solve"),
+                file.as_os_str(),
+                "-o".as_ref(),
+                out.as_os_str(),
+            ]);
+            assert_bad_input(&r, &name, prefix);
+        }
+        assert!(entries(out_dir.path()).is_empty(), "case {i}: {text:?}");
+        // `lath plot` of the same file: the same message, no image.
+        let png = out_dir.path().join("plot.png");
+        let r = run([
+            OsStr::new("plot"),
+            file.as_os_str(),
+            "-o".as_ref(),
+            png.as_os_str(),
+        ]);
+        assert_bad_input(&r, &name, prefix);
+        assert!(entries(out_dir.path()).is_empty());
+    }
+}
+
+#[test]
+fn batch_of_pins_keeps_the_good_lines_around_a_bad_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let glyph = r#"{"pins": [[334, 117], [305, 176], [212, 142], [159, 171], [224, 237], [347, 335], [202, 467], [81, 429], [114, 368], [201, 402], [276, 369], [218, 308], [91, 211], [124, 111], [229, 82]], "closed": true, "samples": 5"#;
+    let lines = [
+        format!("{glyph}}}"),
+        r#"{"pins": [[0, 0], [1, 1], [2, 0]], "corners": [7]}"#.to_string(),
+        format!("{glyph}, \"corners\": [0, 1, 7, 8]}}"),
+    ];
+    let file = dir.path().join("pins.jsonl");
+    std::fs::write(&file, lines.join("\n") + "\n").unwrap();
+    let out_dir = dir.path().join("curves");
+    let r = run([
+        OsStr::new("batch"),
+        file.as_os_str(),
+        "--out-dir".as_ref(),
+        out_dir.as_os_str(),
+        "--format".as_ref(),
+        "svg".as_ref(),
+    ]);
+    assert_eq!(r.code, 1, "a line failed: {}", r.stderr);
+    assert_clean_stderr(&r);
+    let results: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(results.len(), 3, "{}", r.stdout);
+    assert_meets_pins(&results[0], &GLYPH);
+    assert_eq!(results[1]["line"], 2);
+    let error = results[1]["error"].as_str().unwrap();
+    assert!(
+        error.starts_with("corners: pin index 7 is out of range"),
+        "{error}"
+    );
+    assert_meets_pins(&results[2], &GLYPH);
+    assert_ne!(results[0]["length"], results[2]["length"]);
+    // The curves of the good lines only.
+    assert_eq!(entries(&out_dir), ["line-1.svg", "line-3.svg"]);
+}
+
+#[test]
+fn plot_of_a_glyph_marks_its_pins() {
+    let purple = "#9467BD";
+    // From the problem file.
+    let r = run([OsStr::new("plot"), example("glyph.toml").as_os_str()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    roxmltree::Document::parse(&r.stdout).expect("well-formed SVG");
+    assert!(r.stdout.to_ascii_uppercase().contains(purple));
+    // From a result file.
+    let dir = tempfile::tempdir().unwrap();
+    let result = write_to(dir.path(), "solve", &example("glyph.toml"), "g.json", &[]);
+    assert_meets_pins(&json(&result), &GLYPH);
+    let png = dir.path().join("g.png");
+    let r = run([
+        OsStr::new("plot"),
+        dir.path().join("g.json").as_os_str(),
+        "-o".as_ref(),
+        png.as_os_str(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    let r = run([OsStr::new("plot"), dir.path().join("g.json").as_os_str()]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.to_ascii_uppercase().contains(purple));
+}
+
 const R6_END: [f64; 3] = [0.28111919, 0.80339854, 0.21063946];
 
 fn last3(out: &Value, key: &str) -> [f64; 3] {
