@@ -23,6 +23,10 @@
 //! format); with `--out-dir DIR` it also writes each line's curve to `DIR/line-N.FMT` (N the
 //! line number, `--format` default `json`).
 //!
+//! A problem with `pins` (`lath solve`, `lath batch`, `lath plot`) is a spline through them
+//! (`lath::spline`; `lath_io::pins`): its outputs pass through the pins (samples at every
+//! `pin_s`, a CSV `pin` column, the SVG fitted span by span with the pins drawn).
+//!
 //! `lath march` takes plane (2-vector) or spatial (3-vector) problems; a spatial curve's SVG
 //! is its plan view. `lath solve` takes plane problems (the spectral solver, `lath::solve`)
 //! and spatial ones (3-vectors; the torque as `[load] torque`): by default the spatial spectral
@@ -39,7 +43,8 @@
 //! atomically; a progress bar is drawn on standard error only when it is a terminal.
 //!
 //! `lath plot` draws a result (a JSON output of `lath solve`/`lath march`, plane or 3D) or a
-//! problem file (solved or marched first, as `lath batch` decides): the curve (3D: plan,
+//! problem file (solved or marched first, as `lath batch` decides; a spline's pins are
+//! marked on the curve and at their arc lengths in the profiles): the curve (3D: plan,
 //! elevation and isometric views), with `--comb` its curvature comb, and the profiles of
 //! kappa, kappa', tau (3D) and the moment against arc length (`lath_io::plot`). SVG by default
 //! and on standard output without `-o`; PNG for `-o *.png`.
@@ -721,6 +726,15 @@ fn plot(args: &PlotArgs) -> anyhow::Result<ExitCode> {
                 ));
             }
             (output, true)
+        } else if let Some(input) = lath_io::parse_pins(&text, input_format) {
+            let input = input.map_err(|e| read_error(file, e))?;
+            let sol = lath::spline::solve(&input.problem, &input.params())
+                .map_err(|e| core_error(file, Method::Solve, e))?;
+            let output = lath_io::pins::output(&sol, None, input.samples);
+            if !output.is_finite() {
+                anyhow::bail!("{}: the result has non-finite numbers", file.display());
+            }
+            (AnyOutput::Plane(output), false)
         } else {
             let input = lath_io::parse_any(&text, input_format).map_err(|e| read_error(file, e))?;
             (compute(file, input)?, false)
