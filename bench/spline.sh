@@ -12,7 +12,7 @@
 # converged, 15 pin_s, a sample at each pin_s exactly and within PIN_TOL (relative to the
 # pins' extent, 385) of its pin; and, from a solve of the same problem in the checker (the
 # result must be the same curve to 1e-12), every span's end within PIN_TOL of the next pin.
-# It prints the largest misses, the iterations and the steps per span.
+# It prints the largest misses, the iterations and the collocation points per span.
 #
 # Environment: K (default 2000) copies per file; RUNS (default 5); THREADS (default 1, the
 # rayon pool of `lath batch`: 1 gives the time of one solve on one core, as libspiro's

@@ -198,7 +198,7 @@ fn main() -> ExitCode {
     println!(
         "pins met in {} results: largest miss {:.1e} at the pins' samples, {:.1e} at the span \
          ends (relative to the pins' extent; <= {tol:e}); same curve as solved here to {:.1e}; \
-         iterations {}, steps per span {}",
+         iterations {}, collocation points per span {}",
         results.len(),
         worst.at_pins,
         worst.span_ends,
