@@ -14,16 +14,32 @@
 //! a prescribed curvature `lambda^(2n) = 0`. A corner has the conditions of two free ends.
 //!
 //! Numerics: each span is a Chebyshev collocation polynomial in integral form
-//! ([`mod@span`]): its unknowns are `lambda^(2n+2)` at `N` Lobatto points and the `2n + 5` span
+//! (the `span` module): its unknowns are `lambda^(2n+2)` at `N` Lobatto points and the `2n + 5` span
 //! parameters `(lambda^(0..2n+1)(start), F_j, L_j)`. Damped Newton on the whole spline
 //! eliminates each span's collocation block first, leaving the block bidiagonal (cyclic when
-//! closed) system of the span parameters, solved by a zero-skipping LU. The grid grows by half
-//! until the spans' Chebyshev tails are below a tenth of the tolerance. The start: the circle
-//! through each pin and its neighbours gives the tangents and curvatures, the arcs the
-//! lengths, `F = 0`.
+//! closed) system of the span parameters, solved by a sparse LU with threshold pivoting.
+//!
+//! Nested grids: Newton runs on `N = 8` points a span ([`Params::min_nodes`]), then on
+//! `N = 12, 18, 27, ...`, each grid started from the last one's solution (usually one or two
+//! steps); a coarse grid stops at residual `1e-5`. The difference `D_k` between the solutions
+//! on grids `k - 1` and `k` (the displacement their span parameters imply, scaled by the mean
+//! chord) bounds the error of grid `k - 1`; with geometric convergence the error of grid `k` is
+//! about `D_k^2 / D_(k-1)` (taken only when `D_k <= D_(k-1) / 10`, else `D_k` itself). The
+//! solve stops on the first grid whose estimate is within [`Params::tolerance`], polished to
+//! the full residual target; the report's `error_estimate` is that estimate and `nodes` the
+//! grid.
+//!
+//! The start: the circle through each pin and its neighbours gives the tangents and
+//! curvatures, the arcs the lengths; `kappa'` from the parabola through neighbouring
+//! curvatures, `kappa''` from the cubic between them, the force along the tangent so that
+//! `H = 0`. When Newton fails from there, the pins are moved in steps from the line
+//! (open) or the circle (closed) through their spacing, where the start is exact, to their
+//! places (a note says so). A given length is reached by continuation from the free-length
+//! spline.
+//!
 //! The solve refuses (no curve) when Newton fails or a span turns by more than `pi` or grows
 //! longer than [`Params::max_stretch`] times its chord (without tension a DES spline can drift
-//! towards ever longer loops): add `tension` or fix `length`.
+//! towards ever longer loops), saying what the problem lacks (`tension`, a shorter `length`).
 
 mod colloc;
 mod curve;
@@ -48,7 +64,8 @@ use system::{interior, open_end, Cond, System};
 /// Parameters of [`solve`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
-    /// Target accuracy of positions relative to the mean chord (default `1e-10`).
+    /// Target accuracy of positions relative to the mean chord (default `1e-10`): the error
+    /// estimate must be within it, and the residual of the conditions within `1e-3` of it.
     pub tolerance: f64,
     /// Collocation points per span on the first grid (default 8).
     pub min_nodes: usize,
