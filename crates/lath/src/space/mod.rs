@@ -10,6 +10,7 @@ pub use glam::DVec3;
 
 pub mod march;
 pub mod solve;
+pub mod spline;
 
 pub use march::{invariants, march, SpaceMarchCurve, SpaceMarchProblem};
 pub use solve::solve;

@@ -25,7 +25,7 @@
 
 mod curve;
 mod guess;
-mod linear;
+pub(crate) mod linear;
 mod problem;
 mod span;
 mod system;

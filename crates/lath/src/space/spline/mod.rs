@@ -1,0 +1,562 @@
+//! Spatial splines through pins: curves in space that pass through given points in order and
+//! are stationary for the strain energy (plus `tension * length`) under those conditions; the
+//! spatial part of issue #5, the counterpart of the plane [`crate::spline`].
+//!
+//! # Mathematics
+//!
+//! Each pin is a frictionless sliding ring: its reaction is a point force perpendicular to the
+//! tangent, so between pins each span is an equilibrium with its own constant force `F_j`
+//! (SPEC §1, §3). In the natural frame `T, M1, M2` with natural curvature `k = (k1, k2)`
+//! (SPEC §2) the order-`n` energy is `beta/2 integral |k^(n)|^2 ds`; on a span
+//!
+//! ```text
+//! M.M2 = (-1)^n beta k1^(2n),  M.M1 = -(-1)^n beta k2^(2n),   M' = -T x F,
+//! (DES: beta k1'' = -M.M2, beta k2'' = M.M1)
+//! ```
+//!
+//! and the torque vanishes, `C = M.T + (-1)^n beta W_n = mu = 0` (SPEC §3: no torque in a pure
+//! energy minimisation; DES `M.T = beta (k1 k2' - k2 k1')`). At a smooth pin the frame and
+//! `k, ..., k^(2n)` are continuous (the moment is continuous at a point force) and `k^(2n+1)`
+//! jumps (DES: `k, k', k''` continuous, `k'''` jumps). `H = beta (sum_j (-1)^(n-j) k^(j).k^(2n-j)
+//! - |k^(n)|^2/2) + F.T` is the negative derivative of a span's minimum energy with respect to
+//! its length: a free length gives `H = tension` on every span, a given length one common
+//! unknown `H` with `sum L_j = length`. Free open ends take the natural conditions
+//! `k^(n..2n) = 0` (DES: `k' = k'' = 0`, SPEC §4); a prescribed tangent replaces the moment
+//! condition `k^(2n) = 0`, a prescribed curvature vector (only together with a tangent) the
+//! condition `k^(2n-1) = 0`. A corner has the conditions of two free ends. Around a closed
+//! curve the natural frame comes back turned about `T` by the holonomy angle, an unknown.
+//!
+//! # Numerics
+//!
+//! Multiple shooting as in the plane: each span is marched from its start frame and
+//! curvature derivatives with force `F_j` over length `L_j` by a fixed number of 8th order
+//! Dormand-Prince steps, its derivatives by forward-mode dual numbers ([`span`](self) docs).
+//! The `4n + 9` unknowns a span (DES: 13: frame rotation 3, `k, k', k''` 6, `F` 3, `L` 1)
+//! and as many conditions (end position 3, `H` 1, continuity 9) form a block bidiagonal
+//! (cyclic when closed) system solved by damped Newton with the zero-skipping LU of the plane
+//! spline; the frame rotations are re-based after every step, and the rotation of the frame
+//! about `T` at pin 0 and after each corner is fixed (gauge). The step count doubles until two
+//! step counts agree to the tolerance.
+//!
+//! The start is the plane spline ([`crate::spline::solve`]) of the problem projected on the
+//! pins' best-fit plane, lifted into space. Coplanar data (pins, tangents and curvature
+//! vectors in one plane to `1e-12` relative) need nothing more: by the mirror symmetry of the
+//! plane the plane spline is the spatial one. Otherwise a continuation moves the pins (and the
+//! prescribed directions) from their projections to their places in steps that halve when
+//! Newton fails. The solve refuses (no curve) when that fails, when a span turns by more than
+//! `pi` or grows longer than [`Params::max_stretch`] times its chord (without tension a DES
+//! spline can drift towards ever longer loops): add `tension` or fix `length`. DES spans
+//! between two free sides (corners, free ends) without tension are straight in the plane
+//! solver; in space they are only available for coplanar data.
+
+mod curve;
+mod dual;
+mod problem;
+mod span;
+mod start;
+mod system;
+
+pub use curve::SpaceSplineCurve;
+pub use problem::SpaceSplineProblem;
+
+use crate::norms::max_abs;
+use crate::space::DVec3;
+use crate::spline::linear;
+use crate::{Energy, Error, Report};
+use problem::PinKind;
+use span::{march, Dims, SpanParams, KS};
+use system::{Iterate, System};
+
+/// Parameters of [`solve`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// Target accuracy of positions relative to the mean chord (default `1e-10`).
+    pub tolerance: f64,
+    /// Integration steps per span to start with (default 4).
+    pub min_steps: usize,
+    /// Most integration steps per span (default 256).
+    pub max_steps: usize,
+    /// Most Newton iterations per solve (default 60).
+    pub max_iterations: usize,
+    /// Refuse a span longer than this many times its chord (default 4).
+    pub max_stretch: f64,
+    /// Smallest continuation step from the projected pins to the pins (default `1/256`).
+    pub min_continuation_step: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            tolerance: 1e-10,
+            min_steps: 4,
+            max_steps: 256,
+            max_iterations: 60,
+            max_stretch: 4.0,
+            min_continuation_step: 1.0 / 256.0,
+        }
+    }
+}
+
+/// A solved spatial spline.
+#[derive(Clone, Debug)]
+pub struct SpaceSplineSolution {
+    /// The curve.
+    pub curve: SpaceSplineCurve,
+    /// Arc length at each pin (closed: pin 0 at 0; the curve ends back at pin 0 at `length`).
+    pub pin_s: Vec<f64>,
+    /// The constant internal force of each span (span `j` from pin `j` to pin `j + 1`).
+    pub forces: Vec<DVec3>,
+    /// The conserved `H` (common to all spans).
+    pub hamiltonian: f64,
+    /// The holonomy of a closed curve: the angle (radians) by which the natural frame comes
+    /// back turned about the tangent at pin 0 (0 for an open curve).
+    pub holonomy: f64,
+    /// Energy measure.
+    pub energy_kind: Energy,
+    /// Bending stiffness `beta`.
+    pub stiffness: f64,
+    /// The strain energy `beta/2 * integral(density) ds` (without the tension term).
+    pub energy: f64,
+    /// Total length.
+    pub length: f64,
+    /// Diagnostics (`nodes`: integration steps per span).
+    pub report: Report,
+}
+
+fn fail(reason: String, iterations: usize, residual: f64) -> Error {
+    Error::Numerical {
+        reason,
+        iterations,
+        residual,
+    }
+}
+
+const SUGGEST: &str = "without tension a spline can drift towards ever longer loops: \
+                       add `tension` (> 0) or give `length`";
+
+/// Damped Newton from `it`; returns the final residual, or `None`.
+fn newton(
+    sys: &System,
+    it: &mut Iterate,
+    chords: &[f64],
+    params: &Params,
+    iters: &mut usize,
+    best: &mut f64,
+) -> Option<f64> {
+    let nu = sys.unknowns();
+    let (p, pl) = (sys.dims.params(), sys.dims.pl());
+    let m = sys.spans();
+    let mut jac = Vec::new();
+    sys.fold(it);
+    let mut r = sys.eval(it, Some(&mut jac));
+    let target = 1e-3 * params.tolerance;
+    let mut norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+    for _ in 0..params.max_iterations {
+        let res = max_abs(&r);
+        *best = best.min(res);
+        if res <= target {
+            return Some(res);
+        }
+        *iters += 1;
+        let mut dz: Vec<f64> = r.iter().map(|v| -v).collect();
+        if !linear::solve(&mut jac, &mut dz, nu) {
+            return None;
+        }
+        let mut t = 1.0;
+        loop {
+            let trial = Iterate {
+                z: it.z.iter().zip(&dz).map(|(a, b)| a + t * b).collect(),
+                frames: it.frames.clone(),
+            };
+            if (0..m).all(|j| trial.z[j * p + pl] > 0.0) {
+                let rt = sys.eval(&trial, None);
+                let nt = rt.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if nt.is_finite() && (nt < norm || t < 1e-3) {
+                    *it = trial;
+                    break;
+                }
+            }
+            t *= 0.5;
+            if t < 1e-4 {
+                // rounding floor near the target
+                return (res <= 0.1 * params.tolerance).then_some(res);
+            }
+        }
+        sys.fold(it);
+        r = sys.eval(it, Some(&mut jac));
+        norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if !norm.is_finite() {
+            return None;
+        }
+        if (0..m).any(|j| it.z[j * p + pl] > 4.0 * params.max_stretch * chords[j]) {
+            return None;
+        }
+    }
+    let res = max_abs(&r);
+    *best = best.min(res);
+    (res <= target).then_some(res)
+}
+
+/// Solves a spatial spline problem ([`SpaceSplineProblem`]): the curve through the pins in
+/// order that is stationary for the energy plus `tension * length`, the pins sliding (module
+/// docs).
+///
+/// Returns [`Error::Input`] for a bad problem and [`Error::Numerical`] (with a suggestion)
+/// when no such curve was found near the start; never a curve that misses the pins.
+pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplineSolution, Error> {
+    let kinds = problem.check()?;
+    if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
+        return Err(Error::input(
+            "tolerance",
+            format!("must lie in (0, 1), got {}", params.tolerance),
+        ));
+    }
+    let n = problem.energy.order();
+    let dims = Dims { n };
+    let np = problem.pins.len();
+    let closed = problem.closed;
+    let m = problem.spans();
+    let beta = problem.stiffness;
+    let chords: Vec<f64> = (0..m).map(|j| problem.chord(j)).collect();
+    let ell = chords.iter().sum::<f64>() / m as f64;
+    let origin = problem.pins[0];
+    let scaled = |p: DVec3| (p - origin) / ell;
+    let sc_chords: Vec<f64> = chords.iter().map(|c| c / ell).collect();
+    let scaled_kinds: Vec<PinKind> = kinds
+        .iter()
+        .map(|k| PinKind {
+            curvature: k.curvature.map(|c| c * ell),
+            ..*k
+        })
+        .collect();
+
+    // the best-fit plane and the plane spline of the projected problem
+    let plane = start::Plane::fit(&problem.pins, &kinds, ell);
+    let flat = 1e-12 * ell.max(problem.pins.iter().map(|p| p.length()).fold(0.0, f64::max));
+    let e3 = plane.e[2];
+    let coplanar = problem
+        .pins
+        .iter()
+        .all(|p| (*p - plane.c).dot(e3).abs() <= flat)
+        && kinds.iter().all(|k| {
+            k.tangent.is_none_or(|t| t.dot(e3).abs() <= 1e-12)
+                && k.curvature
+                    .is_none_or(|c| c.dot(e3).abs() <= 1e-12 * c.length().max(1.0 / ell))
+        });
+    let projected: Vec<DVec3> = problem.pins.iter().map(|p| plane.project(*p)).collect();
+    let pkinds = start::projected_kinds(&plane, &kinds);
+    let base = crate::spline::SplineProblem {
+        pins: Vec::new(),
+        closed,
+        corners: problem.corners.clone(),
+        tangents: Vec::new(),
+        curvatures: Vec::new(),
+        energy: problem.energy,
+        stiffness: beta,
+        tension: problem.tension,
+        length: problem.length,
+    };
+    let plane_prob = start::plane_problem(&plane, &base, &projected, &pkinds);
+    let plane_params = crate::spline::Params {
+        tolerance: params.tolerance,
+        min_steps: params.min_steps,
+        max_steps: params.max_steps,
+        max_iterations: params.max_iterations,
+        max_stretch: params.max_stretch,
+    };
+    let plane_sol = match crate::spline::solve(&plane_prob, &plane_params) {
+        Ok(s) => s,
+        Err(Error::Numerical {
+            reason,
+            iterations,
+            residual,
+        }) if !coplanar => {
+            return Err(fail(
+                format!(
+                    "the start, the plane spline of the pins projected on their best-fit plane, \
+                     was not found: {reason}"
+                ),
+                iterations,
+                residual,
+            ))
+        }
+        Err(e) => return Err(e),
+    };
+
+    let h_scale = ell.powi(2 * n as i32 + 2) / beta;
+    let h = problem
+        .length
+        .is_none()
+        .then_some(problem.tension * h_scale);
+    let free_side = |i: usize| {
+        kinds[i].corner
+            || (!closed
+                && (i == 0 || i + 1 == np)
+                && kinds[i].tangent.is_none()
+                && kinds[i].curvature.is_none())
+    };
+    let straight =
+        (0..m).any(|j| n == 1 && h == Some(0.0) && free_side(j) && free_side((j + 1) % np));
+    if straight && !coplanar {
+        return Err(Error::input(
+            "tension",
+            "a DES span between two free sides (corners, free ends) without tension is straight \
+             in the plane and degenerate in space (every arc through its pins has zero energy): \
+             for pins that are not coplanar add `tension` (> 0) or prescribe the tangents there",
+        ));
+    }
+    let mut sys = System {
+        dims,
+        pins: projected.iter().map(|p| scaled(*p)).collect(),
+        closed,
+        kinds: start::projected_kinds(&plane, &scaled_kinds),
+        h,
+        length: problem.length.map(|l| l / ell),
+        steps: plane_sol.report.nodes.max(params.min_steps.max(1)),
+    };
+    let mut it = start::lift(
+        &plane,
+        &plane_sol,
+        dims,
+        origin,
+        ell,
+        beta,
+        closed,
+        sys.holonomy(),
+        sys.length.is_some(),
+    );
+    let mut iterations = plane_sol.report.iterations;
+    let mut best = f64::INFINITY;
+    let mut notes = vec![format!(
+        "started from the plane spline of the pins projected on their best-fit plane (normal \
+         {:.6}, {:.6}, {:.6})",
+        e3.x, e3.y, e3.z
+    )];
+    // continuation from the projected pins to the pins
+    if !coplanar {
+        let goal_pins: Vec<DVec3> = problem.pins.iter().map(|p| scaled(*p)).collect();
+        let proj_pins = sys.pins.clone();
+        let pk = start::projected_kinds(&plane, &scaled_kinds);
+        let stage = |t: f64| -> (Vec<DVec3>, Vec<PinKind>) {
+            let pins = proj_pins
+                .iter()
+                .zip(&goal_pins)
+                .map(|(a, b)| *a + (*b - *a) * t)
+                .collect();
+            let ks = pk
+                .iter()
+                .zip(&scaled_kinds)
+                .map(|(a, b)| {
+                    let tangent = a
+                        .tangent
+                        .zip(b.tangent)
+                        .map(|(x, y)| (x + (y - x) * t).normalize());
+                    let curvature = a.curvature.zip(b.curvature).map(|(x, y)| {
+                        let c = x + (y - x) * t;
+                        let tt = tangent.unwrap();
+                        c - tt * c.dot(tt)
+                    });
+                    PinKind {
+                        corner: a.corner,
+                        tangent,
+                        curvature,
+                    }
+                })
+                .collect();
+            (pins, ks)
+        };
+        let mut t = 0.0;
+        let mut dt = 0.25f64;
+        let mut stages = 0;
+        while t < 1.0 {
+            let t1 = (t + dt).min(1.0);
+            let (pins, ks) = stage(t1);
+            let mut trial_sys = sys.clone();
+            trial_sys.pins = pins;
+            trial_sys.kinds = ks;
+            let mut trial = it.clone();
+            let loose = Params {
+                tolerance: params.tolerance.max(1e-8),
+                max_iterations: 25,
+                ..*params
+            };
+            let p = if t1 < 1.0 { &loose } else { params };
+            if newton(
+                &trial_sys,
+                &mut trial,
+                &sc_chords,
+                p,
+                &mut iterations,
+                &mut best,
+            )
+            .is_some()
+            {
+                sys = trial_sys;
+                it = trial;
+                t = t1;
+                stages += 1;
+                dt = (dt * 2.0).min(0.5);
+            } else {
+                dt *= 0.5;
+                if dt < params.min_continuation_step {
+                    return Err(fail(
+                        format!(
+                            "no spatial spline through the pins was found: the continuation from \
+                             the projected pins stopped at {t:.4} of the way; {SUGGEST}"
+                        ),
+                        iterations,
+                        best,
+                    ));
+                }
+            }
+        }
+        notes.push(format!(
+            "continuation from the projected pins in {stages} stages"
+        ));
+    }
+    let mut residual;
+    let mut est;
+    loop {
+        residual = if straight {
+            // coplanar with straight spans: the plane spline is the answer (its 3D Jacobian is
+            // singular along the zero-energy arcs); check it meets the spatial conditions
+            let r = max_abs(&sys.eval(&it, None));
+            if r > 0.1 * params.tolerance {
+                return Err(fail(
+                    format!("the lifted plane spline misses the spatial conditions by {r:.1e}"),
+                    iterations,
+                    r,
+                ));
+            }
+            r
+        } else {
+            match newton(
+                &sys,
+                &mut it,
+                &sc_chords,
+                params,
+                &mut iterations,
+                &mut best,
+            ) {
+                Some(r) => r,
+                None => {
+                    return Err(fail(
+                        format!(
+                            "no spatial spline through the pins was found near the start; {SUGGEST}"
+                        ),
+                        iterations,
+                        best,
+                    ))
+                }
+            }
+        };
+        est = 0.0f64;
+        for j in 0..m {
+            let sp = sys.span(&it, j);
+            let a = march(dims, &sp, sys.pins[j], sys.steps);
+            let b = march(dims, &sp, sys.pins[j], 2 * sys.steps);
+            for c in 0..KS + 2 * dims.nk() {
+                let sc = if c >= KS {
+                    sp.l.powi(((c - KS) / 2) as i32 + 1)
+                } else {
+                    1.0
+                };
+                est = est.max((a[c] - b[c]).abs() * sc);
+            }
+        }
+        if est <= 0.1 * params.tolerance {
+            break;
+        }
+        if 2 * sys.steps > params.max_steps {
+            return Err(fail(
+                format!(
+                    "the spans need more than {} integration steps for tolerance {:e} (estimated error {est:.1e})",
+                    params.max_steps, params.tolerance
+                ),
+                iterations,
+                est,
+            ));
+        }
+        sys.steps *= 2;
+    }
+    sys.fold(&mut it);
+    let spans: Vec<SpanParams> = (0..m).map(|j| sys.span(&it, j)).collect();
+    let curve = SpaceSplineCurve::new(dims, &spans, &sys.pins[..m], sys.steps, ell, origin, beta);
+    // refuse loops and runaway spans
+    for (j, sp) in spans.iter().enumerate() {
+        let piece = &curve.pieces[j];
+        let mut turn = 0.0;
+        for w in piece.states.windows(2) {
+            let a = DVec3::new(w[0][3], w[0][4], w[0][5]);
+            let b = DVec3::new(w[1][3], w[1][4], w[1][5]);
+            turn += a.angle_between(b);
+        }
+        if turn > std::f64::consts::PI {
+            return Err(fail(
+                format!(
+                    "span {j} turns by {turn:.3} rad (more than pi): the spline loops; {SUGGEST}"
+                ),
+                iterations,
+                residual,
+            ));
+        }
+        if sp.l > params.max_stretch * sc_chords[j] {
+            return Err(fail(
+                format!(
+                    "span {j} is {:.2} times its chord (more than {}): the spline runs into long loops; {SUGGEST}",
+                    sp.l / sc_chords[j],
+                    params.max_stretch
+                ),
+                iterations,
+                residual,
+            ));
+        }
+    }
+    let fscale = beta / ell.powi(2 * n as i32 + 2);
+    let forces = spans.iter().map(|s| s.f * fscale).collect();
+    let hv = match sys.h {
+        Some(h) => h,
+        None => it.z[it.z.len() - 1],
+    } / h_scale;
+    let energy: f64 = spans
+        .iter()
+        .enumerate()
+        .map(|(j, s)| march(dims, s, sys.pins[j], sys.steps)[dims.energy()])
+        .sum::<f64>()
+        * beta
+        / ell.powi(2 * n as i32 + 1);
+    let mut pin_s = curve.span_starts();
+    let total = crate::space::SpaceCurve::length(&curve);
+    if !closed {
+        pin_s.push(total);
+    }
+    if straight {
+        notes.push(
+            "spans between two free sides (corners, free ends) are straight: without tension \
+             every arc through their pins has zero energy"
+                .to_string(),
+        );
+    }
+    Ok(SpaceSplineSolution {
+        curve,
+        pin_s,
+        forces,
+        hamiltonian: hv,
+        holonomy: sys.phi(&it),
+        energy_kind: problem.energy,
+        stiffness: beta,
+        energy,
+        length: total,
+        report: Report {
+            converged: true,
+            iterations,
+            residual,
+            error_estimate: est,
+            nodes: sys.steps,
+            notes,
+        },
+    })
+}
+
+#[cfg(test)]
+mod tests;
