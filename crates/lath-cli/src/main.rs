@@ -372,6 +372,16 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
             let format_in =
                 lath_io::InputFormat::from_path(file).map_err(|e| read_error(file, e))?;
             let text = lath_io::read_text(file).map_err(|e| read_error(file, e))?;
+            if let Some(input) = lath_io::parse_space_pins(&text, format_in) {
+                let input = input.map_err(|e| read_error(file, e))?;
+                let sol = lath::space::spline::solve(&input.problem, &input.params())
+                    .map_err(|e| core_error(file, Method::Solve, e))?;
+                let text =
+                    lath_io::space_pins::render(&sol, &sampling(input.samples), format, args.comb)
+                        .map_err(|e| render_error(file, e))?;
+                emit(args.output.as_deref(), text.as_bytes())?;
+                return Ok(ExitCode::SUCCESS);
+            }
             if let Some(input) = lath_io::parse_pins(&text, format_in) {
                 let input = input.map_err(|e| read_error(file, e))?;
                 let sol = lath::spline::solve(&input.problem, &input.params())
@@ -461,6 +471,19 @@ fn batch_line(line: &str, export: Option<&Export>) -> Result<(String, Option<Str
         };
         let sampling =
             |samples| export.map(|x| (x, export_sampling(samples, x.chord_tolerance, x.accuracy)));
+        if let Some(input) = lath_io::parse_space_pins(line, lath_io::InputFormat::Json) {
+            let input = input.map_err(|e| e.to_string())?;
+            let sol = lath::space::spline::solve(&input.problem, &input.params())
+                .map_err(|e| failed(Method::Solve, e))?;
+            let output = lath_io::space_pins::output(&sol, None, input.samples);
+            if !output.is_finite() {
+                return Err("the result has non-finite numbers".into());
+            }
+            let file = sampling(input.samples).map(|(x, sampling)| {
+                lath_io::space_pins::render(&sol, &sampling, x.format, x.comb)
+            });
+            return Ok((output.to_json_line(), file.map(rendered).transpose()?));
+        }
         if let Some(input) = lath_io::parse_pins(line, lath_io::InputFormat::Json) {
             let input = input.map_err(|e| e.to_string())?;
             let sol = lath::spline::solve(&input.problem, &input.params())

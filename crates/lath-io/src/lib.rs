@@ -60,6 +60,7 @@ pub mod plot;
 pub mod problem;
 pub mod result_file;
 pub mod sampling;
+pub mod space_pins;
 pub mod svg;
 pub mod write;
 
@@ -75,6 +76,7 @@ pub use problem::{
 };
 pub use result_file::{looks_like_output, parse_output, AnyOutput};
 pub use sampling::{check_chord_tolerance, Sampling, MAX_ADAPTIVE_VERTICES};
+pub use space_pins::{parse_space_pins, SpacePinsInput};
 pub use svg::{
     check_accuracy, fit_curve, fit_curve_to, to_svg, to_svg_space, FitCurve, SvgOptions,
     FIT_ACCURACY,

@@ -273,6 +273,12 @@ pub struct SpaceOutput {
     /// `| |r'(u)|/L - 1 |` of the discrete curve.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_stretch_error: Option<f64>,
+    /// Splines through pins only: the arc length at each pin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pin_s: Option<Vec<f64>>,
+    /// Splines through pins only: the constant force `[Fx, Fy, Fz]` of each span.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub span_forces: Option<Vec<[f64; 3]>>,
 }
 
 /// A finite element solution of `problem` as a [`SpaceSolution`] (its torque is the
@@ -361,6 +367,8 @@ impl SpaceOutput {
             curvature_torsion: states.iter().map(|st| st.curvature_torsion()).collect(),
             moment: states.iter().map(|st| st.moment.to_array()).collect(),
             max_stretch_error: None,
+            pin_s: None,
+            span_forces: None,
         }
     }
 

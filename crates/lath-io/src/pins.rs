@@ -1,7 +1,7 @@
 //! Spline problems through pins (`lath::spline`), read from TOML or JSON:
 //!
 //! ```toml
-//! pins = [[0, 0], [1, 0.5], [2, 0.7]]   # at least two; [x, y] (3-vectors: not yet)
+//! pins = [[0, 0], [1, 0.5], [2, 0.7]]   # at least two; [x, y] ([x, y, z]: crate::space_pins)
 //! closed = false                        # close the curve back to the first pin
 //! corners = [1]                         # pins where the tangent may break
 //! tangents = [[0, 0.3]]                 # [pin, angle in radians]: prescribed tangents
@@ -48,7 +48,7 @@ impl PinsInput {
     }
 }
 
-fn to_value(text: &str, format: InputFormat) -> Option<Value> {
+pub(crate) fn to_value(text: &str, format: InputFormat) -> Option<Value> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     match format {
         InputFormat::Json => serde_json::from_str(text).ok(),
@@ -67,12 +67,12 @@ pub fn parse_pins(text: &str, format: InputFormat) -> Option<Result<PinsInput, E
     Some(from_object(obj))
 }
 
-fn num(v: &Value, key: &str) -> Result<f64, Error> {
+pub(crate) fn num(v: &Value, key: &str) -> Result<f64, Error> {
     v.as_f64()
         .ok_or_else(|| Error::input(key, format!("must be a number, got {v}")))
 }
 
-fn index(v: &Value, key: &str) -> Result<usize, Error> {
+pub(crate) fn index(v: &Value, key: &str) -> Result<usize, Error> {
     let x = num(v, key)?;
     if x.is_finite() && x >= 0.0 && x.fract() == 0.0 {
         Ok(x as usize)
@@ -103,7 +103,7 @@ fn pairs(obj: &serde_json::Map<String, Value>, key: &str) -> Result<Vec<(usize, 
         .collect()
 }
 
-const KEYS: [&str; 12] = [
+pub(crate) const KEYS: [&str; 12] = [
     "pins",
     "closed",
     "corners",
@@ -163,7 +163,7 @@ fn from_object(obj: &serde_json::Map<String, Value>) -> Result<PinsInput, Error>
     if dims == Some(3) {
         return Err(Error::input(
             "pins",
-            "3D splines are not available yet: give [x, y] pins",
+            "3-vector pins are a spatial spline: read them with `lath_io::parse_space_pins`",
         ));
     }
     let closed = match obj.get("closed") {
@@ -306,10 +306,7 @@ mod tests {
         let e = parse_pins("pins = [[0, 0, 1], [1, 0, 0]]\n", toml)
             .unwrap()
             .unwrap_err();
-        assert!(
-            e.to_string().contains("3D splines are not available yet"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("parse_space_pins"), "{e}");
     }
 
     #[test]

@@ -134,9 +134,7 @@ fn span_agrees_with_the_spatial_marcher() {
         moment: m0,
         ..Default::default()
     };
-    let params = crate::march::Params {
-        tolerance: 1e-13,
-    };
+    let params = crate::march::Params { tolerance: 1e-13 };
     let sol = crate::space::march(&mp, &params).unwrap();
     let end = crate::space::SpaceCurve::eval(&sol.curve, 1.3);
     let x = DVec3::new(y[0], y[1], y[2]);

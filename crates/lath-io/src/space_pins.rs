@@ -1,0 +1,292 @@
+//! Spatial spline problems through pins (`lath::space::spline`), read from TOML or JSON: a
+//! pins file ([`crate::pins`]) whose pins are 3-vectors.
+//!
+//! ```toml
+//! pins = [[1, 0, 0], [0, 1, 0.3], [-1, 0, 0], [0, -1, 0.3]]   # [x, y, z], at least two
+//! closed = true
+//! corners = []                    # pins where the tangent may break
+//! tangents = [[0, [0, 1, 0]]]     # [pin, [x, y, z]]: prescribed tangents (normalised)
+//! curvatures = [[0, [-1, 0, 0]]]  # [pin, [x, y, z]]: curvature vectors, with a tangent
+//! energy = "des"                  # "des", "elastica", "order-n"
+//! stiffness = 1.0
+//! tension = 0.0
+//! length = 7.0                    # free if omitted
+//! samples = 101
+//! tolerance = 1e-10
+//! ```
+//!
+//! The result is the spatial output ([`SpaceOutput`]) with `pin_s` (arc length at each pin) and
+//! `span_forces` (the constant force `[Fx, Fy, Fz]` of each span).
+
+use crate::output::{Method, SpaceOutput};
+use crate::pins::{index, num, to_value, KEYS};
+use crate::problem::{
+    energy_by_name, InputFormat, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES,
+};
+use crate::write::{render_space_sampled, OutputFormat};
+use crate::{Error, Sampling};
+use lath::space::spline::{Params, SpaceSplineProblem, SpaceSplineSolution};
+use lath::space::DVec3;
+use serde_json::{Map, Value};
+
+/// A spatial spline problem read from a file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpacePinsInput {
+    /// The problem.
+    pub problem: SpaceSplineProblem,
+    /// Output samples, uniform in arc length (`>= 2`).
+    pub samples: usize,
+    /// Target accuracy relative to the mean chord, in `(0, 1)`.
+    pub tolerance: f64,
+}
+
+impl SpacePinsInput {
+    /// The solver parameters: the file's tolerance, the solver's defaults otherwise.
+    pub fn params(&self) -> Params {
+        Params {
+            tolerance: self.tolerance,
+            ..Params::default()
+        }
+    }
+}
+
+/// The spatial spline problem in `text`, if it is one (has `pins` whose first entry has three
+/// coordinates); `None` otherwise (a plane pins file is [`crate::parse_pins`]'s).
+pub fn parse_space_pins(text: &str, format: InputFormat) -> Option<Result<SpacePinsInput, Error>> {
+    let v = to_value(text, format)?;
+    let obj = v.as_object()?;
+    let first = obj.get("pins")?.as_array()?.first()?.as_array()?;
+    (first.len() == 3).then(|| from_object(obj))
+}
+
+fn vector(v: &Value, key: &str) -> Result<DVec3, Error> {
+    match v.as_array().map(|a| a.as_slice()) {
+        Some([x, y, z]) => Ok(DVec3::new(num(x, key)?, num(y, key)?, num(z, key)?)),
+        _ => Err(Error::input(
+            key,
+            format!("must be a vector [x, y, z], got {v}"),
+        )),
+    }
+}
+
+fn pairs(obj: &Map<String, Value>, key: &str) -> Result<Vec<(usize, DVec3)>, Error> {
+    let Some(v) = obj.get(key) else {
+        return Ok(Vec::new());
+    };
+    let arr = v
+        .as_array()
+        .ok_or_else(|| Error::input(key, "must be a list of [pin, [x, y, z]] pairs"))?;
+    arr.iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let k = format!("{key}[{i}]");
+            match p.as_array().map(|a| a.as_slice()) {
+                Some([a, b]) => Ok((index(a, &k)?, vector(b, &k)?)),
+                _ => Err(Error::input(k, "must be a pair [pin, [x, y, z]]")),
+            }
+        })
+        .collect()
+}
+
+fn from_object(obj: &Map<String, Value>) -> Result<SpacePinsInput, Error> {
+    for k in obj.keys() {
+        if !KEYS.contains(&k.as_str()) {
+            return Err(Error::input(
+                k.clone(),
+                format!("unknown key in a spline (pins) problem; expected one of {KEYS:?}"),
+            ));
+        }
+    }
+    let list = obj["pins"]
+        .as_array()
+        .ok_or_else(|| Error::input("pins", "must be a list of points [x, y, z]"))?;
+    let mut pins = Vec::with_capacity(list.len());
+    for (i, p) in list.iter().enumerate() {
+        let key = format!("pins[{i}]");
+        let len = p.as_array().map(|a| a.len());
+        if len != Some(3) {
+            return Err(Error::input(
+                "pins",
+                match len {
+                    Some(n @ 2) => {
+                        format!("mixed dimensions: pin 0 has 3 coordinates, pin {i} has {n}")
+                    }
+                    Some(n) => format!("{key} must have 3 (or 2) coordinates, got {n}"),
+                    None => format!("{key} must be a point [x, y, z]"),
+                },
+            ));
+        }
+        pins.push(vector(p, &key)?);
+    }
+    let closed = match obj.get("closed") {
+        None => false,
+        Some(v) => v
+            .as_bool()
+            .ok_or_else(|| Error::input("closed", "must be true or false"))?,
+    };
+    let corners = match obj.get("corners") {
+        None => Vec::new(),
+        Some(v) => v
+            .as_array()
+            .ok_or_else(|| Error::input("corners", "must be a list of pin indices"))?
+            .iter()
+            .map(|c| index(c, "corners"))
+            .collect::<Result<_, _>>()?,
+    };
+    let energy = match (obj.get("energy"), obj.get("order")) {
+        (Some(_), Some(_)) => {
+            return Err(Error::input(
+                "order",
+                "give either `energy` or `order`, not both",
+            ))
+        }
+        (Some(e), None) => energy_by_name(
+            e.as_str()
+                .ok_or_else(|| Error::input("energy", "must be a name such as \"des\""))?,
+        )?,
+        (None, Some(n)) => lath::Energy::Order(index(n, "order")?),
+        (None, None) => lath::Energy::DES,
+    };
+    let opt = |k: &str| obj.get(k).map(|v| num(v, k)).transpose();
+    let samples = match opt("samples")? {
+        None => DEFAULT_SAMPLES,
+        Some(s) if s.fract() == 0.0 && (2.0..=MAX_SAMPLES as f64).contains(&s) => s as usize,
+        Some(s) => {
+            return Err(Error::input(
+                "samples",
+                format!("must be an integer in 2..={MAX_SAMPLES}, got {s}"),
+            ))
+        }
+    };
+    let problem = SpaceSplineProblem {
+        pins,
+        closed,
+        corners,
+        tangents: pairs(obj, "tangents")?,
+        curvatures: pairs(obj, "curvatures")?,
+        energy,
+        stiffness: opt("stiffness")?.unwrap_or(1.0),
+        tension: opt("tension")?.unwrap_or(0.0),
+        length: opt("length")?,
+    };
+    Ok(SpacePinsInput {
+        problem,
+        samples,
+        tolerance: opt("tolerance")?.unwrap_or(DEFAULT_TOLERANCE),
+    })
+}
+
+/// The spatial output of a spline (sampled at `s`, or uniformly when `s` is `None`), with
+/// `pin_s` and `span_forces`.
+pub fn output(solution: &SpaceSplineSolution, s: Option<&[f64]>, samples: usize) -> SpaceOutput {
+    let space = solution.as_space_solution();
+    let mut out = match s {
+        Some(s) => SpaceOutput::at(&space, Method::Solve, s),
+        None => SpaceOutput::new(&space, Method::Solve, samples),
+    };
+    out.pin_s = Some(solution.pin_s.clone());
+    out.span_forces = Some(solution.forces.iter().map(|f| f.to_array()).collect());
+    out
+}
+
+/// Renders a spatial spline as `lath solve` does a spatial curve; JSON carries `pin_s` and
+/// `span_forces`, the other formats are those of a spatial curve (CSV, OBJ, DXF, the SVG plan
+/// view).
+pub fn render(
+    solution: &SpaceSplineSolution,
+    sampling: &Sampling,
+    format: OutputFormat,
+    comb: bool,
+) -> Result<String, Error> {
+    if format == OutputFormat::Json {
+        let s = sampling.space_positions(&solution.curve)?;
+        let out = output(solution, Some(&s), sampling.samples);
+        if !out.is_finite() {
+            return Err(Error::Output(
+                "the result has non-finite numbers; nothing written".into(),
+            ));
+        }
+        Ok(out.to_json())
+    } else {
+        render_space_sampled(
+            &solution.as_space_solution(),
+            Method::Solve,
+            sampling,
+            format,
+            comb,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn key(text: &str) -> String {
+        match parse_space_pins(text, InputFormat::Toml) {
+            Some(Err(Error::Input { key, .. })) => key,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn reads_a_space_pins_problem_and_only_that() {
+        let t = "pins = [[0, 0, 0], [1, 0.5, 0.2], [2, 0, -0.1]]\ntangents = [[0, [0, 2, 0]]]\n\
+                 curvatures = [[0, [1, 0, 0]]]\ntension = 2\n";
+        let p = parse_space_pins(t, InputFormat::Toml).unwrap().unwrap();
+        assert_eq!(p.problem.pins[1], DVec3::new(1.0, 0.5, 0.2));
+        assert_eq!(p.problem.tangents, vec![(0, DVec3::new(0.0, 2.0, 0.0))]);
+        assert_eq!(p.problem.curvatures, vec![(0, DVec3::X)]);
+        assert_eq!(p.problem.tension, 2.0);
+        assert!(parse_space_pins("pins = [[0, 0], [1, 0]]\n", InputFormat::Toml).is_none());
+        assert!(parse_space_pins("length = 1\n", InputFormat::Toml).is_none());
+        let j = r#"{"pins": [[0, 0, 0], [1, 1, 1], [2, 0, 1]], "closed": true}"#;
+        assert!(
+            parse_space_pins(j, InputFormat::Json)
+                .unwrap()
+                .unwrap()
+                .problem
+                .closed
+        );
+    }
+
+    #[test]
+    fn bad_space_pins_files_name_the_key() {
+        assert_eq!(key("pins = [[0, 0, 1], [1, 0]]\n"), "pins");
+        let e = parse_space_pins("pins = [[0, 0, 1], [1, 0, 2], [1, 0]]\n", InputFormat::Toml)
+            .unwrap()
+            .unwrap_err();
+        assert!(e.to_string().contains("pin 2 has 2"), "{e}");
+        assert_eq!(key("pins = [[0, 0, 1], [1, 0, 0]]\nwobble = 1\n"), "wobble");
+        assert_eq!(
+            key("pins = [[0, 0, 1], [1, 0, 0]]\ntangents = [[0, [1, 0]]]\n"),
+            "tangents[0]"
+        );
+        assert_eq!(
+            key("pins = [[0, 0, 1], [1, 0, 0]]\ncorners = [0.5]\n"),
+            "corners"
+        );
+    }
+
+    #[test]
+    fn output_carries_pin_s_and_span_forces_and_reads_back() {
+        let t = "pins = [[1, 0, 0], [0, 1, 0.3], [-1, 0, 0], [0, -1, 0.3]]\nclosed = true\n\
+                 samples = 9\n";
+        let p = parse_space_pins(t, InputFormat::Toml).unwrap().unwrap();
+        let sol = lath::space::spline::solve(&p.problem, &p.params()).unwrap();
+        let out = output(&sol, None, p.samples);
+        assert_eq!(out.pin_s.as_ref().map(|v| v.len()), Some(4));
+        assert_eq!(out.span_forces.as_ref().map(|v| v.len()), Some(4));
+        let back: SpaceOutput = serde_json::from_str(&out.to_json()).unwrap();
+        assert_eq!(back, out);
+        for format in [
+            OutputFormat::Csv,
+            OutputFormat::Obj,
+            OutputFormat::Dxf,
+            OutputFormat::Svg,
+        ] {
+            let text = render(&sol, &Sampling::uniform(9), format, false).unwrap();
+            assert!(!text.is_empty());
+        }
+    }
+}
