@@ -353,3 +353,89 @@ fn elastica_spline_in_space() {
     }
     assert!(first > 1e-3);
 }
+
+#[test]
+fn no_curve_near_the_start_is_refused_with_a_suggestion() {
+    let (q, shift) = rigid();
+    let flat = [[0.0, 0.0], [1.0, 0.5], [2.0, 0.7], [3.0, 0.2], [3.5, -0.6]];
+    for lift in [0.0, 0.2] {
+        let pins: Vec<DVec3> = flat
+            .iter()
+            .enumerate()
+            .map(|(i, u)| q * DVec3::new(u[0], u[1], lift * (i % 2) as f64) + shift)
+            .collect();
+        match solve(&closed(&pins), &Params::default()) {
+            Err(Error::Numerical { reason, .. }) => {
+                assert!(
+                    reason.contains("`tension`") && reason.contains("`length`"),
+                    "{reason}"
+                )
+            }
+            other => panic!("expected a refusal, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn two_pins_give_the_segment_and_degenerate_spans_need_tension() {
+    let (a, b) = (DVec3::new(0.1, 0.2, 0.3), DVec3::new(1.0, -0.5, 2.0));
+    let s = run(&open(&[a, b]));
+    assert!((s.length - (b - a).length()).abs() < 1e-12);
+    assert!(s.energy.abs() < 1e-20);
+    assert!((s.curve.eval(0.5 * s.length).point - 0.5 * (a + b)).length() < 1e-12);
+    // a corner next to a free end, pins not coplanar: refused without tension
+    let p = SpaceSplineProblem {
+        corners: vec![1],
+        ..open(&helix(&[0.0, 1.0, 2.0, 3.0]))
+    };
+    match solve(&p, &Params::default()) {
+        Err(Error::Input { key, .. }) => assert_eq!(key, "tension"),
+        other => panic!("expected an input error, got {other:?}"),
+    }
+}
+
+#[test]
+fn order_two_spline_in_space() {
+    let p = SpaceSplineProblem {
+        energy: Energy::Order(2),
+        ..closed(&saddle(6))
+    };
+    let s = run(&p);
+    assert!(pins_met(&p, &s) < 1e-10);
+    // k^(0..4) continuous at smooth pins, k^(5) jumps (checked up to k''' here)
+    for i in 0..6 {
+        let [r, t, k0, k1, k2, k3] = jumps(&s, i);
+        assert!(r < 1e-10 && t < 1e-8 && k0 < 1e-8 && k1 < 1e-8 && k2 < 1e-8 && k3 < 1e-7);
+    }
+    for (j, f) in s.forces.iter().enumerate() {
+        let st = s.curve.eval(
+            s.pin_s[j] + 0.3 * (s.pin_s.get(j + 1).copied().unwrap_or(s.length) - s.pin_s[j]),
+        );
+        let [c, h] = invariants(p.energy, 1.0, *f, &st);
+        assert!(
+            c.abs() < 1e-7 && h.abs() < 1e-7,
+            "span {j}: C {c:e} H {h:e}"
+        );
+    }
+}
+
+#[test]
+fn energy_derivative_in_the_length_is_minus_h() {
+    let base = open(&helix(&[0.0, 0.9, 2.0, 2.8, 4.0]));
+    let free = run(&base);
+    let with = |l: f64| {
+        run(&SpaceSplineProblem {
+            length: Some(l),
+            ..base.clone()
+        })
+    };
+    let target = free.length * 1.03;
+    let s = with(target);
+    let dl = 2e-4 * target;
+    let fd = (with(target + dl).energy - with(target - dl).energy) / (2.0 * dl);
+    assert!(
+        (fd + s.hamiltonian).abs() < 1e-4 * s.hamiltonian.abs(),
+        "{fd} vs {}",
+        -s.hamiltonian
+    );
+}
