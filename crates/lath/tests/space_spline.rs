@@ -439,3 +439,34 @@ fn energy_derivative_in_the_length_is_minus_h() {
         -s.hamiltonian
     );
 }
+
+#[test]
+fn the_circle_start_and_the_plane_continuation_agree() {
+    let pins: Vec<DVec3> = (0..9)
+        .map(|i| {
+            let t = 0.5 * i as f64;
+            DVec3::new(t.cos(), t.sin(), 0.3 * t)
+        })
+        .collect();
+    let p = open(&pins);
+    let a = run(&p);
+    let b = solve(
+        &p,
+        &Params {
+            circle_start: false,
+            ..Params::default()
+        },
+    )
+    .unwrap();
+    assert!(
+        a.report.notes[0].contains("circles"),
+        "{:?}",
+        a.report.notes
+    );
+    assert!(b.report.notes.iter().any(|n| n.contains("continuation")));
+    assert!((a.length - b.length).abs() < 1e-9 * a.length);
+    for k in 0..=30 {
+        let t = a.length * k as f64 / 30.0;
+        assert!((a.curve.eval(t).point - b.curve.eval(t).point).length() < 1e-9);
+    }
+}

@@ -38,7 +38,10 @@
 //! about `T` at pin 0 and after each corner is fixed (gauge). The step count doubles until two
 //! step counts agree to the tolerance.
 //!
-//! The start is the plane spline ([`crate::spline::solve`]) of the problem projected on the
+//! The start: for pins that are not coplanar first the circle through each pin and its
+//! neighbours (tangent and curvature vector; frames carried from span to span; `F = 0`),
+//! solved at the pins directly ([`Params::circle_start`]). When that fails, or for coplanar
+//! data, the plane spline ([`crate::spline::solve`]) of the problem projected on the
 //! pins' best-fit plane, lifted into space. Coplanar data (pins, tangents and curvature
 //! vectors in one plane to `1e-12` relative) need nothing more: by the mirror symmetry of the
 //! plane the plane spline is the spatial one. Otherwise a continuation moves the pins (and the
@@ -51,6 +54,7 @@
 
 mod curve;
 mod dual;
+mod guess;
 mod problem;
 mod span;
 mod start;
@@ -82,6 +86,9 @@ pub struct Params {
     pub max_stretch: f64,
     /// Smallest continuation step from the projected pins to the pins (default `1/256`).
     pub min_continuation_step: f64,
+    /// Try the circle start first for pins that are not coplanar (default `true`); `false`
+    /// goes straight to the plane spline and the continuation.
+    pub circle_start: bool,
 }
 
 impl Default for Params {
@@ -93,6 +100,7 @@ impl Default for Params {
             max_iterations: 60,
             max_stretch: 4.0,
             min_continuation_step: 1.0 / 256.0,
+            circle_start: true,
         }
     }
 }
@@ -280,25 +288,6 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
         max_iterations: params.max_iterations,
         max_stretch: params.max_stretch,
     };
-    let plane_sol = match crate::spline::solve(&plane_prob, &plane_params) {
-        Ok(s) => s,
-        Err(Error::Numerical {
-            reason,
-            iterations,
-            residual,
-        }) if !coplanar => {
-            return Err(fail(
-                format!(
-                    "the start, the plane spline of the pins projected on their best-fit plane, \
-                     was not found: {reason}"
-                ),
-                iterations,
-                residual,
-            ))
-        }
-        Err(e) => return Err(e),
-    };
-
     let h_scale = ell.powi(2 * n as i32 + 2) / beta;
     let h = problem
         .length
@@ -321,115 +310,172 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
              for pins that are not coplanar add `tension` (> 0) or prescribe the tangents there",
         ));
     }
-    let mut sys = System {
-        dims,
-        pins: projected.iter().map(|p| scaled(*p)).collect(),
-        closed,
-        kinds: start::projected_kinds(&plane, &scaled_kinds),
-        h,
-        length: problem.length.map(|l| l / ell),
-        steps: plane_sol.report.nodes.max(params.min_steps.max(1)),
-    };
-    let mut it = start::lift(
-        &plane,
-        &plane_sol,
-        dims,
-        origin,
-        ell,
-        beta,
-        closed,
-        sys.holonomy(),
-        sys.length.is_some(),
-    );
-    let mut iterations = plane_sol.report.iterations;
+    let mut iterations = 0;
     let mut best = f64::INFINITY;
-    let mut notes = vec![format!(
-        "started from the plane spline of the pins projected on their best-fit plane (normal \
-         {:.6}, {:.6}, {:.6})",
-        e3.x, e3.y, e3.z
-    )];
-    // continuation from the projected pins to the pins
-    if !coplanar {
-        let goal_pins: Vec<DVec3> = problem.pins.iter().map(|p| scaled(*p)).collect();
-        let proj_pins = sys.pins.clone();
-        let pk = start::projected_kinds(&plane, &scaled_kinds);
-        let stage = |t: f64| -> (Vec<DVec3>, Vec<PinKind>) {
-            let pins = proj_pins
-                .iter()
-                .zip(&goal_pins)
-                .map(|(a, b)| *a + (*b - *a) * t)
-                .collect();
-            let ks = pk
-                .iter()
-                .zip(&scaled_kinds)
-                .map(|(a, b)| {
-                    let tangent = a
-                        .tangent
-                        .zip(b.tangent)
-                        .map(|(x, y)| (x + (y - x) * t).normalize());
-                    let curvature = a.curvature.zip(b.curvature).map(|(x, y)| {
-                        let c = x + (y - x) * t;
-                        let tt = tangent.unwrap();
-                        c - tt * c.dot(tt)
-                    });
-                    PinKind {
-                        corner: a.corner,
-                        tangent,
-                        curvature,
-                    }
-                })
-                .collect();
-            (pins, ks)
+    let mut notes = Vec::new();
+    // the circle start first (one Newton solve at the pins); the plane spline with a
+    // continuation when that fails
+    let circled = if coplanar || !params.circle_start {
+        None
+    } else {
+        let sys = System {
+            dims,
+            pins: problem.pins.iter().map(|p| scaled(*p)).collect(),
+            closed,
+            kinds: scaled_kinds.clone(),
+            h,
+            length: problem.length.map(|l| l / ell),
+            steps: 4 * params.min_steps.max(1),
         };
-        let mut t = 0.0;
-        let mut dt = 0.25f64;
-        let mut stages = 0;
-        while t < 1.0 {
-            let t1 = (t + dt).min(1.0);
-            let (pins, ks) = stage(t1);
-            let mut trial_sys = sys.clone();
-            trial_sys.pins = pins;
-            trial_sys.kinds = ks;
-            let mut trial = it.clone();
-            let loose = Params {
-                tolerance: params.tolerance.max(1e-8),
-                max_iterations: 25,
-                ..*params
-            };
-            let p = if t1 < 1.0 { &loose } else { params };
-            if newton(
-                &trial_sys,
-                &mut trial,
-                &sc_chords,
-                p,
-                &mut iterations,
-                &mut best,
-            )
-            .is_some()
-            {
-                sys = trial_sys;
-                it = trial;
-                t = t1;
-                stages += 1;
-                dt = (dt * 2.0).min(0.5);
-            } else {
-                dt *= 0.5;
-                if dt < params.min_continuation_step {
-                    return Err(fail(
+        let mut it = guess::circles(dims, &sys.pins, closed, &sys.kinds, sys.holonomy(), h);
+        newton(
+            &sys,
+            &mut it,
+            &sc_chords,
+            params,
+            &mut iterations,
+            &mut best,
+        )
+        .map(|_| (sys, it))
+    };
+    if circled.is_some() {
+        notes.push("started from the circles through each pin and its neighbours".to_string());
+    }
+    let started: Result<(System, Iterate), Error> = if let Some(v) = circled {
+        Ok(v)
+    } else {
+        'plane: {
+            let plane_sol = match crate::spline::solve(&plane_prob, &plane_params) {
+                Ok(s) => s,
+                Err(Error::Numerical {
+                    reason,
+                    iterations,
+                    residual,
+                }) if !coplanar => {
+                    break 'plane Err(fail(
                         format!(
+                    "the start, the plane spline of the pins projected on their best-fit plane, \
+                     was not found: {reason}"
+                ),
+                        iterations,
+                        residual,
+                    ))
+                }
+                Err(e) => return Err(e),
+            };
+
+            let mut sys = System {
+                dims,
+                pins: projected.iter().map(|p| scaled(*p)).collect(),
+                closed,
+                kinds: start::projected_kinds(&plane, &scaled_kinds),
+                h,
+                length: problem.length.map(|l| l / ell),
+                steps: plane_sol.report.nodes.max(params.min_steps.max(1)),
+            };
+            let mut it = start::lift(
+                &plane,
+                &plane_sol,
+                dims,
+                origin,
+                ell,
+                beta,
+                closed,
+                sys.holonomy(),
+                sys.length.is_some(),
+            );
+            iterations += plane_sol.report.iterations;
+            notes.push(format!(
+            "started from the plane spline of the pins projected on their best-fit plane (normal \
+         {:.6}, {:.6}, {:.6})",
+            e3.x, e3.y, e3.z
+        ));
+            // continuation from the projected pins to the pins
+            if !coplanar {
+                let goal_pins: Vec<DVec3> = problem.pins.iter().map(|p| scaled(*p)).collect();
+                let proj_pins = sys.pins.clone();
+                let pk = start::projected_kinds(&plane, &scaled_kinds);
+                let stage = |t: f64| -> (Vec<DVec3>, Vec<PinKind>) {
+                    let pins = proj_pins
+                        .iter()
+                        .zip(&goal_pins)
+                        .map(|(a, b)| *a + (*b - *a) * t)
+                        .collect();
+                    let ks = pk
+                        .iter()
+                        .zip(&scaled_kinds)
+                        .map(|(a, b)| {
+                            let tangent = a
+                                .tangent
+                                .zip(b.tangent)
+                                .map(|(x, y)| (x + (y - x) * t).normalize());
+                            let curvature = a.curvature.zip(b.curvature).map(|(x, y)| {
+                                let c = x + (y - x) * t;
+                                let tt = tangent.unwrap();
+                                c - tt * c.dot(tt)
+                            });
+                            PinKind {
+                                corner: a.corner,
+                                tangent,
+                                curvature,
+                            }
+                        })
+                        .collect();
+                    (pins, ks)
+                };
+                let mut t = 0.0;
+                let mut dt = 0.25f64;
+                let mut stages = 0;
+                while t < 1.0 {
+                    let t1 = (t + dt).min(1.0);
+                    let (pins, ks) = stage(t1);
+                    let mut trial_sys = sys.clone();
+                    trial_sys.pins = pins;
+                    trial_sys.kinds = ks;
+                    let mut trial = it.clone();
+                    let loose = Params {
+                        tolerance: params.tolerance.max(1e-8),
+                        max_iterations: 25,
+                        ..*params
+                    };
+                    let p = if t1 < 1.0 { &loose } else { params };
+                    if newton(
+                        &trial_sys,
+                        &mut trial,
+                        &sc_chords,
+                        p,
+                        &mut iterations,
+                        &mut best,
+                    )
+                    .is_some()
+                    {
+                        sys = trial_sys;
+                        it = trial;
+                        t = t1;
+                        stages += 1;
+                        dt = (dt * 2.0).min(0.5);
+                    } else {
+                        dt *= 0.5;
+                        if dt < params.min_continuation_step {
+                            break 'plane Err(fail(
+                                format!(
                             "no spatial spline through the pins was found: the continuation from \
                              the projected pins stopped at {t:.4} of the way; {SUGGEST}"
                         ),
-                        iterations,
-                        best,
-                    ));
+                                iterations,
+                                best,
+                            ));
+                        }
+                    }
                 }
+                notes.push(format!(
+                    "continuation from the projected pins in {stages} stages"
+                ));
             }
+            Ok((sys, it))
         }
-        notes.push(format!(
-            "continuation from the projected pins in {stages} stages"
-        ));
-    }
+    };
+    let (mut sys, mut it) = started?;
     let mut residual;
     let mut est;
     loop {
