@@ -361,6 +361,17 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
                         residual,
                     ))
                 }
+                Err(Error::Input { key, reason }) if !coplanar => {
+                    // a projection artefact (a prescribed direction along the normal)
+                    break 'plane Err(fail(
+                        format!(
+                            "the start, the plane spline of the pins projected on their best-fit \
+                             plane, could not be set up ({key}: {reason})"
+                        ),
+                        0,
+                        f64::NAN,
+                    ));
+                }
                 Err(e) => return Err(e),
             };
 

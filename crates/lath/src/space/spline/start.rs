@@ -133,7 +133,7 @@ pub(crate) fn plane_problem(
             let [u, v] = plane.coords(plane.c + t);
             prob.tangents.push((i, v.atan2(u)));
             if let Some(c) = k.curvature {
-                let tp = plane.lift_dir([u, v]).normalize();
+                let tp = plane.lift_dir([u, v]).normalize_or_zero();
                 prob.curvatures.push((i, c.dot(plane.e[2].cross(tp))));
             }
         }
@@ -148,7 +148,7 @@ pub(crate) fn projected_kinds(plane: &Plane, kinds: &[PinKind]) -> Vec<PinKind> 
         .map(|k| {
             let tangent = k
                 .tangent
-                .map(|t| (t - plane.e[2] * t.dot(plane.e[2])).normalize());
+                .map(|t| (t - plane.e[2] * t.dot(plane.e[2])).normalize_or_zero());
             let curvature = k.curvature.map(|c| {
                 let tp = tangent.unwrap();
                 let nrm = plane.e[2].cross(tp);
