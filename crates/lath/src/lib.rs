@@ -34,6 +34,8 @@
 //!   collocation in integral form in the natural frame (the default 3D method);
 //! - [`space::march`](mod@space::march): the spatial equilibrium equations from complete start data, with the
 //!   constant torque `mu`;
+//! - [`space::spline`](mod@space::spline): splines through pins in space (the natural frame
+//!   version of [`spline`], by multiple shooting);
 //! - [`fem`]: the paper's finite element method, uniform B-splines of degree 3 to 5 on the
 //!   curve, inextensibility by Lagrange multipliers, Newton on the KKT system.
 #![forbid(unsafe_code)]

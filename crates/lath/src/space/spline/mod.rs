@@ -30,7 +30,8 @@
 //!
 //! Multiple shooting as in the plane: each span is marched from its start frame and
 //! curvature derivatives with force `F_j` over length `L_j` by a fixed number of 8th order
-//! Dormand-Prince steps, its derivatives by forward-mode dual numbers ([`span`](self) docs).
+//! Dormand-Prince steps, its derivatives by forward-mode dual numbers carried through the
+//! same steps.
 //! The `4n + 9` unknowns a span (DES: 13: frame rotation 3, `k, k', k''` 6, `F` 3, `L` 1)
 //! and as many conditions (end position 3, `H` 1, continuity 9) form a block bidiagonal
 //! (cyclic when closed) system solved by damped Newton with the zero-skipping LU of the plane
