@@ -44,7 +44,7 @@
 mod colloc;
 mod curve;
 mod guess;
-mod linear;
+pub(crate) mod linear;
 mod problem;
 #[cfg(test)]
 mod shoot;
