@@ -9,6 +9,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 use serde_json::Value;
+#[path = "../../lath/tests/glyph/mod.rs"]
+mod glyph;
+use glyph::GLYPH;
 
 // ---------------------------------------------------------------------------------------------
 // Helpers.
@@ -903,25 +906,6 @@ fn numerical_failure_exits_1_and_prints_no_curve() {
 
 // ---------------------------------------------------------------------------------------------
 // Splines through pins (needs lath::spline).
-
-/// The pins of examples/glyph.toml (libspiro's test glyph).
-const GLYPH: [[f64; 2]; 15] = [
-    [334.0, 117.0],
-    [305.0, 176.0],
-    [212.0, 142.0],
-    [159.0, 171.0],
-    [224.0, 237.0],
-    [347.0, 335.0],
-    [202.0, 467.0],
-    [81.0, 429.0],
-    [114.0, 368.0],
-    [201.0, 402.0],
-    [276.0, 369.0],
-    [218.0, 308.0],
-    [91.0, 211.0],
-    [124.0, 111.0],
-    [229.0, 82.0],
-];
 
 /// 1e-9 relative to the glyph's size.
 const GLYPH_TOL: f64 = 1e-9 * 467.0;

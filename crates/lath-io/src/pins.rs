@@ -164,62 +164,91 @@ fn from_object(obj: &serde_json::Map<String, Value>) -> Result<PinsInput, Error>
             "3-vector pins are a spatial spline: read them with `lath_io::parse_space_pins`",
         ));
     }
-    let closed = match obj.get("closed") {
-        None => false,
-        Some(v) => v
-            .as_bool()
-            .ok_or_else(|| Error::input("closed", "must be true or false"))?,
-    };
-    let corners = match obj.get("corners") {
-        None => Vec::new(),
-        Some(v) => v
-            .as_array()
-            .ok_or_else(|| Error::input("corners", "must be a list of pin indices"))?
-            .iter()
-            .map(|c| index(c, "corners"))
-            .collect::<Result<_, _>>()?,
-    };
-    let energy = match (obj.get("energy"), obj.get("order")) {
-        (Some(_), Some(_)) => {
-            return Err(Error::input(
-                "order",
-                "give either `energy` or `order`, not both",
-            ))
-        }
-        (Some(e), None) => energy_by_name(
-            e.as_str()
-                .ok_or_else(|| Error::input("energy", "must be a name such as \"des\""))?,
-        )?,
-        (None, Some(n)) => lath::Energy::Order(index(n, "order")?),
-        (None, None) => lath::Energy::DES,
-    };
-    let opt = |k: &str| obj.get(k).map(|v| num(v, k)).transpose();
-    let samples = match opt("samples")? {
-        None => DEFAULT_SAMPLES,
-        Some(s) if s.fract() == 0.0 && (2.0..=MAX_SAMPLES as f64).contains(&s) => s as usize,
-        Some(s) => {
-            return Err(Error::input(
-                "samples",
-                format!("must be an integer in 2..={MAX_SAMPLES}, got {s}"),
-            ))
-        }
-    };
+    let c = Common::read(obj)?;
     let problem = SplineProblem {
         pins,
-        closed,
-        corners,
+        closed: c.closed,
+        corners: c.corners,
         tangents: pairs(obj, "tangents")?,
         curvatures: pairs(obj, "curvatures")?,
-        energy,
-        stiffness: opt("stiffness")?.unwrap_or(1.0),
-        tension: opt("tension")?.unwrap_or(0.0),
-        length: opt("length")?,
+        energy: c.energy,
+        stiffness: c.stiffness,
+        tension: c.tension,
+        length: c.length,
     };
     Ok(PinsInput {
         problem,
-        samples,
-        tolerance: opt("tolerance")?.unwrap_or(DEFAULT_TOLERANCE),
+        samples: c.samples,
+        tolerance: c.tolerance,
     })
+}
+
+/// The keys a spline problem has whatever the dimension of its pins.
+pub(crate) struct Common {
+    pub closed: bool,
+    pub corners: Vec<usize>,
+    pub energy: lath::Energy,
+    pub stiffness: f64,
+    pub tension: f64,
+    pub length: Option<f64>,
+    pub samples: usize,
+    pub tolerance: f64,
+}
+
+impl Common {
+    /// Reads them from the problem's object (defaults where absent).
+    pub(crate) fn read(obj: &serde_json::Map<String, Value>) -> Result<Common, Error> {
+        let closed = match obj.get("closed") {
+            None => false,
+            Some(v) => v
+                .as_bool()
+                .ok_or_else(|| Error::input("closed", "must be true or false"))?,
+        };
+        let corners = match obj.get("corners") {
+            None => Vec::new(),
+            Some(v) => v
+                .as_array()
+                .ok_or_else(|| Error::input("corners", "must be a list of pin indices"))?
+                .iter()
+                .map(|c| index(c, "corners"))
+                .collect::<Result<_, _>>()?,
+        };
+        let energy = match (obj.get("energy"), obj.get("order")) {
+            (Some(_), Some(_)) => {
+                return Err(Error::input(
+                    "order",
+                    "give either `energy` or `order`, not both",
+                ))
+            }
+            (Some(e), None) => energy_by_name(
+                e.as_str()
+                    .ok_or_else(|| Error::input("energy", "must be a name such as \"des\""))?,
+            )?,
+            (None, Some(n)) => lath::Energy::Order(index(n, "order")?),
+            (None, None) => lath::Energy::DES,
+        };
+        let opt = |k: &str| obj.get(k).map(|v| num(v, k)).transpose();
+        let samples = match opt("samples")? {
+            None => DEFAULT_SAMPLES,
+            Some(s) if s.fract() == 0.0 && (2.0..=MAX_SAMPLES as f64).contains(&s) => s as usize,
+            Some(s) => {
+                return Err(Error::input(
+                    "samples",
+                    format!("must be an integer in 2..={MAX_SAMPLES}, got {s}"),
+                ))
+            }
+        };
+        Ok(Common {
+            closed,
+            corners,
+            energy,
+            stiffness: opt("stiffness")?.unwrap_or(1.0),
+            tension: opt("tension")?.unwrap_or(0.0),
+            length: opt("length")?,
+            samples,
+            tolerance: opt("tolerance")?.unwrap_or(DEFAULT_TOLERANCE),
+        })
+    }
 }
 
 pub use crate::pins_output::{output, render};

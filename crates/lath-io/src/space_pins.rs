@@ -19,10 +19,8 @@
 //! `span_forces` (the constant force `[Fx, Fy, Fz]` of each span).
 
 use crate::output::{Method, SpaceOutput};
-use crate::pins::{index, num, to_value, KEYS};
-use crate::problem::{
-    energy_by_name, InputFormat, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES,
-};
+use crate::pins::{index, num, to_value, Common, KEYS};
+use crate::problem::InputFormat;
 use crate::write::{render_space_sampled, OutputFormat};
 use crate::{Error, Sampling};
 use lath::space::spline::{Params, SpaceSplineProblem, SpaceSplineSolution};
@@ -118,61 +116,22 @@ fn from_object(obj: &Map<String, Value>) -> Result<SpacePinsInput, Error> {
         }
         pins.push(vector(p, &key)?);
     }
-    let closed = match obj.get("closed") {
-        None => false,
-        Some(v) => v
-            .as_bool()
-            .ok_or_else(|| Error::input("closed", "must be true or false"))?,
-    };
-    let corners = match obj.get("corners") {
-        None => Vec::new(),
-        Some(v) => v
-            .as_array()
-            .ok_or_else(|| Error::input("corners", "must be a list of pin indices"))?
-            .iter()
-            .map(|c| index(c, "corners"))
-            .collect::<Result<_, _>>()?,
-    };
-    let energy = match (obj.get("energy"), obj.get("order")) {
-        (Some(_), Some(_)) => {
-            return Err(Error::input(
-                "order",
-                "give either `energy` or `order`, not both",
-            ))
-        }
-        (Some(e), None) => energy_by_name(
-            e.as_str()
-                .ok_or_else(|| Error::input("energy", "must be a name such as \"des\""))?,
-        )?,
-        (None, Some(n)) => lath::Energy::Order(index(n, "order")?),
-        (None, None) => lath::Energy::DES,
-    };
-    let opt = |k: &str| obj.get(k).map(|v| num(v, k)).transpose();
-    let samples = match opt("samples")? {
-        None => DEFAULT_SAMPLES,
-        Some(s) if s.fract() == 0.0 && (2.0..=MAX_SAMPLES as f64).contains(&s) => s as usize,
-        Some(s) => {
-            return Err(Error::input(
-                "samples",
-                format!("must be an integer in 2..={MAX_SAMPLES}, got {s}"),
-            ))
-        }
-    };
+    let c = Common::read(obj)?;
     let problem = SpaceSplineProblem {
         pins,
-        closed,
-        corners,
+        closed: c.closed,
+        corners: c.corners,
         tangents: pairs(obj, "tangents")?,
         curvatures: pairs(obj, "curvatures")?,
-        energy,
-        stiffness: opt("stiffness")?.unwrap_or(1.0),
-        tension: opt("tension")?.unwrap_or(0.0),
-        length: opt("length")?,
+        energy: c.energy,
+        stiffness: c.stiffness,
+        tension: c.tension,
+        length: c.length,
     };
     Ok(SpacePinsInput {
         problem,
-        samples,
-        tolerance: opt("tolerance")?.unwrap_or(DEFAULT_TOLERANCE),
+        samples: c.samples,
+        tolerance: c.tolerance,
     })
 }
 

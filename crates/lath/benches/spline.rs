@@ -3,24 +3,9 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use lath::spline::{solve, Params, SplineProblem};
-
-const GLYPH: [[f64; 2]; 15] = [
-    [334.0, 117.0],
-    [305.0, 176.0],
-    [212.0, 142.0],
-    [159.0, 171.0],
-    [224.0, 237.0],
-    [347.0, 335.0],
-    [202.0, 467.0],
-    [81.0, 429.0],
-    [114.0, 368.0],
-    [201.0, 402.0],
-    [276.0, 369.0],
-    [218.0, 308.0],
-    [91.0, 211.0],
-    [124.0, 111.0],
-    [229.0, 82.0],
-];
+#[path = "../tests/glyph/mod.rs"]
+mod glyph;
+use glyph::GLYPH;
 
 fn bench(c: &mut Criterion) {
     for (name, corners) in [

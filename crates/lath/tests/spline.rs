@@ -3,6 +3,8 @@
 
 use lath::spline::{solve, Params, SplineProblem, SplineSolution};
 use lath::{Energy, Error, PlaneCurve};
+mod glyph;
+use glyph::GLYPH;
 
 fn run(p: &SplineProblem) -> SplineSolution {
     match solve(p, &Params::default()) {
@@ -82,24 +84,6 @@ fn cocircular_closed_pins_give_the_circle() {
         );
     }
 }
-
-const GLYPH: [[f64; 2]; 15] = [
-    [334.0, 117.0],
-    [305.0, 176.0],
-    [212.0, 142.0],
-    [159.0, 171.0],
-    [224.0, 237.0],
-    [347.0, 335.0],
-    [202.0, 467.0],
-    [81.0, 429.0],
-    [114.0, 368.0],
-    [201.0, 402.0],
-    [276.0, 369.0],
-    [218.0, 308.0],
-    [91.0, 211.0],
-    [124.0, 111.0],
-    [229.0, 82.0],
-];
 
 /// Jumps of `kappa^(j)` at pin `i`, relative to the largest `|kappa^(j)|` on the curve, from
 /// one-sided states `h` before and after.

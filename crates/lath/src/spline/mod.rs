@@ -127,7 +127,8 @@ impl SplineSolution {
     }
 }
 
-fn fail(reason: String, iterations: usize, residual: f64) -> Error {
+/// A numerical failure with its reason, iterations and residual.
+pub(crate) fn fail(reason: String, iterations: usize, residual: f64) -> Error {
     Error::Numerical {
         reason,
         iterations,
@@ -135,11 +136,12 @@ fn fail(reason: String, iterations: usize, residual: f64) -> Error {
     }
 }
 
-/// What to change when no loop-free spline was found.
-fn suggest(problem: &SplineProblem) -> &'static str {
-    if problem.length.is_some() {
+/// What to change when no loop-free spline was found, for a problem with or without a given
+/// length and with `tension`.
+pub(crate) fn suggest(length_given: bool, tension: f64) -> &'static str {
+    if length_given {
         "a shorter `length` (or none) may give one"
-    } else if problem.tension > 0.0 {
+    } else if tension > 0.0 {
         "more `tension` pulls the spline towards the polygon of the pins"
     } else {
         "without tension a spline can drift towards ever longer loops: add `tension` (> 0) or give `length`"
@@ -599,7 +601,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         _ => fail(
             format!(
                 "no spline through the pins was found near the natural start; {}",
-                suggest(problem)
+                suggest(problem.length.is_some(), problem.tension)
             ),
             iterations,
             residual,
@@ -684,7 +686,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
                 format!(
                     "span {j} turns by {:.3} rad (more than pi): the spline loops; {}",
                     turn,
-                    suggest(problem)
+                    suggest(problem.length.is_some(), problem.tension)
                 ),
                 driver.iterations,
                 residual,
@@ -696,7 +698,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
                     "span {j} is {:.2} times its chord (more than {}): the spline runs into long loops; {}",
                     sp.l / scaled_chords[j],
                     params.max_stretch,
-                    suggest(problem)
+                    suggest(problem.length.is_some(), problem.tension)
                 ),
                 driver.iterations,
                 residual,
@@ -777,6 +779,10 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
 }
 
 #[cfg(test)]
+#[path = "../../tests/glyph/mod.rs"]
+mod glyph;
+
+#[cfg(test)]
 mod tests {
     use super::*;
 
@@ -784,30 +790,13 @@ mod tests {
     /// steps of [`shoot`] (an independent discretisation), ends on the next pin.
     #[test]
     fn spans_marched_independently_end_on_the_next_pin() {
-        let glyph = [
-            [334.0, 117.0],
-            [305.0, 176.0],
-            [212.0, 142.0],
-            [159.0, 171.0],
-            [224.0, 237.0],
-            [347.0, 335.0],
-            [202.0, 467.0],
-            [81.0, 429.0],
-            [114.0, 368.0],
-            [201.0, 402.0],
-            [276.0, 369.0],
-            [218.0, 308.0],
-            [91.0, 211.0],
-            [124.0, 111.0],
-            [229.0, 82.0],
-        ];
         for (corners, energy) in [
             (vec![], Energy::DES),
             (vec![0, 1, 7, 8], Energy::DES),
             (vec![], Energy::Order(2)),
         ] {
             let p = SplineProblem {
-                pins: glyph.to_vec(),
+                pins: glyph::GLYPH.to_vec(),
                 closed: true,
                 corners,
                 energy,

@@ -66,7 +66,7 @@ pub use problem::SpaceSplineProblem;
 
 use crate::norms::max_abs;
 use crate::space::DVec3;
-use crate::spline::linear;
+use crate::spline::{fail, linear, suggest};
 use crate::{Energy, Error, Report};
 use problem::PinKind;
 use span::{march, Dims, SpanParams, KS};
@@ -147,17 +147,6 @@ impl SpaceSplineSolution {
         }
     }
 }
-
-fn fail(reason: String, iterations: usize, residual: f64) -> Error {
-    Error::Numerical {
-        reason,
-        iterations,
-        residual,
-    }
-}
-
-const SUGGEST: &str = "without tension a spline can drift towards ever longer loops: \
-                       add `tension` (> 0) or give `length`";
 
 /// Damped Newton from `it`; returns the final residual, or `None`.
 fn newton(
@@ -471,7 +460,8 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
                             break 'plane Err(fail(
                                 format!(
                             "no spatial spline through the pins was found: the continuation from \
-                             the projected pins stopped at {t:.4} of the way; {SUGGEST}"
+                             the projected pins stopped at {t:.4} of the way; {}",
+                    suggest(problem.length.is_some(), problem.tension)
                         ),
                                 iterations,
                                 best,
@@ -515,7 +505,8 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
                 None => {
                     return Err(fail(
                         format!(
-                            "no spatial spline through the pins was found near the start; {SUGGEST}"
+                            "no spatial spline through the pins was found near the start; {}",
+                            suggest(problem.length.is_some(), problem.tension)
                         ),
                         iterations,
                         best,
@@ -567,7 +558,8 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
         if turn > std::f64::consts::PI {
             return Err(fail(
                 format!(
-                    "span {j} turns by {turn:.3} rad (more than pi): the spline loops; {SUGGEST}"
+                    "span {j} turns by {turn:.3} rad (more than pi): the spline loops; {}",
+                    suggest(problem.length.is_some(), problem.tension)
                 ),
                 iterations,
                 residual,
@@ -576,9 +568,10 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
         if sp.l > params.max_stretch * sc_chords[j] {
             return Err(fail(
                 format!(
-                    "span {j} is {:.2} times its chord (more than {}): the spline runs into long loops; {SUGGEST}",
+                    "span {j} is {:.2} times its chord (more than {}): the spline runs into long loops; {}",
                     sp.l / sc_chords[j],
-                    params.max_stretch
+                    params.max_stretch,
+                    suggest(problem.length.is_some(), problem.tension)
                 ),
                 iterations,
                 residual,
