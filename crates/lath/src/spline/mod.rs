@@ -45,7 +45,7 @@ mod colloc;
 mod curve;
 mod guess;
 pub(crate) mod linear;
-mod problem;
+pub(crate) mod problem;
 #[cfg(test)]
 mod shoot;
 mod span;

@@ -51,19 +51,37 @@ pub(crate) struct PinKind {
     pub curvature: Option<f64>,
 }
 
-impl SplineProblem {
-    /// Number of spans: `pins` for a closed curve, `pins - 1` for an open one.
-    pub fn spans(&self) -> usize {
-        if self.closed {
-            self.pins.len()
-        } else {
-            self.pins.len().saturating_sub(1)
-        }
-    }
+/// The keys of a spline problem whatever the dimension of its pins.
+pub(crate) struct Common<'a> {
+    pub closed: bool,
+    pub corners: &'a [usize],
+    pub energy: Energy,
+    pub stiffness: f64,
+    pub tension: f64,
+    pub length: Option<f64>,
+}
 
-    /// Checks the input and resolves what holds each pin.
-    pub(crate) fn check(&self) -> Result<Vec<PinKind>, Error> {
-        let np = self.pins.len();
+/// `i` names a pin (key `key`).
+pub(crate) fn check_index(key: &str, i: usize, np: usize) -> Result<(), Error> {
+    if i >= np {
+        return Err(Error::input(
+            key,
+            format!("pin index {i} is out of range (there are {np} pins, from 0)"),
+        ));
+    }
+    Ok(())
+}
+
+impl Common<'_> {
+    /// Checks the rules that do not depend on the dimension, for `np` pins with span chords
+    /// `chord(j)` and coordinates up to `scale` in size (after the coordinates were checked
+    /// finite): the energy order `n` and the corner flags of the pins.
+    pub(crate) fn check(
+        &self,
+        np: usize,
+        chord: impl Fn(usize) -> f64,
+        scale: f64,
+    ) -> Result<(usize, Vec<bool>), Error> {
         if np < 2 {
             return Err(Error::input(
                 "pins",
@@ -76,19 +94,10 @@ impl SplineProblem {
                 "a closed curve needs at least three pins",
             ));
         }
-        for (i, p) in self.pins.iter().enumerate() {
-            check_finite(&format!("pins[{i}].x"), p[0])?;
-            check_finite(&format!("pins[{i}].y"), p[1])?;
-        }
-        let spans = self.spans();
-        let scale = self
-            .pins
-            .iter()
-            .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()))
-            .max(f64::MIN_POSITIVE);
+        let spans = if self.closed { np } else { np - 1 };
+        let scale = scale.max(f64::MIN_POSITIVE);
         for j in 0..spans {
-            let (a, b) = (self.pins[j], self.pins[(j + 1) % np]);
-            if (a[0] - b[0]).hypot(a[1] - b[1]) <= 1e-12 * scale {
+            if chord(j) <= 1e-12 * scale {
                 return Err(Error::input(
                     "pins",
                     format!(
@@ -121,37 +130,75 @@ impl SplineProblem {
                 ))
             }
         };
-        let mut kinds = vec![
-            PinKind {
-                corner: false,
-                angle: None,
-                curvature: None,
-            };
-            np
-        ];
-        let open_end = |i: usize| !self.closed && (i == 0 || i + 1 == np);
-        for &c in &self.corners {
-            if c >= np {
-                return Err(Error::input(
-                    "corners",
-                    format!("pin index {c} is out of range (there are {np} pins, from 0)"),
-                ));
-            }
-            if open_end(c) {
+        let mut corner = vec![false; np];
+        for &c in self.corners {
+            check_index("corners", c, np)?;
+            if !self.closed && (c == 0 || c + 1 == np) {
                 return Err(Error::input(
                     "corners",
                     format!("pin {c} is an end of the open curve, not a corner"),
                 ));
             }
-            kinds[c].corner = true;
+            corner[c] = true;
         }
-        for &(i, a) in &self.tangents {
-            if i >= np {
+        if let Some(l) = self.length {
+            check_positive("length", l)?;
+            let chords: f64 = (0..spans).map(&chord).sum();
+            if l < chords * (1.0 - 1e-12) {
                 return Err(Error::input(
-                    "tangents",
-                    format!("pin index {i} is out of range (there are {np} pins, from 0)"),
+                    "length",
+                    format!("must be at least the polygon through the pins, {chords}, got {l}"),
                 ));
             }
+        }
+        Ok((n, corner))
+    }
+}
+
+impl SplineProblem {
+    /// Number of spans: `pins` for a closed curve, `pins - 1` for an open one.
+    pub fn spans(&self) -> usize {
+        if self.closed {
+            self.pins.len()
+        } else {
+            self.pins.len().saturating_sub(1)
+        }
+    }
+
+    /// Checks the input and resolves what holds each pin.
+    pub(crate) fn check(&self) -> Result<Vec<PinKind>, Error> {
+        for (i, p) in self.pins.iter().enumerate() {
+            check_finite(&format!("pins[{i}].x"), p[0])?;
+            check_finite(&format!("pins[{i}].y"), p[1])?;
+        }
+        let np = self.pins.len();
+        let chord = |j: usize| {
+            let (a, b) = (self.pins[j], self.pins[(j + 1) % np]);
+            (a[0] - b[0]).hypot(a[1] - b[1])
+        };
+        let scale = self
+            .pins
+            .iter()
+            .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+        let common = Common {
+            closed: self.closed,
+            corners: &self.corners,
+            energy: self.energy,
+            stiffness: self.stiffness,
+            tension: self.tension,
+            length: self.length,
+        };
+        let (n, corner) = common.check(np, chord, scale)?;
+        let mut kinds: Vec<PinKind> = corner
+            .into_iter()
+            .map(|corner| PinKind {
+                corner,
+                angle: None,
+                curvature: None,
+            })
+            .collect();
+        for &(i, a) in &self.tangents {
+            check_index("tangents", i, np)?;
             check_finite(&format!("tangents[{i}]"), a)?;
             if kinds[i].corner {
                 return Err(Error::input(
@@ -162,12 +209,7 @@ impl SplineProblem {
             kinds[i].angle = Some(a);
         }
         for &(i, k) in &self.curvatures {
-            if i >= np {
-                return Err(Error::input(
-                    "curvatures",
-                    format!("pin index {i} is out of range (there are {np} pins, from 0)"),
-                ));
-            }
+            check_index("curvatures", i, np)?;
             check_finite(&format!("curvatures[{i}]"), k)?;
             if n == 0 {
                 return Err(Error::input(
@@ -182,21 +224,6 @@ impl SplineProblem {
                 ));
             }
             kinds[i].curvature = Some(k);
-        }
-        if let Some(l) = self.length {
-            check_positive("length", l)?;
-            let chords: f64 = (0..spans)
-                .map(|j| {
-                    let (a, b) = (self.pins[j], self.pins[(j + 1) % np]);
-                    (a[0] - b[0]).hypot(a[1] - b[1])
-                })
-                .sum();
-            if l < chords * (1.0 - 1e-12) {
-                return Err(Error::input(
-                    "length",
-                    format!("must be at least the polygon through the pins, {chords}, got {l}"),
-                ));
-            }
         }
         Ok(kinds)
     }

@@ -1,8 +1,9 @@
 //! The statement of a spatial spline through pins, and its checks.
 
-use crate::problem::{check_finite, check_positive};
+use crate::problem::check_finite;
 use crate::space::DVec3;
-use crate::{Energy, Error, MAX_ORDER};
+use crate::spline::problem::{check_index, Common};
+use crate::{Energy, Error};
 
 /// A spatial curve through `pins` in order, each pin a frictionless sliding ring: the curve
 /// passes through it, the solver chooses where along the curve (its `pin_s`). The spatial
@@ -64,16 +65,6 @@ fn check_vector(key: &str, v: DVec3) -> Result<(), Error> {
     Ok(())
 }
 
-fn index(key: &str, i: usize, np: usize) -> Result<(), Error> {
-    if i >= np {
-        return Err(Error::input(
-            key,
-            format!("pin index {i} is out of range (there are {np} pins, from 0)"),
-        ));
-    }
-    Ok(())
-}
-
 impl SpaceSplineProblem {
     /// Number of spans: `pins` for a closed curve, `pins - 1` for an open one.
     pub fn spans(&self) -> usize {
@@ -93,83 +84,33 @@ impl SpaceSplineProblem {
     /// Checks the input and resolves what holds each pin (the same rules as the plane's
     /// [`crate::spline::SplineProblem`], written for vectors).
     pub(crate) fn check(&self) -> Result<Vec<PinKind>, Error> {
-        let np = self.pins.len();
-        if np < 2 {
-            return Err(Error::input(
-                "pins",
-                format!("at least two pins are needed, got {np}"),
-            ));
-        }
-        if self.closed && np < 3 {
-            return Err(Error::input(
-                "pins",
-                "a closed curve needs at least three pins",
-            ));
-        }
         for (i, p) in self.pins.iter().enumerate() {
             check_vector(&format!("pins[{i}]"), *p)?;
         }
-        let spans = self.spans();
+        let np = self.pins.len();
         let scale = self
             .pins
             .iter()
-            .fold(0.0f64, |m, p| m.max(p.abs().max_element()))
-            .max(f64::MIN_POSITIVE);
-        for j in 0..spans {
-            if self.chord(j) <= 1e-12 * scale {
-                return Err(Error::input(
-                    "pins",
-                    format!(
-                        "pins {j} and {} coincide: consecutive pins must differ",
-                        (j + 1) % np
-                    ),
-                ));
-            }
-        }
-        check_positive("stiffness", self.stiffness)?;
-        check_finite("tension", self.tension)?;
-        if self.tension < 0.0 {
-            return Err(Error::input(
-                "tension",
-                format!("must be >= 0, got {}", self.tension),
-            ));
-        }
-        let n = match self.energy {
-            Energy::Order(n) if n <= MAX_ORDER => n,
-            Energy::Order(n) => {
-                return Err(Error::input(
-                    "order",
-                    format!("at most {MAX_ORDER} is supported, got {n}"),
-                ))
-            }
-            Energy::DesAlt => {
-                return Err(Error::input(
-                    "energy",
-                    "des-alt splines are not available: use des, elastica or order-n",
-                ))
-            }
+            .fold(0.0f64, |m, p| m.max(p.abs().max_element()));
+        let common = Common {
+            closed: self.closed,
+            corners: &self.corners,
+            energy: self.energy,
+            stiffness: self.stiffness,
+            tension: self.tension,
+            length: self.length,
         };
-        let mut kinds = vec![
-            PinKind {
-                corner: false,
+        let (n, corner) = common.check(np, |j| self.chord(j), scale)?;
+        let mut kinds: Vec<PinKind> = corner
+            .into_iter()
+            .map(|corner| PinKind {
+                corner,
                 tangent: None,
                 curvature: None,
-            };
-            np
-        ];
-        let open_end = |i: usize| !self.closed && (i == 0 || i + 1 == np);
-        for &c in &self.corners {
-            index("corners", c, np)?;
-            if open_end(c) {
-                return Err(Error::input(
-                    "corners",
-                    format!("pin {c} is an end of the open curve, not a corner"),
-                ));
-            }
-            kinds[c].corner = true;
-        }
+            })
+            .collect();
         for &(i, t) in &self.tangents {
-            index("tangents", i, np)?;
+            check_index("tangents", i, np)?;
             check_vector(&format!("tangents[{i}]"), t)?;
             let len = t.length();
             if !(len > 0.0 && len.is_finite()) {
@@ -187,7 +128,7 @@ impl SpaceSplineProblem {
             kinds[i].tangent = Some(t / len);
         }
         for &(i, k) in &self.curvatures {
-            index("curvatures", i, np)?;
+            check_index("curvatures", i, np)?;
             check_vector(&format!("curvatures[{i}]"), k)?;
             if n == 0 {
                 return Err(Error::input(
@@ -221,16 +162,6 @@ impl SpaceSplineProblem {
                 ));
             }
             kinds[i].curvature = Some(k - t * k.dot(t));
-        }
-        if let Some(l) = self.length {
-            check_positive("length", l)?;
-            let chords: f64 = (0..spans).map(|j| self.chord(j)).sum();
-            if l < chords * (1.0 - 1e-12) {
-                return Err(Error::input(
-                    "length",
-                    format!("must be at least the polygon through the pins, {chords}, got {l}"),
-                ));
-            }
         }
         Ok(kinds)
     }
