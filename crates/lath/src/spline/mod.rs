@@ -610,6 +610,15 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
     };
     let w0 = w0.unwrap_or_else(|| zeros(&grid));
     let mut x = Iterate::new(&sys, &grid, z, w0);
+    // the collocation values of the start: one Picard step w = G(lambda(w)) (the start's
+    // forces bend its spans; one step fewer for the glyph with corners)
+    for (w, r) in
+        x.w.iter_mut()
+            .zip(x.residual[x.residual.len() - m * grid.n..].iter())
+    {
+        *w -= r;
+    }
+    x.update(&sys, &grid);
     let mut previous: Option<Vec<f64>> = None;
     let mut last_diff: Option<f64> = None;
     let mut tried_homotopy = false;
