@@ -248,18 +248,37 @@ fn bad_input_is_an_input_error() {
 
 #[test]
 fn the_error_estimate_bounds_the_distance_to_a_finer_solution() {
-    for corners in [vec![], vec![0, 1, 7, 8]] {
-        let p = SplineProblem {
-            pins: GLYPH.to_vec(),
-            closed: true,
-            corners,
-            ..SplineProblem::default()
-        };
+    let glyph = |corners: Vec<usize>| SplineProblem {
+        pins: GLYPH.to_vec(),
+        closed: true,
+        corners,
+        ..SplineProblem::default()
+    };
+    let zigzag = SplineProblem {
+        pins: vec![
+            [0.0, 0.0],
+            [1.0, 1.0],
+            [2.0, 0.0],
+            [3.0, 1.0],
+            [4.0, 0.0],
+            [5.0, 1.0],
+        ],
+        tension: 10.0,
+        ..SplineProblem::default()
+    };
+    let wave = SplineProblem {
+        pins: (0..40)
+            .map(|i| [0.3 * i as f64, (0.39 * i as f64).sin()])
+            .collect(),
+        energy: Energy::Order(2),
+        ..SplineProblem::default()
+    };
+    for p in [glyph(vec![]), glyph(vec![0, 1, 7, 8]), zigzag, wave] {
         let s = run(&p);
         let fine = solve(
             &p,
             &Params {
-                tolerance: 1e-14,
+                tolerance: 1e-13,
                 min_nodes: 40,
                 max_nodes: 90,
                 ..Params::default()
@@ -267,7 +286,14 @@ fn the_error_estimate_bounds_the_distance_to_a_finer_solution() {
         )
         .unwrap();
         // the estimate is relative to the mean chord
-        let ell = s.length / 15.0;
+        let m = p.spans() as f64;
+        let chords: f64 = (0..p.spans())
+            .map(|j| {
+                let (a, b) = (p.pins[j], p.pins[(j + 1) % p.pins.len()]);
+                (a[0] - b[0]).hypot(a[1] - b[1])
+            })
+            .sum();
+        let ell = chords / m;
         let est = s.report.error_estimate;
         assert!(est <= 1e-10, "{est}");
         let mut worst = 0.0f64;
@@ -278,7 +304,7 @@ fn the_error_estimate_bounds_the_distance_to_a_finer_solution() {
             worst = worst.max((a[0] - b[0]).hypot(a[1] - b[1]) / ell);
         }
         assert!(worst <= est, "true {worst:e} above the estimate {est:e}");
-        assert!((s.length - fine.length).abs() <= est * ell * 15.0);
+        assert!((s.length - fine.length).abs() <= est * ell * m);
     }
 }
 

@@ -21,13 +21,15 @@
 //!
 //! Nested grids: Newton runs on `N = 8` points a span ([`Params::min_nodes`]), then on
 //! `N = 12, 18, 27, ...`, each grid started from the last one's solution (usually one or two
-//! steps); a coarse grid stops at residual `1e-5`. The difference `D_k` between the solutions
-//! on grids `k - 1` and `k` (the displacement their span parameters imply, scaled by the mean
-//! chord) bounds the error of grid `k - 1`; with geometric convergence the error of grid `k` is
-//! about `D_k^2 / D_(k-1)` (taken only when `D_k <= D_(k-1) / 10`, else `D_k` itself). The
-//! solve stops on the first grid whose estimate is within [`Params::tolerance`], polished to
-//! the full residual target; the report's `error_estimate` is that estimate and `nodes` the
-//! grid.
+//! steps); a coarse grid stops at residual `1e-5`. The distance `D_k` between the curves on
+//! grids `k - 1` and `k` (at grid `k`'s points, scaled by the mean chord) is the error of grid
+//! `k - 1`. With convergence geometric in `N`, the error of grid `k` is about
+//! `D_k (D_k / D_(k-1))^((N_k - N_(k-1)) / (N_(k-1) - N_(k-2)))`; the estimate is three times
+//! that (taken only when `D_k <= D_(k-1) / 10`, else `D_k` itself), and at least the round-off
+//! of positions, `1e-15` per mean chord of length. The tests check it against the distance to a
+//! solution on 40-90 points (it is 1.5 to 5 times the true error there). The solve stops on the
+//! first grid whose estimate is within [`Params::tolerance`], polished to the full residual
+//! target; the report's `error_estimate` is that estimate and `nodes` the grid.
 //!
 //! The start: the circle through each pin and its neighbours gives the tangents and
 //! curvatures, the arcs the lengths; `kappa'` from the parabola through neighbouring
@@ -57,6 +59,7 @@ pub use problem::SplineProblem;
 use crate::norms::{max_abs, norm};
 use crate::{Energy, Error, Report};
 use colloc::Grid;
+use curve::Piece;
 use problem::PinKind;
 use span::{Dims, Eval, SpanParams, SpanWork, MAX_AUG};
 use system::{interior, open_end, Cond, System};
@@ -377,23 +380,59 @@ fn newton(
     None
 }
 
-/// How far the curve moves between two solutions `a`, `b` of the span parameters: per span the
-/// displacement their differences cause over the span, `|dL| + sum_k |d lambda^(k)| L^(k+1) /
-/// (k+1)! + |dF| L^(d+1) / (d+1)!`, the largest over the spans (scaled).
-fn level_difference(sys: &System, a: &[f64], b: &[f64]) -> f64 {
-    let d = sys.dims.d;
-    (0..sys.spans())
-        .map(|j| {
-            let (pa, pb) = (sys.span(a, j), sys.span(b, j));
-            let l = pb.l;
-            let mut v = (pa.l - pb.l).abs();
-            for k in 0..d {
-                v += (pa.lam[k] - pb.lam[k]).abs() * l.powi(k as i32 + 1) * span::inv_fact(k + 1);
+/// The smallest error estimate claimed, per mean chord of the curve's length: positions are
+/// known to round-off only, which accumulates along the spans.
+const ROUND_OFF: f64 = 1e-15;
+
+/// The factor on the extrapolated error of a grid (the tests compare the estimate with the
+/// distance to a much finer solution: it was up to 1.2 times short without it).
+const SAFETY: f64 = 3.0;
+
+/// The coarser level's spans as curves, to compare the next level's curve with.
+struct Level {
+    /// Points a span.
+    n: usize,
+    pieces: Vec<Piece>,
+}
+
+impl Level {
+    fn new(sys: &System, grid: &Grid, x: &Iterate) -> Level {
+        let n = grid.n;
+        let pieces = (0..sys.spans())
+            .map(|j| {
+                let sp = sys.span(&x.z, j);
+                Piece::new(
+                    sys.dims,
+                    grid,
+                    sp,
+                    &x.w[j * n..(j + 1) * n],
+                    sys.pins[j],
+                    0.0,
+                )
+            })
+            .collect();
+        Level { n, pieces }
+    }
+
+    /// The largest distance (scaled by the mean chord) between this level's curve and the one
+    /// of `x` on `grid`, span by span at `grid`'s points: `r(1) + L S_1 (cos, sin) lambda`
+    /// there against this level's series at the same `sigma`.
+    fn distance(&self, sys: &System, grid: &Grid, x: &Iterate) -> f64 {
+        let n = grid.n;
+        let s1 = grid.int(1);
+        let mut worst = 0.0f64;
+        for (j, (piece, ev)) in self.pieces.iter().zip(&x.evals).enumerate() {
+            let (r0, l) = (sys.pins[j], sys.span(&x.z, j).l);
+            for i in 0..n {
+                let row = &s1[i * n..(i + 1) * n];
+                let cx: f64 = row.iter().zip(&ev.cs).map(|(a, b)| a * b).sum();
+                let cy: f64 = row.iter().zip(&ev.sn).map(|(a, b)| a * b).sum();
+                let q = piece.point(grid.sigma[i]);
+                worst = worst.max((r0[0] + l * cx - q[0]).hypot(r0[1] + l * cy - q[1]));
             }
-            let df = (pa.f[0] - pb.f[0]).hypot(pa.f[1] - pb.f[1]);
-            v + df * l.powi(d as i32 + 1) * span::inv_fact(d + 1)
-        })
-        .fold(0.0f64, f64::max)
+        }
+        worst
+    }
 }
 
 /// `w` of every span carried from `from` to the points of `to` (the interpolants).
@@ -619,8 +658,8 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         *w -= r;
     }
     x.update(&sys, &grid);
-    let mut previous: Option<Vec<f64>> = None;
-    let mut last_diff: Option<f64> = None;
+    let mut previous: Option<Level> = None;
+    let mut last_diff: Option<(f64, usize)> = None;
     let mut tried_homotopy = false;
     let mut continued = false;
     let (residual, est) = loop {
@@ -628,9 +667,16 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         let finer = (grid.n + grid.n / 2).min(params.max_nodes);
         let est = match (outcome, &previous) {
             (Some(residual), Some(prev)) => {
-                let diff = level_difference(&sys, prev, &x.z);
+                let diff = prev.distance(&sys, &grid, &x);
+                // geometric convergence in N: the error of this grid is the difference times
+                // the last ratio of differences, to the power of the ratio of the grid steps,
+                // and a safety factor
                 let est = match last_diff {
-                    Some(before) if diff <= 0.1 * before => diff * diff / before,
+                    Some((before, step)) if diff <= 0.1 * before => {
+                        let power = (grid.n - prev.n) as f64 / step as f64;
+                        let total: f64 = (0..m).map(|j| sys.span(&x.z, j).l).sum();
+                        (SAFETY * diff * (diff / before).powf(power)).max(ROUND_OFF * (1.0 + total))
+                    }
                     _ => diff,
                 };
                 if est <= params.tolerance {
@@ -644,7 +690,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
                         None => return Err(not_found(driver.iterations, driver.last)),
                     }
                 }
-                last_diff = Some(diff);
+                last_diff = Some((diff, grid.n - prev.n));
                 est
             }
             (Some(_), None) => f64::INFINITY,
@@ -679,7 +725,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
                 est,
             ));
         }
-        previous = Some(x.z.clone());
+        previous = Some(Level::new(&sys, &grid, &x));
         let next = Grid::get(finer, d);
         let w = regrid(&grid, &next, &x.w);
         grid = next;
