@@ -23,14 +23,7 @@ fn half_integral(a: &[f64]) -> Vec<f64> {
 }
 
 impl Piece {
-    pub(crate) fn new(
-        dims: Dims,
-        grid: &Grid,
-        params: SpanParams,
-        w: &[f64],
-        r0: [f64; 2],
-        s0: f64,
-    ) -> Piece {
+    fn new(dims: Dims, grid: &Grid, params: SpanParams, w: &[f64], r0: [f64; 2], s0: f64) -> Piece {
         let mut a = grid.coeffs(w);
         let ints = (0..dims.d)
             .map(|_| {
@@ -76,7 +69,7 @@ impl Piece {
     }
 
     /// The scaled position at `sigma`.
-    pub(crate) fn point(&self, sigma: f64) -> [f64; 2] {
+    fn point(&self, sigma: f64) -> [f64; 2] {
         let t = 2.0 * sigma - 1.0;
         let l = self.params.l;
         [

@@ -59,7 +59,6 @@ pub use problem::SplineProblem;
 use crate::norms::{max_abs, norm};
 use crate::{Energy, Error, Report};
 use colloc::Grid;
-use curve::Piece;
 use problem::PinKind;
 use span::{Dims, Eval, SpanParams, SpanWork, MAX_AUG};
 use system::{interior, open_end, Cond, System};
@@ -388,47 +387,49 @@ const ROUND_OFF: f64 = 1e-15;
 /// distance to a much finer solution: it was up to 1.2 times short without it).
 const SAFETY: f64 = 3.0;
 
-/// The coarser level's spans as curves, to compare the next level's curve with.
+/// The coarser level's span positions, to compare the next level's curve with: per span its
+/// start, length and the Chebyshev series of `integral_0^sigma (cos, sin) lambda` (from the
+/// tangent at its points, as the solve integrates it).
 struct Level {
     /// Points a span.
     n: usize,
-    pieces: Vec<Piece>,
+    spans: Vec<([f64; 2], f64, [Vec<f64>; 2])>,
 }
 
 impl Level {
     fn new(sys: &System, grid: &Grid, x: &Iterate) -> Level {
-        let n = grid.n;
-        let pieces = (0..sys.spans())
-            .map(|j| {
-                let sp = sys.span(&x.z, j);
-                Piece::new(
-                    sys.dims,
-                    grid,
-                    sp,
-                    &x.w[j * n..(j + 1) * n],
-                    sys.pins[j],
-                    0.0,
-                )
+        let half = |a: Vec<f64>| -> Vec<f64> {
+            crate::cheb::integrate(&a).iter().map(|v| 0.5 * v).collect()
+        };
+        let spans = x
+            .evals
+            .iter()
+            .enumerate()
+            .map(|(j, ev)| {
+                let series = [half(grid.coeffs(&ev.cs)), half(grid.coeffs(&ev.sn))];
+                (sys.pins[j], sys.span(&x.z, j).l, series)
             })
             .collect();
-        Level { n, pieces }
+        Level { n: grid.n, spans }
     }
 
     /// The largest distance (scaled by the mean chord) between this level's curve and the one
-    /// of `x` on `grid`, span by span at `grid`'s points: `r(1) + L S_1 (cos, sin) lambda`
+    /// of `x` on `grid`, span by span at `grid`'s points: `r(0) + L S_1 (cos, sin) lambda`
     /// there against this level's series at the same `sigma`.
     fn distance(&self, sys: &System, grid: &Grid, x: &Iterate) -> f64 {
         let n = grid.n;
         let s1 = grid.int(1);
         let mut worst = 0.0f64;
-        for (j, (piece, ev)) in self.pieces.iter().zip(&x.evals).enumerate() {
+        for (j, ((q0, lq, series), ev)) in self.spans.iter().zip(&x.evals).enumerate() {
             let (r0, l) = (sys.pins[j], sys.span(&x.z, j).l);
             for i in 0..n {
                 let row = &s1[i * n..(i + 1) * n];
                 let cx: f64 = row.iter().zip(&ev.cs).map(|(a, b)| a * b).sum();
                 let cy: f64 = row.iter().zip(&ev.sn).map(|(a, b)| a * b).sum();
-                let q = piece.point(grid.sigma[i]);
-                worst = worst.max((r0[0] + l * cx - q[0]).hypot(r0[1] + l * cy - q[1]));
+                let t = 2.0 * grid.sigma[i] - 1.0;
+                let qx = q0[0] + lq * crate::cheb::eval(&series[0], t);
+                let qy = q0[1] + lq * crate::cheb::eval(&series[1], t);
+                worst = worst.max((r0[0] + l * cx - qx).hypot(r0[1] + l * cy - qy));
             }
         }
         worst
