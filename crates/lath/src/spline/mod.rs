@@ -198,7 +198,8 @@ impl Iterate {
     }
 }
 
-/// Buffers of [`newton`], kept for a whole solve.
+/// Buffers of [`newton`], kept for a whole solve and between the solves of a thread (a batch
+/// of splines allocates them once).
 #[derive(Default)]
 struct Workspace {
     jac: linear::Matrix,
@@ -224,6 +225,17 @@ struct Driver<'a> {
     ws: Workspace,
     iterations: usize,
     last: f64,
+}
+
+thread_local! {
+    static WORK: std::cell::RefCell<Workspace> = std::cell::RefCell::new(Workspace::default());
+}
+
+impl Drop for Driver<'_> {
+    fn drop(&mut self) {
+        let ws = std::mem::take(&mut self.ws);
+        WORK.with(|w| *w.borrow_mut() = ws);
+    }
 }
 
 impl Driver<'_> {
@@ -341,7 +353,7 @@ fn newton(
         }
         for j in 0..m {
             let dp = &ws.dz[j * p..(j + 1) * p];
-            span::step_w(n, p, &ws.spans[j], dp, &mut ws.dw[j * n..(j + 1) * n]);
+            span::step_w(p, &ws.spans[j], dp, &mut ws.dw[j * n..(j + 1) * n]);
         }
         let now = norm(&x.residual);
         let mut t = 1.0;
@@ -574,7 +586,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
     let zeros = |grid: &Grid| vec![0.0; m * grid.n];
     let mut driver = Driver {
         params,
-        ws: Workspace::default(),
+        ws: WORK.with(|w| std::mem::take(&mut *w.borrow_mut())),
         iterations: 0,
         last: f64::INFINITY,
     };

@@ -301,8 +301,8 @@ pub(crate) fn linearise(
 }
 
 /// The collocation update `dw = -A^(-1) (R + B dp)` after [`linearise`].
-pub(crate) fn step_w(n: usize, np: usize, work: &SpanWork, dp: &[f64], dw: &mut [f64]) {
-    for (d, xr) in dw.iter_mut().zip(work.x.chunks_exact(1 + np)).take(n) {
+pub(crate) fn step_w(np: usize, work: &SpanWork, dp: &[f64], dw: &mut [f64]) {
+    for (d, xr) in dw.iter_mut().zip(work.x.chunks_exact(1 + np)) {
         *d = -(xr[0] + xr[1..].iter().zip(dp).map(|(a, b)| a * b).sum::<f64>());
     }
 }
@@ -362,7 +362,7 @@ mod tests {
                 &mut work,
                 &mut [0.0; MAX_AUG]
             ));
-            step_w(n, dims.params(), &work, &[0.0; MAX_PARAMS], &mut dw);
+            step_w(dims.params(), &work, &[0.0; MAX_PARAMS], &mut dw);
             for (a, b) in w.iter_mut().zip(&dw) {
                 *a += b;
             }
