@@ -1,8 +1,8 @@
-//! A dense LU with threshold partial pivoting that skips the zeros of a banded (or cyclically banded)
-//! matrix: each row remembers its last nonzero column, so an elimination step touches only
-//! the pivot row's extent. For the span system (block bidiagonal, `7` unknowns a span for
-//! DES) the work is `O(m b^2)` plus `O(m b)` per wrap row, not `O(m^3)`; the small dense
-//! collocation blocks of the spans use the same factorisation with several right-hand sides.
+//! Linear algebra of the spline solvers: [`Matrix`], a square matrix that knows each row's
+//! band; [`Lu`], a sparse LU with threshold partial pivoting for the banded (or cyclically
+//! banded) span system (block bidiagonal, `7` unknowns a span for DES: the work is
+//! `O(m b^2)` plus `O(m b)` per wrap row, not `O(m^3)`); and [`dense_solve`], Gaussian
+//! elimination of the small dense collocation blocks with several right-hand sides.
 
 /// A square matrix stored densely (row-major) that remembers each row's first and last
 /// written column, so that clearing it and reading its rows cost the band, not `n^2`.
