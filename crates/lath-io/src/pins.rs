@@ -82,26 +82,46 @@ pub(crate) fn index(v: &Value, key: &str) -> Result<usize, Error> {
     }
 }
 
-fn pairs(obj: &serde_json::Map<String, Value>, key: &str) -> Result<Vec<(usize, f64)>, Error> {
+/// The list of `[pin, value]` pairs under `key` (empty if absent), each value read by `value`;
+/// `what` names the value in messages (`value`, `[x, y, z]`).
+pub(crate) fn pairs<T>(
+    obj: &serde_json::Map<String, Value>,
+    key: &str,
+    what: &str,
+    value: impl Fn(&Value, &str) -> Result<T, Error>,
+) -> Result<Vec<(usize, T)>, Error> {
     let Some(v) = obj.get(key) else {
         return Ok(Vec::new());
     };
     let arr = v
         .as_array()
-        .ok_or_else(|| Error::input(key, "must be a list of [pin, value] pairs"))?;
+        .ok_or_else(|| Error::input(key, format!("must be a list of [pin, {what}] pairs")))?;
     arr.iter()
         .enumerate()
         .map(|(i, p)| {
             let k = format!("{key}[{i}]");
             match p.as_array().map(|a| a.as_slice()) {
-                Some([a, b]) => Ok((index(a, &k)?, num(b, &k)?)),
-                _ => Err(Error::input(k, "must be a pair [pin, value]")),
+                Some([a, b]) => Ok((index(a, &k)?, value(b, &k)?)),
+                _ => Err(Error::input(k, format!("must be a pair [pin, {what}]"))),
             }
         })
         .collect()
 }
 
-pub(crate) const KEYS: [&str; 12] = [
+/// Refuses a key that no spline problem has.
+pub(crate) fn check_keys(obj: &serde_json::Map<String, Value>) -> Result<(), Error> {
+    for k in obj.keys() {
+        if !KEYS.contains(&k.as_str()) {
+            return Err(Error::input(
+                k.clone(),
+                format!("unknown key in a spline (pins) problem; expected one of {KEYS:?}"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+const KEYS: [&str; 12] = [
     "pins",
     "closed",
     "corners",
@@ -117,14 +137,7 @@ pub(crate) const KEYS: [&str; 12] = [
 ];
 
 fn from_object(obj: &serde_json::Map<String, Value>) -> Result<PinsInput, Error> {
-    for k in obj.keys() {
-        if !KEYS.contains(&k.as_str()) {
-            return Err(Error::input(
-                k.clone(),
-                format!("unknown key in a spline (pins) problem; expected one of {KEYS:?}"),
-            ));
-        }
-    }
+    check_keys(obj)?;
     let list = obj["pins"]
         .as_array()
         .ok_or_else(|| Error::input("pins", "must be a list of points [x, y]"))?;
@@ -169,8 +182,8 @@ fn from_object(obj: &serde_json::Map<String, Value>) -> Result<PinsInput, Error>
         pins,
         closed: c.closed,
         corners: c.corners,
-        tangents: pairs(obj, "tangents")?,
-        curvatures: pairs(obj, "curvatures")?,
+        tangents: pairs(obj, "tangents", "value", num)?,
+        curvatures: pairs(obj, "curvatures", "value", num)?,
         energy: c.energy,
         stiffness: c.stiffness,
         tension: c.tension,

@@ -19,7 +19,7 @@
 //! `span_forces` (the constant force `[Fx, Fy, Fz]` of each span).
 
 use crate::output::{Method, SpaceOutput};
-use crate::pins::{index, num, to_value, Common, KEYS};
+use crate::pins::{check_keys, num, pairs, to_value, Common};
 use crate::problem::InputFormat;
 use crate::write::{render_space_sampled, OutputFormat};
 use crate::{Error, Sampling};
@@ -67,34 +67,8 @@ fn vector(v: &Value, key: &str) -> Result<DVec3, Error> {
     }
 }
 
-fn pairs(obj: &Map<String, Value>, key: &str) -> Result<Vec<(usize, DVec3)>, Error> {
-    let Some(v) = obj.get(key) else {
-        return Ok(Vec::new());
-    };
-    let arr = v
-        .as_array()
-        .ok_or_else(|| Error::input(key, "must be a list of [pin, [x, y, z]] pairs"))?;
-    arr.iter()
-        .enumerate()
-        .map(|(i, p)| {
-            let k = format!("{key}[{i}]");
-            match p.as_array().map(|a| a.as_slice()) {
-                Some([a, b]) => Ok((index(a, &k)?, vector(b, &k)?)),
-                _ => Err(Error::input(k, "must be a pair [pin, [x, y, z]]")),
-            }
-        })
-        .collect()
-}
-
 fn from_object(obj: &Map<String, Value>) -> Result<SpacePinsInput, Error> {
-    for k in obj.keys() {
-        if !KEYS.contains(&k.as_str()) {
-            return Err(Error::input(
-                k.clone(),
-                format!("unknown key in a spline (pins) problem; expected one of {KEYS:?}"),
-            ));
-        }
-    }
+    check_keys(obj)?;
     let list = obj["pins"]
         .as_array()
         .ok_or_else(|| Error::input("pins", "must be a list of points [x, y, z]"))?;
@@ -121,8 +95,8 @@ fn from_object(obj: &Map<String, Value>) -> Result<SpacePinsInput, Error> {
         pins,
         closed: c.closed,
         corners: c.corners,
-        tangents: pairs(obj, "tangents")?,
-        curvatures: pairs(obj, "curvatures")?,
+        tangents: pairs(obj, "tangents", "[x, y, z]", vector)?,
+        curvatures: pairs(obj, "curvatures", "[x, y, z]", vector)?,
         energy: c.energy,
         stiffness: c.stiffness,
         tension: c.tension,
