@@ -138,6 +138,28 @@ pub(crate) fn fail(reason: String, iterations: usize, residual: f64) -> Error {
     }
 }
 
+/// Refuses span `j` when its tangent turns by more than `pi` (`turn`, radians, either sign) or
+/// it is more than `max_stretch` times its chord (`stretch`): the reason, without the
+/// suggestion.
+pub(crate) fn span_shape(
+    j: usize,
+    turn: f64,
+    stretch: f64,
+    max_stretch: f64,
+) -> Result<(), String> {
+    if turn.abs() > std::f64::consts::PI {
+        return Err(format!(
+            "span {j} turns by {turn:.3} rad (more than pi): the spline loops"
+        ));
+    }
+    if stretch > max_stretch {
+        return Err(format!(
+            "span {j} is {stretch:.2} times its chord (more than {max_stretch}): the spline runs into long loops"
+        ));
+    }
+    Ok(())
+}
+
 /// What to change when no loop-free spline was found, for a problem with or without a given
 /// length and with `tension`.
 pub(crate) fn suggest(length_given: bool, tension: f64) -> &'static str {
@@ -749,25 +771,10 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
     for j in 0..m {
         let sp = sys.span(&z, j);
         let turn = x.evals[j].end[2] - sp.lam[0];
-        if turn.abs() > std::f64::consts::PI {
+        if let Err(reason) = span_shape(j, turn, sp.l / scaled_chords[j], params.max_stretch) {
+            let hint = suggest(problem.length.is_some(), problem.tension);
             return Err(fail(
-                format!(
-                    "span {j} turns by {:.3} rad (more than pi): the spline loops; {}",
-                    turn,
-                    suggest(problem.length.is_some(), problem.tension)
-                ),
-                driver.iterations,
-                residual,
-            ));
-        }
-        if sp.l > params.max_stretch * scaled_chords[j] {
-            return Err(fail(
-                format!(
-                    "span {j} is {:.2} times its chord (more than {}): the spline runs into long loops; {}",
-                    sp.l / scaled_chords[j],
-                    params.max_stretch,
-                    suggest(problem.length.is_some(), problem.tension)
-                ),
+                format!("{reason}; {hint}"),
                 driver.iterations,
                 residual,
             ));

@@ -13,11 +13,8 @@
 //! `d y / d p_q` are marched alongside (forward sensitivities), all by fixed steps of the
 //! 8th order Dormand-Prince method (the coefficients of [`crate::rk`]).
 
-use super::span::{Dims, SpanParams, MAX_PARAMS, MAX_STATE};
+use super::span::{Dims, SpanParams, MAX_AUG};
 use crate::rk::{A, B, STAGES};
-
-/// Storage for the state (with the energy) and all its sensitivities.
-pub(crate) const MAX_AUG: usize = MAX_STATE * (1 + MAX_PARAMS);
 
 /// The right-hand side of the state (and, for `ndir > 0`, of its `ndir` sensitivities laid out
 /// after it, `state` values each).

@@ -328,7 +328,7 @@ mod tests {
                     }
                 })
                 .collect();
-            let ends = |z: &[f64], sens: bool| -> Vec<[f64; crate::spline::shoot::MAX_AUG]> {
+            let ends = |z: &[f64], sens: bool| -> Vec<[f64; crate::spline::span::MAX_AUG]> {
                 (0..sys.spans())
                     .map(|j| march(dims, &sys.span(z, j), sys.pins[j], 6, sens))
                     .collect()

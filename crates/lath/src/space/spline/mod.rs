@@ -66,7 +66,7 @@ pub use problem::SpaceSplineProblem;
 
 use crate::norms::max_abs;
 use crate::space::DVec3;
-use crate::spline::{fail, linear, suggest};
+use crate::spline::{fail, linear, span_shape, suggest};
 use crate::{Energy, Error, Report};
 use problem::PinKind;
 use span::{march, Dims, SpanParams, KS};
@@ -555,27 +555,9 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
             let b = DVec3::new(w[1][3], w[1][4], w[1][5]);
             turn += a.angle_between(b);
         }
-        if turn > std::f64::consts::PI {
-            return Err(fail(
-                format!(
-                    "span {j} turns by {turn:.3} rad (more than pi): the spline loops; {}",
-                    suggest(problem.length.is_some(), problem.tension)
-                ),
-                iterations,
-                residual,
-            ));
-        }
-        if sp.l > params.max_stretch * sc_chords[j] {
-            return Err(fail(
-                format!(
-                    "span {j} is {:.2} times its chord (more than {}): the spline runs into long loops; {}",
-                    sp.l / sc_chords[j],
-                    params.max_stretch,
-                    suggest(problem.length.is_some(), problem.tension)
-                ),
-                iterations,
-                residual,
-            ));
+        if let Err(reason) = span_shape(j, turn, sp.l / sc_chords[j], params.max_stretch) {
+            let hint = suggest(problem.length.is_some(), problem.tension);
+            return Err(fail(format!("{reason}; {hint}"), iterations, residual));
         }
     }
     let fscale = beta / ell.powi(2 * n as i32 + 2);
