@@ -11,6 +11,12 @@ use crate::cheb;
 use std::cell::RefCell;
 use std::rc::Rc;
 
+/// The Chebyshev series (in `t = 2 sigma - 1`) of `integral_0^sigma f` from that of `f`: half
+/// the integral in `t`, which is zero at `t = -1`.
+pub(crate) fn half_integral(a: &[f64]) -> Vec<f64> {
+    cheb::integrate(a).iter().map(|v| 0.5 * v).collect()
+}
+
 /// Points, weights and integration matrices for `N` points and up to `d`-fold integrals.
 #[derive(Debug)]
 pub(crate) struct Grid {
@@ -36,8 +42,7 @@ impl Grid {
         for c in 0..n {
             let mut a: Vec<f64> = (0..n).map(|k| to_coeffs[k * n + c]).collect();
             for s in ints.iter_mut() {
-                // integral in sigma = half the integral in t, zero at t = -1
-                a = cheb::integrate(&a).iter().map(|v| 0.5 * v).collect();
+                a = half_integral(&a);
                 for (i, ti) in t.iter().enumerate() {
                     s[i * n + c] = cheb::eval(&a, *ti);
                 }

@@ -1,7 +1,7 @@
 //! The solved spline as a piecewise curve: each span's collocation polynomial, evaluated
 //! exactly (the Chebyshev series of its integrals, [`mod@super::span`]).
 
-use super::colloc::Grid;
+use super::colloc::{half_integral, Grid};
 use super::span::{Dims, SpanParams};
 use crate::{cheb, Energy, PlaneCurve, PlaneState, N_DERIV};
 
@@ -16,10 +16,6 @@ pub(crate) struct Piece {
     pub r0: [f64; 2],
     ints: Vec<Vec<f64>>,
     pos: [Vec<f64>; 2],
-}
-
-fn half_integral(a: &[f64]) -> Vec<f64> {
-    cheb::integrate(a).iter().map(|v| 0.5 * v).collect()
 }
 
 impl Piece {

@@ -432,15 +432,15 @@ struct Level {
 
 impl Level {
     fn new(sys: &System, grid: &Grid, x: &Iterate) -> Level {
-        let half = |a: Vec<f64>| -> Vec<f64> {
-            crate::cheb::integrate(&a).iter().map(|v| 0.5 * v).collect()
-        };
         let spans = x
             .evals
             .iter()
             .enumerate()
             .map(|(j, ev)| {
-                let series = [half(grid.coeffs(&ev.cs)), half(grid.coeffs(&ev.sn))];
+                let series = [
+                    colloc::half_integral(&grid.coeffs(&ev.cs)),
+                    colloc::half_integral(&grid.coeffs(&ev.sn)),
+                ];
                 (sys.pins[j], sys.span(&x.z, j).l, series)
             })
             .collect();
