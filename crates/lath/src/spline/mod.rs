@@ -220,7 +220,7 @@ impl Iterate {
     }
 }
 
-/// Buffers of [`newton`], kept for a whole solve and between the solves of a thread (a batch
+/// Buffers of [`Driver::newton`], kept for a whole solve and between the solves of a thread (a batch
 /// of splines allocates them once).
 #[derive(Default)]
 struct Workspace {
@@ -233,7 +233,7 @@ struct Workspace {
     trial: Option<Iterate>,
 }
 
-/// How a [`newton`] run ends: the residual to reach and the iterations it must at least take.
+/// How a [`Driver::newton`] run ends: the residual to reach and the iterations it must at least take.
 #[derive(Clone, Copy, Debug)]
 struct Stop {
     target: f64,
@@ -261,19 +261,6 @@ impl Drop for Driver<'_> {
 }
 
 impl Driver<'_> {
-    fn newton(&mut self, sys: &System, grid: &Grid, x: &mut Iterate, stop: Stop) -> Option<f64> {
-        newton(
-            sys,
-            grid,
-            x,
-            &mut self.ws,
-            stop,
-            self.params,
-            &mut self.iterations,
-            &mut self.last,
-        )
-    }
-
     /// The spline of `sys` by continuation from [`guess::trivial_pins`] (the line or the
     /// circle, solved exactly by the start) to the pins, in steps that grow while Newton
     /// converges and halve when it does not (free length only).
@@ -316,101 +303,93 @@ impl Driver<'_> {
         x.update(sys, grid);
         Some(x)
     }
-}
 
-/// Damped Newton from `x` until `stop`; returns the final residual, or `None`.
-#[allow(clippy::too_many_arguments)]
-fn newton(
-    sys: &System,
-    grid: &Grid,
-    x: &mut Iterate,
-    ws: &mut Workspace,
-    stop: Stop,
-    params: &Params,
-    it: &mut usize,
-    last: &mut f64,
-) -> Option<f64> {
-    let (p, n, m) = (sys.dims.params(), grid.n, sys.spans());
-    let l_of = |z: &[f64], j: usize| z[j * p + sys.dims.d + 2];
-    ws.spans.resize_with(m, SpanWork::default);
-    ws.ends.resize(m, [0.0; MAX_AUG]);
-    ws.dw.resize(m * n, 0.0);
-    let mut trial = match ws.trial.take() {
-        Some(t) if t.evals.len() == m => t,
-        _ => x.clone(),
-    };
-    for k in 0..=params.max_iterations {
-        let res = max_abs(&x.residual);
-        *last = res;
-        if res <= stop.target && k >= stop.min_iterations {
-            ws.trial = Some(trial);
-            return Some(res);
-        }
-        if k == params.max_iterations {
-            return None;
-        }
-        *it += 1;
-        for j in 0..m {
-            let sp = sys.span(&x.z, j);
-            let w = &x.w[j * n..(j + 1) * n];
-            let (ev, work, out) = (&x.evals[j], &mut ws.spans[j], &mut ws.ends[j]);
-            if !span::linearise(sys.dims, grid, &sp, w, ev, work, out) {
+    /// Damped Newton from `x` until `stop`; returns the final residual, or `None`.
+    fn newton(&mut self, sys: &System, grid: &Grid, x: &mut Iterate, stop: Stop) -> Option<f64> {
+        let params = self.params;
+        let (ws, it, last) = (&mut self.ws, &mut self.iterations, &mut self.last);
+        let (p, n, m) = (sys.dims.params(), grid.n, sys.spans());
+        let l_of = |z: &[f64], j: usize| z[j * p + sys.dims.d + 2];
+        ws.spans.resize_with(m, SpanWork::default);
+        ws.ends.resize(m, [0.0; MAX_AUG]);
+        ws.dw.resize(m * n, 0.0);
+        let mut trial = match ws.trial.take() {
+            Some(t) if t.evals.len() == m => t,
+            _ => x.clone(),
+        };
+        for k in 0..=params.max_iterations {
+            let res = max_abs(&x.residual);
+            *last = res;
+            if res <= stop.target && k >= stop.min_iterations {
+                ws.trial = Some(trial);
+                return Some(res);
+            }
+            if k == params.max_iterations {
                 return None;
             }
-        }
-        let r = sys.eval(&x.z, &ws.ends, Some(&mut ws.jac));
-        ws.dz.clear();
-        ws.dz.extend(r.iter().map(|v| -v));
-        if !linear::solve(&mut ws.lu, &ws.jac, &mut ws.dz) {
-            return None;
-        }
-        // at the round-off floor (large residual scales, e.g. strong tension): the step is
-        // below the last digits of the unknowns while the residual is near its target
-        if res <= (1e3 * stop.target).max(1e-11)
-            && k >= stop.min_iterations
-            && max_abs(&ws.dz) <= 1e-14 * (1.0 + max_abs(&x.z))
-        {
-            ws.trial = Some(trial);
-            return Some(res);
-        }
-        for j in 0..m {
-            let dp = &ws.dz[j * p..(j + 1) * p];
-            span::step_w(p, &ws.spans[j], dp, &mut ws.dw[j * n..(j + 1) * n]);
-        }
-        let now = norm(&x.residual);
-        let mut t = 1.0;
-        loop {
-            trial.z.clear();
-            trial
-                .z
-                .extend(x.z.iter().zip(&ws.dz).map(|(a, b)| a + t * b));
-            if (0..m).all(|j| l_of(&trial.z, j) > 0.0) {
-                trial.w.clear();
-                trial
-                    .w
-                    .extend(x.w.iter().zip(&ws.dw).map(|(a, b)| a + t * b));
-                trial.update(sys, grid);
-                let nt = norm(&trial.residual);
-                if nt.is_finite() && (nt < now || t < 1e-3) {
-                    std::mem::swap(x, &mut trial);
-                    break;
+            *it += 1;
+            for j in 0..m {
+                let sp = sys.span(&x.z, j);
+                let w = &x.w[j * n..(j + 1) * n];
+                let (ev, work, out) = (&x.evals[j], &mut ws.spans[j], &mut ws.ends[j]);
+                if !span::linearise(sys.dims, grid, &sp, w, ev, work, out) {
+                    return None;
                 }
             }
-            t *= 0.5;
-            if t < 1e-4 {
+            let r = sys.eval(&x.z, &ws.ends, Some(&mut ws.jac));
+            ws.dz.clear();
+            ws.dz.extend(r.iter().map(|v| -v));
+            if !linear::solve(&mut ws.lu, &ws.jac, &mut ws.dz) {
+                return None;
+            }
+            // at the round-off floor (large residual scales, e.g. strong tension): the step is
+            // below the last digits of the unknowns while the residual is near its target
+            if res <= (1e3 * stop.target).max(1e-11)
+                && k >= stop.min_iterations
+                && max_abs(&ws.dz) <= 1e-14 * (1.0 + max_abs(&x.z))
+            {
+                ws.trial = Some(trial);
+                return Some(res);
+            }
+            for j in 0..m {
+                let dp = &ws.dz[j * p..(j + 1) * p];
+                span::step_w(p, &ws.spans[j], dp, &mut ws.dw[j * n..(j + 1) * n]);
+            }
+            let now = norm(&x.residual);
+            let mut t = 1.0;
+            loop {
+                trial.z.clear();
+                trial
+                    .z
+                    .extend(x.z.iter().zip(&ws.dz).map(|(a, b)| a + t * b));
+                if (0..m).all(|j| l_of(&trial.z, j) > 0.0) {
+                    trial.w.clear();
+                    trial
+                        .w
+                        .extend(x.w.iter().zip(&ws.dw).map(|(a, b)| a + t * b));
+                    trial.update(sys, grid);
+                    let nt = norm(&trial.residual);
+                    if nt.is_finite() && (nt < now || t < 1e-3) {
+                        std::mem::swap(x, &mut trial);
+                        break;
+                    }
+                }
+                t *= 0.5;
+                if t < 1e-4 {
+                    return None;
+                }
+            }
+            // a span that runs away: stop early
+            if (0..m).any(|j| {
+                let a = sys.pins[j];
+                let b = sys.pins[(j + 1) % sys.pins.len()];
+                l_of(&x.z, j) > 4.0 * params.max_stretch * (a[0] - b[0]).hypot(a[1] - b[1])
+            }) {
                 return None;
             }
         }
-        // a span that runs away: stop early
-        if (0..m).any(|j| {
-            let a = sys.pins[j];
-            let b = sys.pins[(j + 1) % sys.pins.len()];
-            l_of(&x.z, j) > 4.0 * params.max_stretch * (a[0] - b[0]).hypot(a[1] - b[1])
-        }) {
-            return None;
-        }
+        None
     }
-    None
 }
 
 /// The smallest error estimate claimed, per mean chord of the curve's length: positions are
