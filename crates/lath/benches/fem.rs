@@ -24,22 +24,9 @@ use lath::fem::{self, Params};
 use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
 use lath::Energy;
 
-fn fig7() -> SpaceProblem {
-    let end = |x: f64| SpaceEnd {
-        point: Some(DVec3::new(x, 0.0, 0.0)),
-        curvature: Some(DVec3::ZERO),
-        curvature_rate: Some(DVec3::ZERO),
-        ..Default::default()
-    };
-    SpaceProblem {
-        length: 2.0,
-        stiffness: 1.0,
-        energy: Energy::DES,
-        start: end(-0.6),
-        end: end(0.6),
-        torque: 30.0,
-    }
-}
+// the test fixtures (Fig. 7's set-up)
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 fn clamped() -> SpaceProblem {
     let end = |p: [f64; 3], t: [f64; 3], k: [f64; 3]| SpaceEnd {
@@ -112,7 +99,10 @@ fn bench_fem(c: &mut Criterion) {
     let mut g = c.benchmark_group("fem");
     // Tens of milliseconds per solve: the same iteration count in every sample.
     g.sampling_mode(SamplingMode::Flat);
-    for (name, p) in [("fig7", fig7()), ("clamped", clamped())] {
+    for (name, p) in [
+        ("fig7", common::fig7(0.6, 30.0, Energy::DES)),
+        ("clamped", clamped()),
+    ] {
         let reference = fem::solve(&p, &params(5, 64, false))
             .unwrap_or_else(|e| panic!("fem/{name} reference fails: {e}"));
         let ref_pts: Vec<DVec3> = reference
