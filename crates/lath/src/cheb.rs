@@ -89,6 +89,53 @@ pub fn eval(a: &[f64], t: f64) -> f64 {
     a.first().copied().unwrap_or(0.0) + t * b1 - b2
 }
 
+/// `integral_{-1}^1 f(t)^2 dt` from the coefficients, exactly:
+/// `T_j T_k = (T_(j+k) + T_|j-k|) / 2` and `integral T_m = 2 / (1 - m^2)` for even `m`, `0` for
+/// odd `m`.
+pub fn square_integral(a: &[f64]) -> f64 {
+    let int = |m: usize| {
+        if m.is_multiple_of(2) {
+            2.0 / (1.0 - (m * m) as f64)
+        } else {
+            0.0
+        }
+    };
+    let mut total = 0.0;
+    for (j, aj) in a.iter().enumerate() {
+        // the diagonal once, the pairs k < j twice
+        let mut row = 0.5 * aj * (int(2 * j) + int(0));
+        for (k, ak) in a[..j].iter().enumerate() {
+            row += ak * (int(j + k) + int(j - k));
+        }
+        total += aj * row;
+    }
+    total
+}
+
+/// The series of `p(sigma) = sum_m c[m] sigma^m` in `t = 2 sigma - 1` (`sigma = (1 + t) / 2`),
+/// by Horner's rule with `t T_k = (T_(k+1) + T_|k-1|) / 2`.
+pub fn from_monomials_in_sigma(c: &[f64]) -> Vec<f64> {
+    let mut s = vec![0.0; c.len().max(1)];
+    for (deg, &cm) in c.iter().enumerate().rev() {
+        // s <- s (1 + t) / 2 + cm, s of degree c.len() - 1 - deg
+        let len = c.len() - 1 - deg;
+        let mut ts = vec![0.0; len + 1];
+        for (k, &v) in s[..len].iter().enumerate() {
+            if k == 0 {
+                ts[1] += v;
+            } else {
+                ts[k + 1] += 0.5 * v;
+                ts[k - 1] += 0.5 * v;
+            }
+        }
+        for (k, t) in ts.iter().enumerate() {
+            s[k] = 0.5 * (if k < len { s[k] } else { 0.0 } + t);
+        }
+        s[0] += cm;
+    }
+    s
+}
+
 /// Clenshaw-Curtis weights for the `n` Lobatto points on `[-1, 1]`: `sum w_j f(t_j)` integrates
 /// polynomials of degree `< n` exactly.
 pub fn clenshaw_curtis(n: usize) -> Vec<f64> {
@@ -155,6 +202,30 @@ mod tests {
         let d = differentiate(&b);
         for t in [-0.9, 0.1, 0.8] {
             assert!((eval(&d, t) - (2.0 * t).sin()).abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn squares_integrate_exactly_and_monomials_convert() {
+        // f = 1 + 2 T_1 - 0.5 T_3 = 1 + 3.5 t - 2 t^3: integral of f^2 over [-1, 1]
+        let a = [1.0, 2.0, 0.0, -0.5];
+        let t = lobatto(9);
+        let w = clenshaw_curtis(9);
+        let q: f64 = t
+            .iter()
+            .zip(&w)
+            .map(|(t, w)| w * eval(&a, *t).powi(2))
+            .sum();
+        assert!(
+            (square_integral(&a) - q).abs() < 1e-14,
+            "{}",
+            square_integral(&a) - q
+        );
+        // 0.3 - sigma + 2 sigma^3 at a few points
+        let s = from_monomials_in_sigma(&[0.3, -1.0, 0.0, 2.0]);
+        for sig in [0.0, 0.25, 0.9, 1.0] {
+            let exact = 0.3 - sig + 2.0 * sig * sig * sig;
+            assert!((eval(&s, 2.0 * sig - 1.0) - exact).abs() < 1e-15, "{sig}");
         }
     }
 

@@ -78,12 +78,56 @@ impl Grid {
         &self.ints[j - 1]
     }
 
+    /// The values at the points of `to` of the interpolant of values at this grid's points
+    /// and of its integral from `sigma = 0`, as matrices (built once per thread and pair).
+    pub fn transfer(&self, to: &Grid) -> Rc<Transfer> {
+        thread_local! {
+            static CACHE: RefCell<Vec<(usize, usize, Rc<Transfer>)>> = const { RefCell::new(Vec::new()) };
+        }
+        CACHE.with(|c| {
+            let mut c = c.borrow_mut();
+            if let Some((_, _, t)) = c.iter().find(|(a, b, _)| *a == self.n && *b == to.n) {
+                return t.clone();
+            }
+            let (nf, nt) = (self.n, to.n);
+            let mut interp = vec![0.0; nt * nf];
+            let mut integral = vec![0.0; nt * nf];
+            for col in 0..nf {
+                let a: Vec<f64> = (0..nf).map(|k| self.to_coeffs[k * nf + col]).collect();
+                let ia = half_integral(&a);
+                for (i, s) in to.sigma.iter().enumerate() {
+                    interp[i * nf + col] = cheb::eval(&a, 2.0 * s - 1.0);
+                    integral[i * nf + col] = cheb::eval(&ia, 2.0 * s - 1.0);
+                }
+            }
+            let t = Rc::new(Transfer { interp, integral });
+            c.push((self.n, to.n, t.clone()));
+            t
+        })
+    }
+
     /// The Chebyshev coefficients (in `t = 2 sigma - 1`) of the values `v` at the points.
     pub fn coeffs(&self, v: &[f64]) -> Vec<f64> {
         let n = self.n;
         (0..n)
             .map(|k| (0..n).map(|j| self.to_coeffs[k * n + j] * v[j]).sum())
             .collect()
+    }
+}
+
+/// From one grid to another ([`Grid::transfer`]): row-major `N_to x N_from` matrices taking
+/// values at the first grid's points to the values at the second's of their interpolant
+/// (`interp`) and of its integral from `sigma = 0` (`integral`).
+#[derive(Debug)]
+pub(crate) struct Transfer {
+    pub interp: Vec<f64>,
+    pub integral: Vec<f64>,
+}
+
+/// `m v` for a row-major matrix `m` with `v.len()` columns, into `out`.
+pub(crate) fn mat_vec(m: &[f64], v: &[f64], out: &mut [f64]) {
+    for (o, row) in out.iter_mut().zip(m.chunks_exact(v.len())) {
+        *o = row.iter().zip(v).map(|(a, b)| a * b).sum();
     }
 }
 

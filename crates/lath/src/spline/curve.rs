@@ -19,7 +19,19 @@ pub(crate) struct Piece {
 }
 
 impl Piece {
-    fn new(dims: Dims, grid: &Grid, params: SpanParams, w: &[f64], r0: [f64; 2], s0: f64) -> Piece {
+    /// The piece of a span from its parameters, collocation values `w` and the tangent
+    /// `(cos, sin) lambda` at the grid's points.
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        dims: Dims,
+        grid: &Grid,
+        params: SpanParams,
+        w: &[f64],
+        cs: &[f64],
+        sn: &[f64],
+        r0: [f64; 2],
+        s0: f64,
+    ) -> Piece {
         let mut a = grid.coeffs(w);
         let ints = (0..dims.d)
             .map(|_| {
@@ -27,24 +39,16 @@ impl Piece {
                 a.clone()
             })
             .collect();
-        let mut piece = Piece {
+        Piece {
             s0,
             params,
             r0,
             ints,
-            pos: [Vec::new(), Vec::new()],
-        };
-        let (mut c, mut s) = (Vec::new(), Vec::new());
-        for &sig in &grid.sigma {
-            let (sn, cs) = piece.lam(dims, 0, sig).sin_cos();
-            c.push(cs);
-            s.push(sn);
+            pos: [
+                half_integral(&grid.coeffs(cs)),
+                half_integral(&grid.coeffs(sn)),
+            ],
         }
-        piece.pos = [
-            half_integral(&grid.coeffs(&c)),
-            half_integral(&grid.coeffs(&s)),
-        ];
-        piece
     }
 
     /// `lambda^(k)(sigma)` for `k < d` (scaled).
@@ -74,18 +78,27 @@ impl Piece {
         ]
     }
 
-    /// `integral (lambda^(n+1))^2 ds` over the span (scaled), exact for the polynomial.
-    pub fn energy(&self, dims: Dims, grid_n: usize) -> f64 {
-        let q = Grid::get(2 * (grid_n + dims.n) + 1, 1);
-        q.sigma
+    /// `integral (lambda^(n+1))^2 ds / 2` over the span (scaled), exact for the polynomial:
+    /// `lambda^(n+1)` as one Chebyshev series (its Taylor part converted) squared and
+    /// integrated ([`cheb::square_integral`]).
+    pub fn energy(&self, dims: Dims) -> f64 {
+        let (d, k) = (dims.d, dims.n + 1);
+        let l = self.params.l;
+        let mut series: Vec<f64> = self.ints[d - k - 1]
             .iter()
-            .zip(&q.weights)
-            .map(|(s, w)| {
-                let v = self.lam(dims, dims.n + 1, *s);
-                0.5 * w * v * v
-            })
-            .sum::<f64>()
-            * self.params.l
+            .map(|v| l.powi((d - k) as i32) * v)
+            .collect();
+        let monomials: Vec<f64> = (0..d - k)
+            .map(|m| self.params.lam[k + m] * l.powi(m as i32) * super::span::inv_fact(m))
+            .collect();
+        for (a, b) in series
+            .iter_mut()
+            .zip(cheb::from_monomials_in_sigma(&monomials))
+        {
+            *a += b;
+        }
+        // integral over sigma in [0, 1] is half the one over t
+        0.25 * cheb::square_integral(&series) * l
     }
 }
 
@@ -108,13 +121,15 @@ pub struct SplineCurve {
 
 impl SplineCurve {
     /// The curve of the spans `spans` with collocation values `w` (span `j` at
-    /// `w[j * N..(j + 1) * N]`) starting at the scaled pins `starts`.
+    /// `w[j * N..(j + 1) * N]`) and tangents `(cos, sin) lambda` at the grid's points, starting
+    /// at the scaled pins `starts`.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         dims: Dims,
         grid: &Grid,
         spans: &[SpanParams],
         w: &[f64],
+        tangents: &[(&[f64], &[f64])],
         starts: &[[f64; 2]],
         scale: f64,
         origin: [f64; 2],
@@ -126,9 +141,10 @@ impl SplineCurve {
         let pieces = spans
             .iter()
             .zip(starts)
+            .zip(tangents)
             .enumerate()
-            .map(|(j, (p, r0))| {
-                let piece = Piece::new(dims, grid, *p, &w[j * n..(j + 1) * n], *r0, s0);
+            .map(|(j, ((p, r0), (cs, sn)))| {
+                let piece = Piece::new(dims, grid, *p, &w[j * n..(j + 1) * n], cs, sn, *r0, s0);
                 s0 += p.l * scale;
                 piece
             })

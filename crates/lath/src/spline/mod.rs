@@ -198,7 +198,6 @@ impl Iterate {
     /// Evaluates the spans and the residual at `(z, w)`.
     fn update(&mut self, sys: &System, grid: &Grid) {
         let n = grid.n;
-        let mut ends = Vec::with_capacity(sys.spans());
         for (j, ev) in self.evals.iter_mut().enumerate() {
             let sp = sys.span(&self.z, j);
             span::eval(
@@ -209,11 +208,8 @@ impl Iterate {
                 sys.pins[j],
                 ev,
             );
-            let mut e = [0.0; MAX_AUG];
-            e[..sys.dims.d + 2].copy_from_slice(&ev.end[..sys.dims.d + 2]);
-            ends.push(e);
         }
-        self.residual = sys.eval(&self.z, &ends, None);
+        sys.eval(&self.z, &self.evals, None, &mut self.residual);
         for ev in &self.evals {
             self.residual.extend_from_slice(&ev.res);
         }
@@ -336,9 +332,10 @@ impl Driver<'_> {
                     return None;
                 }
             }
-            let r = sys.eval(&x.z, &ws.ends, Some(&mut ws.jac));
-            ws.dz.clear();
-            ws.dz.extend(r.iter().map(|v| -v));
+            sys.eval(&x.z, &ws.ends, Some(&mut ws.jac), &mut ws.dz);
+            for v in ws.dz.iter_mut() {
+                *v = -*v;
+            }
             if !linear::solve(&mut ws.lu, &ws.jac, &mut ws.dz) {
                 return None;
             }
@@ -400,49 +397,52 @@ const ROUND_OFF: f64 = 1e-15;
 /// distance to a much finer solution: it was up to 1.2 times short without it).
 const SAFETY: f64 = 3.0;
 
-/// The coarser level's span positions, to compare the next level's curve with: per span its
-/// start, length and the Chebyshev series of `integral_0^sigma (cos, sin) lambda` (from the
-/// tangent at its points, as the solve integrates it).
+/// The coarser level's tangents `(cos, sin) lambda` at its points (span by span) and the
+/// span lengths, to compare the next level's curve with: the positions from the same pins are
+/// the integrals of the interpolated tangents, as the solve integrates them.
 struct Level {
-    /// Points a span.
-    n: usize,
-    spans: Vec<([f64; 2], f64, [Vec<f64>; 2])>,
+    grid: std::rc::Rc<Grid>,
+    lengths: Vec<f64>,
+    cs: Vec<f64>,
+    sn: Vec<f64>,
 }
 
 impl Level {
-    fn new(sys: &System, grid: &Grid, x: &Iterate) -> Level {
-        let spans = x
-            .evals
-            .iter()
-            .enumerate()
-            .map(|(j, ev)| {
-                let series = [
-                    colloc::half_integral(&grid.coeffs(&ev.cs)),
-                    colloc::half_integral(&grid.coeffs(&ev.sn)),
-                ];
-                (sys.pins[j], sys.span(&x.z, j).l, series)
-            })
-            .collect();
-        Level { n: grid.n, spans }
+    fn new(sys: &System, grid: &std::rc::Rc<Grid>, x: &Iterate) -> Level {
+        Level {
+            grid: grid.clone(),
+            lengths: (0..sys.spans()).map(|j| sys.span(&x.z, j).l).collect(),
+            cs: x
+                .evals
+                .iter()
+                .flat_map(|ev| ev.cs.iter().copied())
+                .collect(),
+            sn: x
+                .evals
+                .iter()
+                .flat_map(|ev| ev.sn.iter().copied())
+                .collect(),
+        }
     }
 
     /// The largest distance (scaled by the mean chord) between this level's curve and the one
-    /// of `x` on `grid`, span by span at `grid`'s points: `r(0) + L S_1 (cos, sin) lambda`
-    /// there against this level's series at the same `sigma`.
+    /// of `x` on `grid` (same pins), span by span at `grid`'s points: `L S_1 (cos, sin) lambda`
+    /// there against this level's integrated tangent interpolants at the same `sigma`.
     fn distance(&self, sys: &System, grid: &Grid, x: &Iterate) -> f64 {
-        let n = grid.n;
+        let (n, nc) = (grid.n, self.grid.n);
         let s1 = grid.int(1);
+        let integral = &self.grid.transfer(grid).integral;
         let mut worst = 0.0f64;
-        for (j, ((q0, lq, series), ev)) in self.spans.iter().zip(&x.evals).enumerate() {
-            let (r0, l) = (sys.pins[j], sys.span(&x.z, j).l);
+        let mut q = [vec![0.0; n], vec![0.0; n]];
+        for (j, ev) in x.evals.iter().enumerate() {
+            let (l, lq) = (sys.span(&x.z, j).l, self.lengths[j]);
+            colloc::mat_vec(integral, &self.cs[j * nc..(j + 1) * nc], &mut q[0]);
+            colloc::mat_vec(integral, &self.sn[j * nc..(j + 1) * nc], &mut q[1]);
             for i in 0..n {
                 let row = &s1[i * n..(i + 1) * n];
                 let cx: f64 = row.iter().zip(&ev.cs).map(|(a, b)| a * b).sum();
                 let cy: f64 = row.iter().zip(&ev.sn).map(|(a, b)| a * b).sum();
-                let t = 2.0 * grid.sigma[i] - 1.0;
-                let qx = q0[0] + lq * crate::cheb::eval(&series[0], t);
-                let qy = q0[1] + lq * crate::cheb::eval(&series[1], t);
-                worst = worst.max((r0[0] + l * cx - qx).hypot(r0[1] + l * cy - qy));
+                worst = worst.max((l * cx - lq * q[0][i]).hypot(l * cy - lq * q[1][i]));
             }
         }
         worst
@@ -452,14 +452,10 @@ impl Level {
 /// `w` of every span carried from `from` to the points of `to` (the interpolants).
 fn regrid(from: &Grid, to: &Grid, w: &[f64]) -> Vec<f64> {
     let m = w.len() / from.n;
-    let mut out = Vec::with_capacity(m * to.n);
-    for j in 0..m {
-        let a = from.coeffs(&w[j * from.n..(j + 1) * from.n]);
-        out.extend(
-            to.sigma
-                .iter()
-                .map(|s| crate::cheb::eval(&a, 2.0 * s - 1.0)),
-        );
+    let interp = &from.transfer(to).interp;
+    let mut out = vec![0.0; m * to.n];
+    for (o, v) in out.chunks_exact_mut(to.n).zip(w.chunks_exact(from.n)) {
+        colloc::mat_vec(interp, v, o);
     }
     out
 }
@@ -687,7 +683,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
                 // and a safety factor
                 let est = match last_diff {
                     Some((before, step)) if diff <= 0.1 * before => {
-                        let power = (grid.n - prev.n) as f64 / step as f64;
+                        let power = (grid.n - prev.grid.n) as f64 / step as f64;
                         let total: f64 = (0..m).map(|j| sys.span(&x.z, j).l).sum();
                         (SAFETY * diff * (diff / before).powf(power)).max(ROUND_OFF * (1.0 + total))
                     }
@@ -704,7 +700,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
                         None => return Err(not_found(driver.iterations, driver.last)),
                     }
                 }
-                last_diff = Some((diff, grid.n - prev.n));
+                last_diff = Some((diff, grid.n - prev.grid.n));
                 est
             }
             (Some(_), None) => f64::INFINITY,
@@ -769,11 +765,14 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         Some(h) => h,
         None => z[z.len() - 1],
     } / h_scale;
+    let tangents: Vec<(&[f64], &[f64])> =
+        x.evals.iter().map(|ev| (&ev.cs[..], &ev.sn[..])).collect();
     let curve = SplineCurve::new(
         dims,
         &grid,
         &spans,
         &x.w,
+        &tangents,
         &sys.pins[..m],
         ell,
         origin,
@@ -783,7 +782,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
     let energy: f64 = curve
         .pieces
         .iter()
-        .map(|piece| piece.energy(dims, grid.n))
+        .map(|piece| piece.energy(dims))
         .sum::<f64>()
         * beta
         / ell.powi(2 * n as i32 + 1);

@@ -127,16 +127,17 @@ impl System {
         }
     }
 
-    /// Residuals, and with `jac` the Jacobian, from the spans' end values `ends` (with their
-    /// sensitivities to the span parameters, in the layout of [`super::span::linearise`],
-    /// when `jac` is asked for).
+    /// Residuals into `r`, and with `jac` the Jacobian, from the spans' end values `ends`
+    /// (with their sensitivities to the span parameters, in the layout of
+    /// [`super::span::linearise`], when `jac` is asked for).
     #[allow(clippy::needless_range_loop)]
     pub fn eval<E: AsRef<[f64]>>(
         &self,
         z: &[f64],
         ends: &[E],
         mut jac: Option<&mut Matrix>,
-    ) -> Vec<f64> {
+        r: &mut Vec<f64>,
+    ) {
         let dims = self.dims;
         let (d, p, ns) = (dims.d, dims.params(), dims.state());
         let m = self.spans();
@@ -145,7 +146,7 @@ impl System {
         if let Some(j) = jac.as_deref_mut() {
             j.reset(nu);
         }
-        let mut r = Vec::with_capacity(nu);
+        r.clear();
         // a condition at pin i: left span a (end values), right span b (start values)
         let put = |r: &mut Vec<f64>,
                    jac: &mut Option<&mut Matrix>,
@@ -154,14 +155,15 @@ impl System {
                    b: usize,
                    shift: f64| {
             let row = r.len();
+            let end = ends[a].as_ref();
             match c {
                 Cond::Cont(k) => {
                     let off = if k == 0 { shift } else { 0.0 };
-                    r.push(z[b * p + k] - (ends[a].as_ref()[2 + k] - off));
+                    r.push(z[b * p + k] - (end[2 + k] - off));
                     if let Some(jm) = jac.as_deref_mut() {
                         jm[(row, b * p + k)] += 1.0;
                         for q in 0..p {
-                            jm[(row, a * p + q)] -= ends[a].as_ref()[ns * (q + 1) + 2 + k];
+                            jm[(row, a * p + q)] -= end[ns * (q + 1) + 2 + k];
                         }
                     }
                 }
@@ -179,10 +181,10 @@ impl System {
                 }
                 Cond::Left(k, v) => {
                     let off = if k == 0 { shift } else { 0.0 };
-                    r.push(ends[a].as_ref()[2 + k] - off - v);
+                    r.push(end[2 + k] - off - v);
                     if let Some(jm) = jac.as_deref_mut() {
                         for q in 0..p {
-                            jm[(row, a * p + q)] += ends[a].as_ref()[ns * (q + 1) + 2 + k];
+                            jm[(row, a * p + q)] += end[ns * (q + 1) + 2 + k];
                         }
                     }
                 }
@@ -196,22 +198,43 @@ impl System {
         };
         if !self.closed {
             for &c in &self.conds[0] {
-                put(&mut r, &mut jac, c, 0, 0, 0.0);
+                put(r, &mut jac, c, 0, 0, 0.0);
             }
         }
-        let mut hrows = Vec::new();
         for j in 0..m {
             let pin = self.pins[(j + 1) % np];
-            // end position and H: rows pushed via the same counter
+            let end = ends[j].as_ref();
+            // the end position
             for c in 0..2 {
-                let v = ends[j].as_ref()[c] - pin[c];
-                let rr = r.len();
-                r.push(v);
-                hrows.push((rr, j, c));
+                if let Some(jm) = jac.as_deref_mut() {
+                    for q in 0..p {
+                        jm[(r.len(), j * p + q)] = end[ns * (q + 1) + c];
+                    }
+                }
+                r.push(end[c] - pin[c]);
             }
-            let rr = r.len();
-            r.push(0.0);
-            hrows.push((rr, j, 2));
+            // H (or the straight span's kappa(start) = 0)
+            if self.straight[j] {
+                if let Some(jm) = jac.as_deref_mut() {
+                    jm[(r.len(), j * p + 1)] = 1.0;
+                }
+                r.push(z[j * p + 1]);
+            } else {
+                let (hv, g) = hamiltonian(dims, &self.span(z, j));
+                let target = match self.h {
+                    Some(h) => h,
+                    None => z[nu - 1],
+                };
+                if let Some(jm) = jac.as_deref_mut() {
+                    for q in 0..d + 2 {
+                        jm[(r.len(), j * p + q)] = g[q];
+                    }
+                    if self.h.is_none() {
+                        jm[(r.len(), nu - 1)] = -1.0;
+                    }
+                }
+                r.push(hv - target);
+            }
             let i = (j + 1) % np;
             if self.closed || i + 1 < np {
                 let b = (j + 1) % m;
@@ -221,55 +244,23 @@ impl System {
                     0.0
                 };
                 for &c in &self.conds[i] {
-                    put(&mut r, &mut jac, c, j, b, shift);
+                    put(r, &mut jac, c, j, b, shift);
                 }
             } else {
                 for &c in &self.conds[i] {
-                    put(&mut r, &mut jac, c, j, j, 0.0);
-                }
-            }
-        }
-        // the position and H rows
-        for &(rr, j, c) in &hrows {
-            if c < 2 {
-                if let Some(jm) = jac.as_deref_mut() {
-                    for q in 0..p {
-                        jm[(rr, j * p + q)] = ends[j].as_ref()[ns * (q + 1) + c];
-                    }
-                }
-            } else if self.straight[j] {
-                r[rr] = z[j * p + 1];
-                if let Some(jm) = jac.as_deref_mut() {
-                    jm[(rr, j * p + 1)] = 1.0;
-                }
-            } else {
-                let (hv, g) = hamiltonian(dims, &self.span(z, j));
-                let target = match self.h {
-                    Some(h) => h,
-                    None => z[nu - 1],
-                };
-                r[rr] = hv - target;
-                if let Some(jm) = jac.as_deref_mut() {
-                    for q in 0..d + 2 {
-                        jm[(rr, j * p + q)] = g[q];
-                    }
-                    if self.h.is_none() {
-                        jm[(rr, nu - 1)] = -1.0;
-                    }
+                    put(r, &mut jac, c, j, j, 0.0);
                 }
             }
         }
         if let Some(l) = self.length {
-            let rr = r.len();
-            r.push((0..m).map(|j| z[j * p + d + 2]).sum::<f64>() - l);
             if let Some(jm) = jac {
                 for j in 0..m {
-                    jm[(rr, j * p + d + 2)] = 1.0;
+                    jm[(r.len(), j * p + d + 2)] = 1.0;
                 }
             }
+            r.push((0..m).map(|j| z[j * p + d + 2]).sum::<f64>() - l);
         }
         debug_assert_eq!(r.len(), nu);
-        r
     }
 }
 
@@ -334,7 +325,12 @@ mod tests {
                     .collect()
             };
             let mut jac = Matrix::default();
-            let r = sys.eval(&z, &ends(&z, true), Some(&mut jac));
+            let res = |z: &[f64], jac: Option<&mut Matrix>| {
+                let mut r = Vec::new();
+                sys.eval(z, &ends(z, jac.is_some()), jac, &mut r);
+                r
+            };
+            let r = res(&z, Some(&mut jac));
             assert_eq!(r.len(), nu);
             for c in 0..nu {
                 let h = 1e-6;
@@ -342,10 +338,7 @@ mod tests {
                 zp[c] += h;
                 let mut zm = z.clone();
                 zm[c] -= h;
-                let (rp, rm) = (
-                    sys.eval(&zp, &ends(&zp, false), None),
-                    sys.eval(&zm, &ends(&zm, false), None),
-                );
+                let (rp, rm) = (res(&zp, None), res(&zm, None));
                 for row in 0..nu {
                     let fd = (rp[row] - rm[row]) / (2.0 * h);
                     let an = jac[(row, c)];
