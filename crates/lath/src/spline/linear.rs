@@ -201,10 +201,10 @@ impl Lu {
     }
 }
 
-/// Solves `a X = B` in place for a small dense `a` (row-major `n x n`, overwritten) and
-/// `nrhs` right-hand sides `b` (row-major `n x nrhs`, becomes `X`), by Gaussian elimination
-/// with partial pivoting. Returns `false` if a pivot vanishes.
-pub(crate) fn dense_solve(a: &mut [f64], n: usize, b: &mut [f64], nrhs: usize) -> bool {
+/// Solves `a X = B` in place for a small dense `a` (row-major `n x n`, overwritten) and `R`
+/// right-hand sides `b` (`n` rows of `R`, becomes `X`), by Gaussian elimination with partial
+/// pivoting. Returns `false` if a pivot vanishes.
+pub(crate) fn dense_solve<const R: usize>(a: &mut [f64], n: usize, b: &mut [[f64; R]]) -> bool {
     let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for k in 0..n {
         let mut p = k;
@@ -223,19 +223,14 @@ pub(crate) fn dense_solve(a: &mut [f64], n: usize, b: &mut [f64], nrhs: usize) -
             for c in k..n {
                 a.swap(k * n + c, p * n + c);
             }
-            for c in 0..nrhs {
-                b.swap(k * nrhs + c, p * nrhs + c);
-            }
+            b.swap(k, p);
         }
         let inv = 1.0 / a[k * n + k];
         let (top, bottom) = a.split_at_mut((k + 1) * n);
         let prow = &top[k * n + k + 1..(k + 1) * n];
-        let (btop, bbottom) = b.split_at_mut((k + 1) * nrhs);
-        let brow = &btop[k * nrhs..];
-        for (row, bro) in bottom
-            .chunks_exact_mut(n)
-            .zip(bbottom.chunks_exact_mut(nrhs))
-        {
+        let (btop, bbottom) = b.split_at_mut(k + 1);
+        let brow = btop[k];
+        for (row, bro) in bottom.chunks_exact_mut(n).zip(bbottom.iter_mut()) {
             let l = row[k] * inv;
             if l == 0.0 {
                 continue;
@@ -243,27 +238,24 @@ pub(crate) fn dense_solve(a: &mut [f64], n: usize, b: &mut [f64], nrhs: usize) -
             for (v, pv) in row[k + 1..].iter_mut().zip(prow) {
                 *v -= l * pv;
             }
-            for (v, pv) in bro.iter_mut().zip(brow) {
+            for (v, pv) in bro.iter_mut().zip(&brow) {
                 *v -= l * pv;
             }
         }
     }
     for k in (0..n).rev() {
         let inv = 1.0 / a[k * n + k];
-        let (top, bottom) = b.split_at_mut((k + 1) * nrhs);
-        let bk = &mut top[k * nrhs..];
-        for c in k + 1..n {
-            let akc = a[k * n + c];
-            for (v, x) in bk
-                .iter_mut()
-                .zip(&bottom[(c - k - 1) * nrhs..(c - k) * nrhs])
-            {
-                *v -= akc * x;
+        let (top, bottom) = b.split_at_mut(k + 1);
+        let mut bk = top[k];
+        for (akc, x) in a[k * n + k + 1..(k + 1) * n].iter().zip(bottom.iter()) {
+            for (v, xv) in bk.iter_mut().zip(x) {
+                *v -= akc * xv;
             }
         }
         for v in bk.iter_mut() {
             *v *= inv;
         }
+        top[k] = bk;
     }
     true
 }
@@ -306,17 +298,19 @@ mod tests {
         let a: Vec<f64> = (0..n * n)
             .map(|i| ((i * 5 + 1) % 7) as f64 - 3.0 + if i % (n + 1) == 0 { 0.3 } else { 0.0 })
             .collect();
-        let nrhs = 3;
-        let x: Vec<f64> = (0..n * nrhs).map(|i| (0.7 * i as f64).sin()).collect();
-        let mut b = vec![0.0; n * nrhs];
+        const NRHS: usize = 3;
+        let x: Vec<[f64; NRHS]> = (0..n)
+            .map(|i| std::array::from_fn(|c| (0.7 * (i * NRHS + c) as f64).sin()))
+            .collect();
+        let mut b = vec![[0.0; NRHS]; n];
         for i in 0..n {
-            for c in 0..nrhs {
-                b[i * nrhs + c] = (0..n).map(|k| a[i * n + k] * x[k * nrhs + c]).sum();
+            for c in 0..NRHS {
+                b[i][c] = (0..n).map(|k| a[i * n + k] * x[k][c]).sum();
             }
         }
         let mut f = a.clone();
-        assert!(super::dense_solve(&mut f, n, &mut b, nrhs));
-        for (u, v) in b.iter().zip(&x) {
+        assert!(super::dense_solve(&mut f, n, &mut b));
+        for (u, v) in b.iter().flatten().zip(x.iter().flatten()) {
             assert!((u - v).abs() < 1e-12, "{u} {v}");
         }
     }

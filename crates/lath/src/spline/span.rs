@@ -138,18 +138,35 @@ pub(crate) fn eval(
     r0: [f64; 2],
     ev: &mut Eval,
 ) {
-    let (n, d) = (grid.n, dims.d);
-    let s = grid.int(d);
-    let ld = p.l.powi(d as i32);
+    match dims.d {
+        2 => eval_d::<2>(dims, grid, p, w, r0, ev),
+        4 => eval_d::<4>(dims, grid, p, w, r0, ev),
+        6 => eval_d::<6>(dims, grid, p, w, r0, ev),
+        8 => eval_d::<8>(dims, grid, p, w, r0, ev),
+        10 => eval_d::<10>(dims, grid, p, w, r0, ev),
+        d => unreachable!("d = {d} beyond MAX_ORDER"),
+    }
+}
+
+/// [`eval`] for `d = D` (loops of known length).
+fn eval_d<const D: usize>(
+    dims: Dims,
+    grid: &Grid,
+    p: &SpanParams,
+    w: &[f64],
+    r0: [f64; 2],
+    ev: &mut Eval,
+) {
+    let n = grid.n;
+    let s = grid.int(D);
+    let ld = p.l.powi(D as i32);
     for v in [&mut ev.lam, &mut ev.sn, &mut ev.cs, &mut ev.sw, &mut ev.res] {
-        v.clear();
         v.resize(n, 0.0);
     }
     let (mut x, mut y) = (0.0, 0.0);
-    for i in 0..n {
-        let row = &s[i * n..i * n + n];
+    for (i, row) in s.chunks_exact(n).enumerate() {
         let sw: f64 = row.iter().zip(w).map(|(a, b)| a * b).sum();
-        let lam = p.taylor(d, 0, grid.sigma[i]).0 + ld * sw;
+        let lam = p.taylor(D, 0, grid.sigma[i]).0 + ld * sw;
         let (sn, cs) = lam.sin_cos();
         ev.lam[i] = lam;
         ev.sn[i] = sn;
@@ -162,10 +179,10 @@ pub(crate) fn eval(
     ev.end = [0.0; MAX_STATE];
     ev.end[0] = r0[0] + p.l * x;
     ev.end[1] = r0[1] + p.l * y;
-    for k in 0..d {
-        let e = &grid.int(d - k)[(n - 1) * n..];
+    for k in 0..D {
+        let e = &grid.int(D - k)[(n - 1) * n..];
         let ew: f64 = e.iter().zip(w).map(|(a, b)| a * b).sum();
-        ev.end[2 + k] = p.taylor(d, k, 1.0).0 + p.l.powi((d - k) as i32) * ew;
+        ev.end[2 + k] = p.taylor(D, k, 1.0).0 + p.l.powi((D - k) as i32) * ew;
     }
 }
 
@@ -179,6 +196,8 @@ pub(crate) struct SpanWork {
     ew: Vec<f64>,
     /// `(L sigma_i)^m / m!` (row-major, `N` rows of `d`).
     pow: Vec<f64>,
+    /// `d lambda_i / d L`.
+    dl: Vec<f64>,
 }
 
 /// The condensed linearisation of the span at `(p, w)` (evaluated in `ev`): writes the
@@ -195,28 +214,41 @@ pub(crate) fn linearise(
     work: &mut SpanWork,
     out: &mut [f64; MAX_AUG],
 ) -> bool {
-    let (n, d, np, ns) = (grid.n, dims.d, dims.params(), dims.state());
-    let nc = 1 + np;
-    let s = grid.int(d);
+    // `NC = 1 + params = d + 4` columns `[R | B]`
+    match dims.d {
+        2 => linearise_d::<2, 6>(dims, grid, p, w, ev, work, out),
+        4 => linearise_d::<4, 8>(dims, grid, p, w, ev, work, out),
+        6 => linearise_d::<6, 10>(dims, grid, p, w, ev, work, out),
+        8 => linearise_d::<8, 12>(dims, grid, p, w, ev, work, out),
+        10 => linearise_d::<10, 14>(dims, grid, p, w, ev, work, out),
+        d => unreachable!("d = {d} beyond MAX_ORDER"),
+    }
+}
+
+/// [`linearise`] for `d = D`, `NC = D + 4` (loops of known length).
+fn linearise_d<const D: usize, const NC: usize>(
+    dims: Dims,
+    grid: &Grid,
+    p: &SpanParams,
+    w: &[f64],
+    ev: &Eval,
+    work: &mut SpanWork,
+    out: &mut [f64; MAX_AUG],
+) -> bool {
+    debug_assert_eq!(NC, 1 + dims.params());
+    let (n, ns) = (grid.n, dims.state());
+    let s = grid.int(D);
     let l = p.l;
-    let ld = l.powi(d as i32);
-    let dld = d as f64 * l.powi(d as i32 - 1);
+    let ld = l.powi(D as i32);
+    let dld = D as f64 * l.powi(D as i32 - 1);
+    let sg = dims.sign();
     // A = I - diag(G') L^d S_d and the right-hand sides [R | B]
-    work.a.clear();
     work.a.resize(n * n, 0.0);
-    work.x.clear();
-    work.x.resize(n * (1 + np), 0.0);
-    work.pow.clear();
-    work.pow.resize(n * d, 0.0);
-    let x = &mut work.x;
-    let mut dlam_dl = [0.0; 64];
-    let mut dlam_dl_v = Vec::new();
-    let dl: &mut [f64] = if n <= 64 {
-        &mut dlam_dl[..n]
-    } else {
-        dlam_dl_v.resize(n, 0.0);
-        &mut dlam_dl_v
-    };
+    work.x.resize(n * NC, 0.0);
+    work.pow.resize(n * D, 0.0);
+    work.dl.resize(n, 0.0);
+    let (x, _) = work.x.as_chunks_mut::<NC>();
+    let (pow, _) = work.pow.as_chunks_mut::<D>();
     for i in 0..n {
         let gp = p.g(dims, ev.sn[i], ev.cs[i]).1;
         let row = &mut work.a[i * n..i * n + n];
@@ -225,75 +257,76 @@ pub(crate) fn linearise(
         }
         row[i] += 1.0;
         let sig = grid.sigma[i];
-        let xr = &mut x[i * nc..(i + 1) * nc];
+        let xr = &mut x[i];
         xr[0] = ev.res[i];
         let u = l * sig;
         let mut um = 1.0;
-        for m in 0..d {
+        for m in 0..D {
             let t = um * INV_FACT[m];
-            work.pow[i * d + m] = t;
+            pow[i][m] = t;
             xr[1 + m] = -gp * t;
             um *= u;
         }
-        let sg = dims.sign();
-        xr[1 + d] = -sg * ev.sn[i];
-        xr[2 + d] = sg * ev.cs[i];
-        dl[i] = p.taylor(d, 0, sig).1 + dld * ev.sw[i];
-        xr[3 + d] = -gp * dl[i];
+        xr[1 + D] = -sg * ev.sn[i];
+        xr[2 + D] = sg * ev.cs[i];
+        let dl = p.taylor(D, 0, sig).1 + dld * ev.sw[i];
+        work.dl[i] = dl;
+        xr[3 + D] = -gp * dl;
     }
-    if !dense_solve(&mut work.a, n, x, nc) {
+    if !dense_solve(&mut work.a, n, x) {
         return false;
     }
     // E_p and E_w
-    out[..ns * (1 + np)].fill(0.0);
-    out[..d + 2].copy_from_slice(&ev.end[..d + 2]);
-    work.ew.clear();
-    work.ew.resize((d + 2) * n, 0.0);
+    out[..ns * NC].fill(0.0);
+    out[..D + 2].copy_from_slice(&ev.end[..D + 2]);
+    work.ew.resize((D + 2) * n, 0.0);
     let ew = &mut work.ew;
+    ew[..2 * n].fill(0.0);
     // positions: x(1) = x0 + L sum W_i cos(lambda_i), dlambda_i/dw_j = L^d S_d[i, j]
     let (mut sx, mut sy) = (0.0, 0.0);
+    let (ewx, rest) = ew.split_at_mut(n);
+    let ewy = &mut rest[..n];
     for i in 0..n {
         let (wsn, wcs) = (grid.weights[i] * ev.sn[i], grid.weights[i] * ev.cs[i]);
         sx += wcs;
         sy += wsn;
-        let row = &s[i * n..i * n + n];
-        for j in 0..n {
-            ew[j] -= l * ld * wsn * row[j];
-            ew[n + j] += l * ld * wcs * row[j];
+        let (ax, ay) = (l * ld * wsn, l * ld * wcs);
+        for ((ex, ey), sv) in ewx.iter_mut().zip(ewy.iter_mut()).zip(&s[i * n..i * n + n]) {
+            *ex -= ax * sv;
+            *ey += ay * sv;
         }
-        for m in 0..d {
-            let t = work.pow[i * d + m];
+        for m in 0..D {
+            let t = pow[i][m];
             out[ns * (1 + m)] -= l * wsn * t;
             out[ns * (1 + m) + 1] += l * wcs * t;
         }
-        out[ns * (1 + d + 2)] -= l * wsn * dl[i];
-        out[ns * (1 + d + 2) + 1] += l * wcs * dl[i];
+        out[ns * (1 + D + 2)] -= l * wsn * work.dl[i];
+        out[ns * (1 + D + 2) + 1] += l * wcs * work.dl[i];
     }
-    out[ns * (1 + d + 2)] += sx;
-    out[ns * (1 + d + 2) + 1] += sy;
-    for k in 0..d {
-        let e = &grid.int(d - k)[(n - 1) * n..];
-        let lk = l.powi((d - k) as i32);
+    out[ns * (1 + D + 2)] += sx;
+    out[ns * (1 + D + 2) + 1] += sy;
+    for k in 0..D {
+        let e = &grid.int(D - k)[(n - 1) * n..];
+        let lk = l.powi((D - k) as i32);
         let ewv: f64 = e.iter().zip(w).map(|(a, b)| a * b).sum();
-        for j in 0..n {
-            ew[(2 + k) * n + j] = lk * e[j];
+        for (v, ej) in ew[(2 + k) * n..(3 + k) * n].iter_mut().zip(e) {
+            *v = lk * ej;
         }
-        for m in 0..d - k {
+        for m in 0..D - k {
             out[ns * (1 + k + m) + 2 + k] += l.powi(m as i32) * inv_fact(m);
         }
-        out[ns * (1 + d + 2) + 2 + k] +=
-            p.taylor(d, k, 1.0).1 + (d - k) as f64 * l.powi((d - k) as i32 - 1) * ewv;
+        out[ns * (1 + D + 2) + 2 + k] +=
+            p.taylor(D, k, 1.0).1 + (D - k) as f64 * l.powi((D - k) as i32 - 1) * ewv;
     }
     // condense: out -= E_w X
-    for c in 0..d + 2 {
-        let row = &ew[c * n..(c + 1) * n];
-        let mut acc = [0.0; 1 + MAX_PARAMS];
-        for (e, xr) in row.iter().zip(x.chunks_exact(nc)) {
+    for (c, row) in ew.chunks_exact(n).enumerate() {
+        let mut acc = [0.0; NC];
+        for (e, xr) in row.iter().zip(x.iter()) {
             for (a, v) in acc.iter_mut().zip(xr) {
                 *a += e * v;
             }
         }
-        for (q, a) in acc.iter().enumerate().take(nc) {
+        for (q, a) in acc.iter().enumerate() {
             out[ns * q + c] -= a;
         }
     }
