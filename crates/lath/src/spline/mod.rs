@@ -442,10 +442,11 @@ impl Level {
                 let row = &s1[i * n..(i + 1) * n];
                 let cx: f64 = row.iter().zip(&ev.cs).map(|(a, b)| a * b).sum();
                 let cy: f64 = row.iter().zip(&ev.sn).map(|(a, b)| a * b).sum();
-                worst = worst.max((l * cx - lq * q[0][i]).hypot(l * cy - lq * q[1][i]));
+                let (dx, dy) = (l * cx - lq * q[0][i], l * cy - lq * q[1][i]);
+                worst = worst.max(dx * dx + dy * dy);
             }
         }
-        worst
+        worst.sqrt()
     }
 }
 
