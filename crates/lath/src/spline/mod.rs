@@ -616,7 +616,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
             let parts = 8;
             for k in 1..=parts {
                 sys.length = Some(l0 + (target - l0) * k as f64 / parts as f64);
-                x0 = Iterate::new(&sys, &grid, x0.z, x0.w);
+                x0.update(&sys, &grid);
                 let run = driver.newton(&sys, &grid, &mut x0, exact);
                 if run.is_none() {
                     ok = false;
@@ -738,9 +738,9 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         }
         previous = Some(Level::new(&sys, &grid, &x));
         let next = Grid::get(finer, d);
-        let w = regrid(&grid, &next, &x.w);
+        x.w = regrid(&grid, &next, &x.w);
         grid = next;
-        x = Iterate::new(&sys, &grid, x.z, w);
+        x.update(&sys, &grid);
     };
     let z = x.z;
     // refuse loops and runaway spans
