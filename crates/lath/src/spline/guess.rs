@@ -84,26 +84,103 @@ pub(crate) fn sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind]) -> Vec<[
         .collect()
 }
 
+/// Sweeps of the Gauss-Seidel solve for the slopes in [`smooth_curvature`] (each sweep at
+/// least halves the error of the diagonally dominant system).
+const SWEEPS: usize = 30;
+
+/// The curvature of a span in `x = s / L in [0, 1]` as a polynomial `sum_k c[k] x^k` with the
+/// guessed end values and slopes, and `kappa'' = 0` at a free side (DES: the natural
+/// conditions `kappa' = kappa'' = 0`): a cubic, a quartic with one free side, a quintic with
+/// two. Kept as the three parts of `c = base + m0 dm0 + m1 dm1`, linear in the slopes
+/// `m0 = kappa'(0)`, `m1 = kappa'(L)`.
+#[derive(Clone, Copy, Debug)]
+struct Profile {
+    base: [f64; 6],
+    dm0: [f64; 6],
+    dm1: [f64; 6],
+    len: f64,
+}
+
+impl Profile {
+    fn new(ks: f64, ke: f64, len: f64, free: [bool; 2]) -> Profile {
+        // rows: value, slope (and second derivative) at x = 0, then the same at x = 1
+        let mut rows: Vec<([f64; 6], [f64; 3])> = vec![
+            ([1.0, 0.0, 0.0, 0.0, 0.0, 0.0], [ks, 0.0, 0.0]),
+            ([0.0, 1.0, 0.0, 0.0, 0.0, 0.0], [0.0, len, 0.0]),
+        ];
+        if free[0] {
+            rows.push(([0.0, 0.0, 2.0, 0.0, 0.0, 0.0], [0.0; 3]));
+        }
+        rows.push(([1.0; 6], [ke, 0.0, 0.0]));
+        rows.push(([0.0, 1.0, 2.0, 3.0, 4.0, 5.0], [0.0, 0.0, len]));
+        if free[1] {
+            rows.push(([0.0, 0.0, 2.0, 6.0, 12.0, 20.0], [0.0; 3]));
+        }
+        let k = rows.len();
+        let mut a: Vec<f64> = rows.iter().flat_map(|(r, _)| r[..k].to_vec()).collect();
+        let mut b: Vec<[f64; 3]> = rows.iter().map(|(_, v)| *v).collect();
+        let independent = super::linear::dense_solve(&mut a, k, &mut b);
+        debug_assert!(
+            independent,
+            "the end conditions of a profile are independent"
+        );
+        let mut p = Profile {
+            base: [0.0; 6],
+            dm0: [0.0; 6],
+            dm1: [0.0; 6],
+            len,
+        };
+        for (i, v) in b.iter().enumerate() {
+            p.base[i] = v[0];
+            p.dm0[i] = v[1];
+            p.dm1[i] = v[2];
+        }
+        p
+    }
+
+    fn coeffs(&self, m0: f64, m1: f64) -> [f64; 6] {
+        std::array::from_fn(|i| self.base[i] + m0 * self.dm0[i] + m1 * self.dm1[i])
+    }
+
+    /// `kappa^(q)` (arc length derivative) at `x` for the slopes `m0`, `m1`.
+    fn kappa(&self, m0: f64, m1: f64, q: usize, x: f64) -> f64 {
+        let c = self.coeffs(m0, m1);
+        let mut v = 0.0;
+        for k in (q..6).rev() {
+            let f: f64 = (k + 1 - q..=k).map(|j| j as f64).product();
+            v = v * x + c[k] * f;
+        }
+        v / self.len.powi(q as i32)
+    }
+}
+
 /// Smoother start values of `kappa'` and `kappa''` (order >= 1) in the span parameters `z`
-/// (`p` a span, `lambda, kappa, kappa', kappa''` first, lengths last): at each smooth pin
-/// `kappa'` is the slope of the parabola through the curvatures of it and its neighbours (zero
-/// at a free side, where DES has `kappa' = 0`), and `kappa''` at a span start is that of the
-/// cubic with these end values and slopes. Each span's force starts along its start tangent,
-/// so that `H = kappa kappa'' - kappa'^2 / 2 + F.T` starts at zero.
+/// (`p` a span, `lambda, kappa, kappa', kappa''` first, lengths last), and each span's
+/// `kappa'''` as a polynomial in `sigma = s / L` (coefficients, lowest first) for the start's
+/// collocation values. The curvature is piecewise polynomial in arc length through the guessed
+/// pin curvatures with `kappa' = kappa'' = 0` at free sides ([`Profile`]), its slopes at the
+/// smooth pins such that `kappa''` is continuous there (a spline; Gauss-Seidel from the slopes
+/// of the parabolas through neighbouring curvatures). Each span's force starts with
+/// `F.T = kappa kappa'' - kappa'^2 / 2` (so that `H` starts at zero) and `F.N = kappa'''` at
+/// its start (DES: `lambda'''' = F.N`).
 pub(crate) fn smooth_curvature(
     z: &mut [f64],
     sides: &[[(f64, f64); 2]],
     p: usize,
     closed: bool,
     free: impl Fn(usize) -> bool,
-) {
+) -> Vec<[f64; 3]> {
     let m = sides.len();
     let np = if closed { m } else { m + 1 };
-    let lens: Vec<f64> = (0..m).map(|j| z[j * p + p - 1]).collect();
-    let len = |j: usize| lens[j];
+    let len = |j: usize| z[j * p + p - 1];
+    let profiles: Vec<Profile> = (0..m)
+        .map(|j| {
+            let sides_free = [free(j), free((j + 1) % np)];
+            Profile::new(sides[j][0].1, sides[j][1].1, len(j), sides_free)
+        })
+        .collect();
     let slope = |j: usize| (sides[j][1].1 - sides[j][0].1) / len(j);
-    // kappa' at pin i
-    let rate: Vec<f64> = (0..np)
+    let mut rate: Vec<f64> = (0..np)
         .map(|i| {
             if free(i) {
                 return 0.0;
@@ -113,26 +190,50 @@ pub(crate) fn smooth_curvature(
             (lb * slope(a) + la * slope(b)) / (la + lb)
         })
         .collect();
-    let d = p - 3;
-    for j in 0..m {
-        let o = j * p;
-        let l = len(j);
-        let (ks, ke) = (sides[j][0].1, sides[j][1].1);
-        let (m0, m1) = (rate[j], rate[(j + 1) % np]);
-        let k2 = (6.0 * (ke - ks) / l - 4.0 * m0 - 2.0 * m1) / l;
-        z[o + 2] = m0;
-        z[o + 3] = k2;
-        let axial = z[o + 1] * k2 - 0.5 * m0 * m0;
-        let (sn, cs) = z[o].sin_cos();
-        z[o + d] = axial * cs;
-        z[o + d + 1] = axial * sn;
+    for _ in 0..SWEEPS {
+        for i in 0..np {
+            if free(i) {
+                continue;
+            }
+            // the jump of kappa'' at pin i is linear in its slope
+            let (a, b) = ((i + m - 1) % m, i % m);
+            let (prev, next) = (rate[(i + np - 1) % np], rate[(i + 1) % np]);
+            let jump =
+                |r: f64| profiles[a].kappa(prev, r, 2, 1.0) - profiles[b].kappa(r, next, 2, 0.0);
+            let (j0, j1) = (jump(0.0), jump(1.0));
+            if j1 != j0 {
+                rate[i] = -j0 / (j1 - j0);
+            }
+        }
     }
+    let d = p - 3;
+    (0..m)
+        .map(|j| {
+            let o = j * p;
+            let prof = &profiles[j];
+            let (m0, m1) = (rate[j], rate[(j + 1) % np]);
+            let k2 = prof.kappa(m0, m1, 2, 0.0);
+            let c = prof.coeffs(m0, m1);
+            let l3 = prof.len.powi(3);
+            // kappa''' = (6 c3 + 24 c4 x + 60 c5 x^2) / L^3
+            let k3 = [6.0 * c[3] / l3, 24.0 * c[4] / l3, 60.0 * c[5] / l3];
+            z[o + 2] = m0;
+            z[o + 3] = k2;
+            let axial = z[o + 1] * k2 - 0.5 * m0 * m0;
+            let (sn, cs) = z[o].sin_cos();
+            z[o + d] = axial * cs - k3[0] * sn;
+            z[o + d + 1] = axial * sn + k3[0] * cs;
+            k3
+        })
+        .collect()
 }
 
 /// The start of a solve: span parameters `z`, the tangent angle at each span's start and end
-/// (on one continuous branch), and the turns of the tangent around a closed curve.
+/// (on one continuous branch), the turns of the tangent around a closed curve, and (DES) each
+/// span's `kappa''' = lambda''''` as a polynomial in `sigma`, for its collocation values.
 pub(crate) struct Start {
     pub z: Vec<f64>,
+    pub w: Option<Vec<[f64; 3]>>,
     pub lam_starts: Vec<f64>,
     pub lam_ends: Vec<f64>,
     pub winding: f64,
@@ -140,11 +241,23 @@ pub(crate) struct Start {
 
 /// The start for the scaled `pins`: tangents and curvatures from [`sides`], each span the arc
 /// those tangents imply, then [`smooth_curvature`] (order >= 1).
-pub(crate) fn start(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind], dims: Dims) -> Start {
+pub(crate) fn start(
+    pins: &[[f64; 2]],
+    closed: bool,
+    kinds: &[PinKind],
+    straight: &[bool],
+    dims: Dims,
+) -> Start {
     let np = pins.len();
     let m = if closed { np } else { np - 1 };
     let (d, p) = (dims.d, dims.params());
-    let sides = sides(pins, closed, kinds);
+    let mut sides = sides(pins, closed, kinds);
+    // a span that is straight at the solution starts straight
+    for (j, side) in sides.iter_mut().enumerate().filter(|(j, _)| straight[*j]) {
+        let (a, b) = (pins[j], pins[(j + 1) % np]);
+        let phi = (b[1] - a[1]).atan2(b[0] - a[0]);
+        *side = [(phi, 0.0), (phi, 0.0)];
+    }
     let mut z = vec![0.0; m * p];
     let mut lam_s = 0.0;
     let mut lam_ends = Vec::with_capacity(m);
@@ -180,11 +293,14 @@ pub(crate) fn start(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind], dims: Di
         lam_s += delta;
         lam_ends.push(lam_s);
     }
-    if d >= 4 {
-        smooth_curvature(&mut z, &sides, p, closed, |i| {
-            kinds[i].corner || (!closed && (i == 0 || i + 1 == np))
-        });
-    }
+    let free = |i: usize| kinds[i].corner || (!closed && (i == 0 || i + 1 == np));
+    let w = if d >= 4 {
+        let k3 = smooth_curvature(&mut z, &sides, p, closed, free);
+        // lambda^(d) is kappa''' for DES only
+        (d == 4).then_some(k3)
+    } else {
+        None
+    };
     let winding = if closed {
         let back = lam_ends[m - 1] + wrap(sides[0][0].0 - sides[m - 1][1].0);
         ((back - lam_starts[0]) / (2.0 * PI)).round()
@@ -193,6 +309,7 @@ pub(crate) fn start(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind], dims: Di
     };
     Start {
         z,
+        w,
         lam_starts,
         lam_ends,
         winding,

@@ -276,7 +276,7 @@ impl Driver<'_> {
             s
         };
         let first = at(0.0);
-        let z = guess::start(&first.pins, sys.closed, kinds, sys.dims).z;
+        let z = guess::start(&first.pins, sys.closed, kinds, &sys.straight, sys.dims).z;
         let mut x = Iterate::new(&first, grid, z, vec![0.0; sys.spans() * grid.n]);
         self.newton(&first, grid, &mut x, stop)?;
         let (mut t, mut step) = (0.0f64, 0.25f64);
@@ -512,14 +512,35 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         k.curvature = k.curvature.map(|c| c * ell);
     }
 
+    let mut length = problem.length.map(|l| l / ell);
+    let h_scale = ell.powi(2 * n as i32 + 2) / beta;
+    let h = if length.is_some() {
+        None
+    } else {
+        Some(problem.tension * h_scale)
+    };
+    let free_side = |i: usize| {
+        kinds[i].corner
+            || (!closed
+                && (i == 0 || i + 1 == np)
+                && kinds[i].angle.is_none()
+                && kinds[i].curvature.is_none())
+    };
+    let straight_for = |h: Option<f64>| -> Vec<bool> {
+        (0..m)
+            .map(|j| n == 1 && h == Some(0.0) && free_side(j) && free_side((j + 1) % np))
+            .collect()
+    };
+    let straight = straight_for(h);
     // initial guess
     let p = dims.params();
     let guess::Start {
         mut z,
+        w: kappa3,
         lam_starts,
         lam_ends,
         winding,
-    } = guess::start(&pins, closed, &kinds, dims);
+    } = guess::start(&pins, closed, &kinds, &straight, dims);
     // conditions per pin; prescribed angles to the branch of the guess
     let tau = 2.0 * std::f64::consts::PI;
     let near = |a: f64, r: f64| a + tau * ((r - a) / tau).round();
@@ -541,13 +562,6 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
             }
         })
         .collect();
-    let mut length = problem.length.map(|l| l / ell);
-    let h_scale = ell.powi(2 * n as i32 + 2) / beta;
-    let h = if length.is_some() {
-        None
-    } else {
-        Some(problem.tension * h_scale)
-    };
     if let Some(l) = length {
         // stretch the guess to the given length, H starts at 0
         let tot: f64 = (0..m).map(|j| z[j * p + d + 2]).sum();
@@ -557,19 +571,6 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         z.push(0.0);
         length = Some(l);
     }
-    let free_side = |i: usize| {
-        kinds[i].corner
-            || (!closed
-                && (i == 0 || i + 1 == np)
-                && kinds[i].angle.is_none()
-                && kinds[i].curvature.is_none())
-    };
-    let straight_for = |h: Option<f64>| -> Vec<bool> {
-        (0..m)
-            .map(|j| n == 1 && h == Some(0.0) && free_side(j) && free_side((j + 1) % np))
-            .collect()
-    };
-    let straight = straight_for(h);
     let mut sys = System {
         straight,
         dims,
@@ -658,17 +659,29 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         ),
     }
     };
-    let w0 = w0.unwrap_or_else(|| zeros(&grid));
-    let mut x = Iterate::new(&sys, &grid, z, w0);
-    // the collocation values of the start: one Picard step w = G(lambda(w)) (the start's
-    // forces bend its spans; one step fewer for the glyph with corners)
-    for (w, r) in
-        x.w.iter_mut()
-            .zip(x.residual[x.residual.len() - m * grid.n..].iter())
-    {
-        *w -= r;
-    }
-    x.update(&sys, &grid);
+    // the collocation values of the start: DES, the start's kappa''' (its curvature is a
+    // spline through the pins); other orders, one Picard step w = G(lambda(w = 0))
+    let mut x = match (w0, &kappa3) {
+        (Some(w0), _) => Iterate::new(&sys, &grid, z, w0),
+        (None, Some(k3)) => {
+            let w0 = k3
+                .iter()
+                .flat_map(|c| grid.sigma.iter().map(|s| c[0] + s * (c[1] + s * c[2])))
+                .collect();
+            Iterate::new(&sys, &grid, z, w0)
+        }
+        (None, None) => {
+            let mut x = Iterate::new(&sys, &grid, z, zeros(&grid));
+            for (w, r) in
+                x.w.iter_mut()
+                    .zip(x.residual[x.residual.len() - m * grid.n..].iter())
+            {
+                *w -= r;
+            }
+            x.update(&sys, &grid);
+            x
+        }
+    };
     let mut previous: Option<Level> = None;
     let mut last_diff: Option<(f64, usize)> = None;
     let mut tried_homotopy = false;
