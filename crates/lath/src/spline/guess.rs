@@ -86,7 +86,7 @@ pub(crate) fn sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind]) -> Vec<[
 
 /// Sweeps of the Gauss-Seidel solve for the slopes in [`smooth_curvature`] (each sweep at
 /// least halves the error of the diagonally dominant system).
-const SWEEPS: usize = 30;
+const SWEEPS: usize = 20;
 
 /// The curvature of a span in `x = s / L in [0, 1]` as a polynomial `sum_k c[k] x^k` with the
 /// guessed end values and slopes, and `kappa'' = 0` at a free side (DES: the natural
@@ -142,15 +142,17 @@ impl Profile {
         std::array::from_fn(|i| self.base[i] + m0 * self.dm0[i] + m1 * self.dm1[i])
     }
 
-    /// `kappa^(q)` (arc length derivative) at `x` for the slopes `m0`, `m1`.
-    fn kappa(&self, m0: f64, m1: f64, q: usize, x: f64) -> f64 {
-        let c = self.coeffs(m0, m1);
-        let mut v = 0.0;
-        for k in (q..6).rev() {
-            let f: f64 = (k + 1 - q..=k).map(|j| j as f64).product();
-            v = v * x + c[k] * f;
-        }
-        v / self.len.powi(q as i32)
+    /// `kappa^(q)` (arc length derivative) at `x` as the three parts `(base, d/dm0, d/dm1)`.
+    fn kappa(&self, q: usize, x: f64) -> [f64; 3] {
+        let at = |c: &[f64; 6]| {
+            let mut v = 0.0;
+            for k in (q..6).rev() {
+                let f: f64 = (k + 1 - q..=k).map(|j| j as f64).product();
+                v = v * x + c[k] * f;
+            }
+            v / self.len.powi(q as i32)
+        };
+        [at(&self.base), at(&self.dm0), at(&self.dm1)]
     }
 }
 
@@ -190,19 +192,23 @@ pub(crate) fn smooth_curvature(
             (lb * slope(a) + la * slope(b)) / (la + lb)
         })
         .collect();
+    // kappa'' at each span's start and end, linear in its slopes
+    let second: Vec<[[f64; 3]; 2]> = profiles
+        .iter()
+        .map(|p| [p.kappa(2, 0.0), p.kappa(2, 1.0)])
+        .collect();
     for _ in 0..SWEEPS {
         for i in 0..np {
             if free(i) {
                 continue;
             }
-            // the jump of kappa'' at pin i is linear in its slope
+            // the jump of kappa'' at pin i, end of span a minus start of span b, is zero
             let (a, b) = ((i + m - 1) % m, i % m);
             let (prev, next) = (rate[(i + np - 1) % np], rate[(i + 1) % np]);
-            let jump =
-                |r: f64| profiles[a].kappa(prev, r, 2, 1.0) - profiles[b].kappa(r, next, 2, 0.0);
-            let (j0, j1) = (jump(0.0), jump(1.0));
-            if j1 != j0 {
-                rate[i] = -j0 / (j1 - j0);
+            let ([ea, pa, qa], [sb, pb, qb]) = (second[a][1], second[b][0]);
+            let slope = qa - pb;
+            if slope != 0.0 {
+                rate[i] = -(ea + pa * prev - sb - qb * next) / slope;
             }
         }
     }
@@ -212,7 +218,8 @@ pub(crate) fn smooth_curvature(
             let o = j * p;
             let prof = &profiles[j];
             let (m0, m1) = (rate[j], rate[(j + 1) % np]);
-            let k2 = prof.kappa(m0, m1, 2, 0.0);
+            let [k2, k2m0, k2m1] = second[j][0];
+            let k2 = k2 + m0 * k2m0 + m1 * k2m1;
             let c = prof.coeffs(m0, m1);
             let l3 = prof.len.powi(3);
             // kappa''' = (6 c3 + 24 c4 x + 60 c5 x^2) / L^3
