@@ -103,39 +103,34 @@ struct Profile {
 
 impl Profile {
     fn new(ks: f64, ke: f64, len: f64, free: [bool; 2]) -> Profile {
-        // rows: value, slope (and second derivative) at x = 0, then the same at x = 1
-        let mut rows: Vec<([f64; 6], [f64; 3])> = vec![
-            ([1.0, 0.0, 0.0, 0.0, 0.0, 0.0], [ks, 0.0, 0.0]),
-            ([0.0, 1.0, 0.0, 0.0, 0.0, 0.0], [0.0, len, 0.0]),
+        // rows: value, slope (and second derivative) at x = 0, then the same at x = 1, with
+        // the right-hand sides of the three parts
+        let all: [([f64; 6], [f64; 3], bool); 6] = [
+            ([1.0, 0.0, 0.0, 0.0, 0.0, 0.0], [ks, 0.0, 0.0], true),
+            ([0.0, 1.0, 0.0, 0.0, 0.0, 0.0], [0.0, len, 0.0], true),
+            ([0.0, 0.0, 2.0, 0.0, 0.0, 0.0], [0.0; 3], free[0]),
+            ([1.0; 6], [ke, 0.0, 0.0], true),
+            ([0.0, 1.0, 2.0, 3.0, 4.0, 5.0], [0.0, 0.0, len], true),
+            ([0.0, 0.0, 2.0, 6.0, 12.0, 20.0], [0.0; 3], free[1]),
         ];
-        if free[0] {
-            rows.push(([0.0, 0.0, 2.0, 0.0, 0.0, 0.0], [0.0; 3]));
+        let k = all.iter().filter(|r| r.2).count();
+        let mut a = [0.0; 36];
+        let mut b = [[0.0; 3]; 6];
+        for (i, (row, rhs, _)) in all.iter().filter(|r| r.2).enumerate() {
+            a[i * k..(i + 1) * k].copy_from_slice(&row[..k]);
+            b[i] = *rhs;
         }
-        rows.push(([1.0; 6], [ke, 0.0, 0.0]));
-        rows.push(([0.0, 1.0, 2.0, 3.0, 4.0, 5.0], [0.0, 0.0, len]));
-        if free[1] {
-            rows.push(([0.0, 0.0, 2.0, 6.0, 12.0, 20.0], [0.0; 3]));
-        }
-        let k = rows.len();
-        let mut a: Vec<f64> = rows.iter().flat_map(|(r, _)| r[..k].to_vec()).collect();
-        let mut b: Vec<[f64; 3]> = rows.iter().map(|(_, v)| *v).collect();
-        let independent = super::linear::dense_solve(&mut a, k, &mut b);
+        let independent = super::linear::dense_solve(&mut a[..k * k], k, &mut b[..k]);
         debug_assert!(
             independent,
             "the end conditions of a profile are independent"
         );
-        let mut p = Profile {
-            base: [0.0; 6],
-            dm0: [0.0; 6],
-            dm1: [0.0; 6],
+        Profile {
+            base: std::array::from_fn(|i| b[i][0]),
+            dm0: std::array::from_fn(|i| b[i][1]),
+            dm1: std::array::from_fn(|i| b[i][2]),
             len,
-        };
-        for (i, v) in b.iter().enumerate() {
-            p.base[i] = v[0];
-            p.dm0[i] = v[1];
-            p.dm1[i] = v[2];
         }
-        p
     }
 
     fn coeffs(&self, m0: f64, m1: f64) -> [f64; 6] {
