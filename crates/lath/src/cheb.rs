@@ -46,12 +46,27 @@ pub fn values_to_coeffs(n: usize) -> Vec<f64> {
 
 /// Coefficients of the indefinite integral `g(t) = integral_{-1}^t f`, one longer than `a`.
 pub fn integrate(a: &[f64]) -> Vec<f64> {
+    let mut b = vec![0.0; a.len() + 1];
+    integrate_into(a, 1.0, &mut b);
+    b
+}
+
+/// The coefficients (in `t = 2 sigma - 1`) of `integral_0^sigma f`, for `sigma in [0, 1]`:
+/// half the integral in `t`, which is zero at `t = -1`. One longer than `a`.
+pub fn integrate_sigma(a: &[f64]) -> Vec<f64> {
+    let mut b = vec![0.0; a.len() + 1];
+    integrate_into(a, 0.5, &mut b);
+    b
+}
+
+/// `scale` times the coefficients of `integral_{-1}^t f` into `b` (`b.len() == a.len() + 1`).
+pub fn integrate_into(a: &[f64], scale: f64, b: &mut [f64]) {
     let n = a.len();
+    debug_assert_eq!(b.len(), n + 1);
     let get = |k: usize| if k < n { a[k] } else { 0.0 };
-    let mut b = vec![0.0; n + 1];
     for (k, bk) in b.iter_mut().enumerate().skip(1) {
         let prev = if k == 1 { 2.0 * get(0) } else { get(k - 1) };
-        *bk = (prev - get(k + 1)) / (2.0 * k as f64);
+        *bk = scale * (prev - get(k + 1)) / (2.0 * k as f64);
     }
     // g(-1) = 0, with T_k(-1) = (-1)^k
     b[0] = -b
@@ -60,7 +75,6 @@ pub fn integrate(a: &[f64]) -> Vec<f64> {
         .skip(1)
         .map(|(k, v)| if k % 2 == 0 { *v } else { -*v })
         .sum::<f64>();
-    b
 }
 
 /// Coefficients of the derivative `f'(t)`, one shorter than `a` (at least one).

@@ -52,7 +52,7 @@ impl Fine {
         for j in 0..n {
             let mut a: Vec<f64> = (0..n).map(|k| to_coeffs[k * n + j]).collect();
             for k in (0..m).rev() {
-                a = cheb::integrate(&a).into_iter().map(|v| 0.5 * v).collect();
+                a = cheb::integrate_sigma(&a);
                 for (f, t) in tf.iter().enumerate() {
                     e[k][(f, j)] = cheb::eval(&a, *t);
                 }
@@ -112,7 +112,7 @@ impl Grid {
             let mut a: Vec<f64> = (0..n).map(|k| to_coeffs[k * n + j]).collect();
             for k in (0..m).rev() {
                 // sigma-integral = half the t-integral
-                a = cheb::integrate(&a).into_iter().map(|v| 0.5 * v).collect();
+                a = cheb::integrate_sigma(&a);
                 for i in 0..n {
                     let row = &table[i * len..i * len + a.len()];
                     ops[k][i * n + j] = row.iter().zip(&a).map(|(x, y)| x * y).sum();

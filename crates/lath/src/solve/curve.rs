@@ -31,9 +31,6 @@ impl ChebCurve {
         let nodes = ser_nodes(grid, &lam[0]);
         let c: Vec<f64> = nodes.iter().map(|l| l.cos()).collect();
         let s: Vec<f64> = nodes.iter().map(|l| l.sin()).collect();
-        let half = |a: Vec<f64>| -> Vec<f64> {
-            cheb::integrate(&a).into_iter().map(|v| 0.5 * v).collect()
-        };
         let l = problem.length;
         ChebCurve {
             length: l,
@@ -41,8 +38,8 @@ impl ChebCurve {
             energy: problem.energy,
             origin: [z[lay.x0()] * l, z[lay.y0()] * l],
             lam,
-            x: half(grid.coeffs(&c)),
-            y: half(grid.coeffs(&s)),
+            x: cheb::integrate_sigma(&grid.coeffs(&c)),
+            y: cheb::integrate_sigma(&grid.coeffs(&s)),
         }
     }
 }

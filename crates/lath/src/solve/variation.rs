@@ -13,7 +13,7 @@ pub(super) fn series(grid: &Grid, z: &[f64]) -> Vec<Vec<f64>> {
     let mut a = grid.coeffs(&z[..grid.n]);
     out[m] = a.clone();
     for k in (0..m).rev() {
-        a = cheb::integrate(&a).into_iter().map(|v| 0.5 * v).collect();
+        a = cheb::integrate_sigma(&a);
         a[0] += z[grid.n + k];
         out[k] = a.clone();
     }

@@ -11,12 +11,6 @@ use crate::cheb;
 use std::cell::RefCell;
 use std::rc::Rc;
 
-/// The Chebyshev series (in `t = 2 sigma - 1`) of `integral_0^sigma f` from that of `f`: half
-/// the integral in `t`, which is zero at `t = -1`.
-pub(crate) fn half_integral(a: &[f64]) -> Vec<f64> {
-    cheb::integrate(a).iter().map(|v| 0.5 * v).collect()
-}
-
 /// Points, weights and integration matrices for `N` points and up to `d`-fold integrals.
 #[derive(Debug)]
 pub(crate) struct Grid {
@@ -42,7 +36,7 @@ impl Grid {
         for c in 0..n {
             let mut a: Vec<f64> = (0..n).map(|k| to_coeffs[k * n + c]).collect();
             for s in ints.iter_mut() {
-                a = half_integral(&a);
+                a = cheb::integrate_sigma(&a);
                 for (i, ti) in t.iter().enumerate() {
                     s[i * n + c] = cheb::eval(&a, *ti);
                 }
@@ -94,7 +88,7 @@ impl Grid {
             let mut integral = vec![0.0; nt * nf];
             for col in 0..nf {
                 let a: Vec<f64> = (0..nf).map(|k| self.to_coeffs[k * nf + col]).collect();
-                let ia = half_integral(&a);
+                let ia = cheb::integrate_sigma(&a);
                 for (i, s) in to.sigma.iter().enumerate() {
                     interp[i * nf + col] = cheb::eval(&a, 2.0 * s - 1.0);
                     integral[i * nf + col] = cheb::eval(&ia, 2.0 * s - 1.0);
@@ -106,12 +100,10 @@ impl Grid {
         })
     }
 
-    /// The Chebyshev coefficients (in `t = 2 sigma - 1`) of the values `v` at the points.
-    pub fn coeffs(&self, v: &[f64]) -> Vec<f64> {
-        let n = self.n;
-        (0..n)
-            .map(|k| (0..n).map(|j| self.to_coeffs[k * n + j] * v[j]).sum())
-            .collect()
+    /// The Chebyshev coefficients (in `t = 2 sigma - 1`) of the values `v` at the points,
+    /// into `out`.
+    pub fn coeffs(&self, v: &[f64], out: &mut [f64]) {
+        mat_vec(&self.to_coeffs, v, out);
     }
 }
 

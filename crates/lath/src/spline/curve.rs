@@ -1,21 +1,22 @@
 //! The solved spline as a piecewise curve: each span's collocation polynomial, evaluated
 //! exactly (the Chebyshev series of its integrals, [`mod@super::span`]).
 
-use super::colloc::{half_integral, Grid};
+use super::colloc::Grid;
 use super::span::{Dims, SpanParams};
 use crate::{cheb, Energy, PlaneCurve, PlaneState, N_DERIV};
 
 /// One span in dimensional form: start `s`, its parameters and start point (scaled), and the
-/// Chebyshev series (in `t = 2 sigma - 1`) of `J^j w` (`j = 1..=d`) and of
-/// `integral_0^sigma (cos, sin) lambda`.
+/// Chebyshev series (in `t = 2 sigma - 1`) of `J^j w` (`j = 1..=d`, lengths `N + j`) and of
+/// `integral_0^sigma (cos, sin) lambda` (lengths `N + 1`), one after the other in `series`.
 #[derive(Clone, Debug)]
 pub(crate) struct Piece {
     pub s0: f64,
     pub params: SpanParams,
     /// The scaled start point (the pin).
     pub r0: [f64; 2],
-    ints: Vec<Vec<f64>>,
-    pos: [Vec<f64>; 2],
+    /// Collocation points `N`.
+    n: usize,
+    series: Vec<f64>,
 }
 
 impl Piece {
@@ -32,31 +33,56 @@ impl Piece {
         r0: [f64; 2],
         s0: f64,
     ) -> Piece {
-        let mut a = grid.coeffs(w);
-        let ints = (0..dims.d)
-            .map(|_| {
-                a = half_integral(&a);
-                a.clone()
-            })
-            .collect();
+        let n = grid.n;
+        let d = dims.d;
+        // d series of lengths n + 1 ..= n + d, then two of length n + 1
+        let total = d * n + d * (d + 1) / 2 + 2 * (n + 1);
+        let mut series = vec![0.0; total];
+        let mut coeffs = vec![0.0; n];
+        grid.coeffs(w, &mut coeffs);
+        let mut at = 0;
+        for j in 1..=d {
+            let (done, rest) = series.split_at_mut(at);
+            let from = if j == 1 {
+                &coeffs[..]
+            } else {
+                &done[at - (n + j - 1)..]
+            };
+            cheb::integrate_into(from, 0.5, &mut rest[..n + j]);
+            at += n + j;
+        }
+        for v in [cs, sn] {
+            grid.coeffs(v, &mut coeffs);
+            cheb::integrate_into(&coeffs, 0.5, &mut series[at..at + n + 1]);
+            at += n + 1;
+        }
         Piece {
             s0,
             params,
             r0,
-            ints,
-            pos: [
-                half_integral(&grid.coeffs(cs)),
-                half_integral(&grid.coeffs(sn)),
-            ],
+            n,
+            series,
         }
+    }
+
+    /// The series of `J^j w` (`1 <= j <= d`).
+    fn int(&self, j: usize) -> &[f64] {
+        let at = (j - 1) * self.n + (j - 1) * j / 2;
+        &self.series[at..at + self.n + j]
+    }
+
+    /// The series of `integral_0^sigma cos lambda` (`c = 0`) or `sin lambda` (`c = 1`).
+    fn pos(&self, c: usize) -> &[f64] {
+        let len = self.n + 1;
+        let at = self.series.len() - (2 - c) * len;
+        &self.series[at..at + len]
     }
 
     /// `lambda^(k)(sigma)` for `k < d` (scaled).
     fn lam(&self, dims: Dims, k: usize, sigma: f64) -> f64 {
         let d = dims.d;
         self.params.taylor(d, k, sigma).0
-            + self.params.l.powi((d - k) as i32)
-                * cheb::eval(&self.ints[d - k - 1], 2.0 * sigma - 1.0)
+            + self.params.l.powi((d - k) as i32) * cheb::eval(self.int(d - k), 2.0 * sigma - 1.0)
     }
 
     /// `lambda^(k)(sigma)` for all `k < d` (scaled).
@@ -73,8 +99,8 @@ impl Piece {
         let t = 2.0 * sigma - 1.0;
         let l = self.params.l;
         [
-            self.r0[0] + l * cheb::eval(&self.pos[0], t),
-            self.r0[1] + l * cheb::eval(&self.pos[1], t),
+            self.r0[0] + l * cheb::eval(self.pos(0), t),
+            self.r0[1] + l * cheb::eval(self.pos(1), t),
         ]
     }
 
@@ -84,7 +110,8 @@ impl Piece {
     pub fn energy(&self, dims: Dims) -> f64 {
         let (d, k) = (dims.d, dims.n + 1);
         let l = self.params.l;
-        let mut series: Vec<f64> = self.ints[d - k - 1]
+        let mut series: Vec<f64> = self
+            .int(d - k)
             .iter()
             .map(|v| l.powi((d - k) as i32) * v)
             .collect();

@@ -31,11 +31,6 @@ pub struct SpaceChebCurve {
     p: [Vec<f64>; 3],
 }
 
-/// The coefficients of `integral_0^sigma f`, in `t`.
-fn half_integral(a: &[f64]) -> Vec<f64> {
-    cheb::integrate(a).into_iter().map(|v| 0.5 * v).collect()
-}
-
 /// Series of `k_a^(j)`, `j <= m`.
 pub(super) fn k_series(sys: &System, z: &[f64]) -> Vec<[Vec<f64>; 2]> {
     let n = sys.nodes();
@@ -44,7 +39,7 @@ pub(super) fn k_series(sys: &System, z: &[f64]) -> Vec<[Vec<f64>; 2]> {
         let mut s = sys.grid.coeffs(&z[a * n..(a + 1) * n]);
         out[sys.m][a] = s.clone();
         for j in (0..sys.m).rev() {
-            s = half_integral(&s);
+            s = cheb::integrate_sigma(&s);
             s[0] += z[sys.c(j, a)];
             out[j][a] = s.clone();
         }
@@ -109,7 +104,7 @@ impl SpaceChebCurve {
             .collect();
         let p = std::array::from_fn(|d| {
             let v: Vec<f64> = tangents.iter().map(|t| t[d]).collect();
-            half_integral(&sys.grid.coeffs(&v))
+            cheb::integrate_sigma(&sys.grid.coeffs(&v))
         });
         SpaceChebCurve {
             length,
