@@ -129,6 +129,20 @@ impl AsRef<[f64]> for Eval {
     }
 }
 
+/// `sin` and `cos` of every entry of `x`, four lanes at a time.
+fn sin_cos(x: &[f64], sn: &mut [f64], cs: &mut [f64]) {
+    let lanes = |v: &[f64]| {
+        let mut a = [0.0; 4];
+        a[..v.len()].copy_from_slice(v);
+        wide::f64x4::from(a).sin_cos()
+    };
+    for ((v, s), c) in x.chunks(4).zip(sn.chunks_mut(4)).zip(cs.chunks_mut(4)) {
+        let (vs, vc) = lanes(v);
+        s.copy_from_slice(&vs.to_array()[..v.len()]);
+        c.copy_from_slice(&vc.to_array()[..v.len()]);
+    }
+}
+
 /// Evaluates the span with parameters `p` and collocation values `w` from the start `r0`.
 pub(crate) fn eval(
     dims: Dims,
@@ -163,16 +177,16 @@ fn eval_d<const D: usize>(
     for v in [&mut ev.lam, &mut ev.sn, &mut ev.cs, &mut ev.sw, &mut ev.res] {
         v.resize(n, 0.0);
     }
-    let (mut x, mut y) = (0.0, 0.0);
     for (i, row) in s.chunks_exact(n).enumerate() {
         let sw: f64 = row.iter().zip(w).map(|(a, b)| a * b).sum();
-        let lam = p.taylor(D, 0, grid.sigma[i]).0 + ld * sw;
-        let (sn, cs) = lam.sin_cos();
-        ev.lam[i] = lam;
-        ev.sn[i] = sn;
-        ev.cs[i] = cs;
+        ev.lam[i] = p.taylor(D, 0, grid.sigma[i]).0 + ld * sw;
         ev.sw[i] = sw;
-        ev.res[i] = w[i] - p.g(dims, sn, cs).0;
+    }
+    sin_cos(&ev.lam, &mut ev.sn, &mut ev.cs);
+    let (mut x, mut y) = (0.0, 0.0);
+    for (i, (r, wi)) in ev.res.iter_mut().zip(w).enumerate() {
+        let (sn, cs) = (ev.sn[i], ev.cs[i]);
+        *r = wi - p.g(dims, sn, cs).0;
         x += grid.weights[i] * cs;
         y += grid.weights[i] * sn;
     }
