@@ -46,7 +46,8 @@
 mod colloc;
 mod curve;
 mod guess;
-pub(crate) mod linear;
+#[doc(hidden)]
+pub mod linear;
 pub(crate) mod problem;
 #[cfg(test)]
 mod shoot;
