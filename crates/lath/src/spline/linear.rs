@@ -310,34 +310,45 @@ impl Lu {
         let n = self.n;
         let s = n.div_ceil(4) * 4 + PAD;
         let w = &self.w;
-        // L y = P b, row by row: y_k = b[pivots[k]] - (multipliers of row k) . y, over a fixed
-        // width ending at k where it fits (the entries before the row's first are zero)
+        // L y = P b, row by row: y_k = b[pivots[k]] - (multipliers of row k) . y, the term of
+        // y_(k-1) last (the chain from one row to the next is then one product and one
+        // difference), the others over a fixed width ending at k - 1 where it fits (the
+        // entries before the row's first are zero)
         self.y.clear();
         self.y.resize(n + PAD, 0.0);
         for k in 0..n {
             let p = self.pivots[k];
             let f = self.first[p];
-            let len = k - f;
-            let width = match len {
+            if f == k {
+                self.y[k] = b[p];
+                continue;
+            }
+            let rest = k - 1 - f;
+            let width = match rest {
                 0 => 0,
                 1..=4 => 4,
                 5..=8 => 8,
                 9..=16 => 16,
-                _ => len,
+                _ => rest,
             };
-            let t = if width <= k {
-                dot(&w[p * s + k - width..], &self.y[k - width..], width)
+            let t = if width < k {
+                dot(&w[p * s + k - 1 - width..], &self.y[k - 1 - width..], width)
             } else {
-                dot_exact(&w[p * s + f..p * s + k], &self.y[f..k])
+                dot_exact(&w[p * s + f..p * s + k - 1], &self.y[f..k - 1])
             };
-            self.y[k] = b[p] - t;
+            self.y[k] = (b[p] - t) - w[p * s + k - 1] * self.y[k - 1];
         }
-        // U x = y, in place in y
+        // U x = y, in place in y, the term of x_(k+1) last
         for k in (0..n).rev() {
             let p = self.pivots[k];
+            let l = self.last[p];
+            if l == k {
+                self.y[k] *= self.inv[k];
+                continue;
+            }
             let (y, x) = self.y.split_at_mut(k + 1);
-            let t = dot(&w[p * s + k + 1..], x, self.last[p] - k);
-            y[k] = (y[k] - t) * self.inv[k];
+            let t = dot(&w[p * s + k + 2..], &x[1..], l - k - 1);
+            y[k] = ((y[k] - t) - w[p * s + k + 1] * x[0]) * self.inv[k];
         }
         b.copy_from_slice(&self.y[..n]);
     }
