@@ -1,11 +1,13 @@
 //! In-process timing of the factorisation and solve (`Lu::refactor` + `Lu::solve`) of the span
 //! systems the spline solvers produce, the present `Lu` side by side with the previous one
 //! (`OldLu` below: one `Vec` per row, multipliers listed per column): `cargo run --release -p
-//! lath --example bench_lu [rounds]`. The matrices are the Jacobians of the last Newton step
-//! of a solve (captured with `linear::capture`): libspiro's 15-point glyph closed (smooth, and
-//! with corners at pins 0, 1, 7, 8; DES and order 2), open with free and with given length,
-//! and a closed spatial spline (8 pins on a saddle). Prints the median (and minimum) over `rounds`
-//! rounds (old and new interleaved) of the time per factor + solve, and the largest difference of the two solutions.
+//! lath --example bench_lu [rounds] [case]` (`case`: a part of the case names to run only
+//! those). The matrices are the Jacobians of the last Newton step of a solve (captured with
+//! `linear::capture`): libspiro's 15-point glyph closed (smooth, and with corners at pins 0,
+//! 1, 7, 8; DES and order 2), open with free and with given length, and a closed spatial
+//! spline (8 pins on a saddle). Prints the median (and minimum) over `rounds` rounds (old and
+//! new interleaved, 5 calls a round) of the time a factor + solve, and the largest difference
+//! of the two solutions.
 
 use lath::space::spline::{solve as space_solve, Params as SpaceParams, SpaceSplineProblem};
 use lath::space::DVec3;
@@ -213,12 +215,16 @@ fn main() {
         ),
         ("glyph open, DES", open),
         (
-            "glyph open, given length 1.02 x free, DES",
-            plane(false, vec![], Energy::DES, Some(1.02 * open_len)),
+            "glyph open, given length 1.001 x free, DES",
+            plane(false, vec![], Energy::DES, Some(1.001 * open_len)),
         ),
         ("saddle 8 pins closed, 3D", space),
     ];
+    let only = std::env::args().nth(2).unwrap_or_default();
     for (name, (sol, mats)) in cases {
+        if !name.contains(&only) {
+            continue;
+        }
         if let Err(e) = sol {
             println!("{name}: solve failed ({e}), skipped");
             continue;

@@ -67,19 +67,20 @@ impl std::ops::IndexMut<(usize, usize)> for Matrix {
 
 /// Zero columns after each row of [`Lu`]'s buffer: the updates and dot products run over
 /// fixed widths `4`, `8` or `16` (loops of constant length, unrolled and vectorised, instead
-/// of the few entries a step of a narrow band has), reading zeros past a row's band.
+/// of the few entries a step of a narrow band has; wider ones measured no faster), reading
+/// zeros past a row's band.
 const PAD: usize = 16;
 
 /// The factors of `P A = L U` with the rows left in place, in one dense row-major buffer
-/// (rows of `PAD` entries more than `n` rounded up to a multiple of 4) of which each row holds only its band `first[r]..=last[r]`,
-/// zero elsewhere (the band grows with the fill): pivot `k` is row `pivots[k]`; its entries in
-/// columns `first..k` are its multipliers (row `k` of `L`, zero where it was not eliminated),
-/// those from column `k` on row `k` of `U`. Rows join the elimination at their first column;
-/// the pivot of column `k` is, of the active rows within a factor `100` of the column's
-/// largest entry (threshold partial pivoting), the one whose band ends first, so that a wrap
-/// row of a cyclic band, or the dense `H` row, is chosen only when needed. The work is the
-/// band's: `O(m b^2)` plus `O(m b)` per row that fills to a far column, with no allocation
-/// once the buffers have their size.
+/// (rows of `n` rounded up to a multiple of 4 plus `PAD` entries) of which each row holds
+/// only its band `first[r]..=last[r]`, zero elsewhere (the band grows with the fill): pivot
+/// `k` is row `pivots[k]`; its entries in columns `first..k` are its multipliers (row `k` of
+/// `L`, zero where it was not eliminated), those from column `k` on row `k` of `U`. Rows
+/// join the elimination at their first column; the pivot of column `k` is, of the active
+/// rows within a factor `100` of the column's largest entry (threshold partial pivoting),
+/// the one whose band ends first, so that a wrap row of a cyclic band, or the dense `H` row,
+/// is chosen only when needed. The work is the band's: `O(m b^2)` plus `O(m b)` per row that
+/// fills to a far column, with no allocation once the buffers have their size.
 #[derive(Clone, Debug, Default)]
 pub struct Lu {
     n: usize,
@@ -107,29 +108,33 @@ fn two_rows(w: &mut [f64], s: usize, p: usize, r: usize) -> (&[f64], &mut [f64])
     }
 }
 
-/// `x[..W] -= l * p[..W]`.
-#[inline(always)]
-fn axpy_w<const W: usize>(x: &mut [f64], p: &[f64], l: f64) {
-    let x: &mut [f64; W] = (&mut x[..W]).try_into().unwrap();
-    let p: &[f64; W] = p[..W].try_into().unwrap();
-    for i in 0..W {
-        x[i] -= l * p[i];
-    }
-}
+/// The active rows, the buffer and its row length, the step `k` and `1 / pivot`.
+type Step<'a> = (&'a [usize], &'a mut [f64], usize, usize, f64);
 
-/// `x[..len] -= l * p[..len]`, over the next fixed width (`x` and `p` hold at least `PAD`
-/// entries, those of `p` past `len` zero).
-#[inline]
-fn axpy(x: &mut [f64], p: &[f64], l: f64, len: usize) {
-    match len {
-        0 => {}
-        1..=4 => axpy_w::<4>(x, p, l),
-        5..=8 => axpy_w::<8>(x, p, l),
-        9..=16 => axpy_w::<16>(x, p, l),
-        _ => {
-            for (x, p) in x[..len].iter_mut().zip(&p[..len]) {
-                *x -= l * p;
-            }
+/// Step `k` of the elimination with pivot row `p` ending at `lp`, `lp - k <= W`: each active
+/// row with an entry in column `k` gets its multiplier there and loses its multiple of the
+/// pivot row over the `W` columns after `k` (the pivot row's copied once; zero past `lp`).
+#[inline(always)]
+fn eliminate<const W: usize>(
+    (active, w, s, k, inv): Step,
+    p: usize,
+    last: &mut [usize],
+    lp: usize,
+) {
+    let mut seg = [0.0f64; W];
+    seg.copy_from_slice(&w[p * s + k + 1..p * s + k + 1 + W]);
+    for &r in active {
+        let row = &mut w[r * s + k..r * s + k + 1 + W];
+        let v = row[0];
+        if v == 0.0 {
+            continue;
+        }
+        let l = v * inv;
+        row[0] = l;
+        last[r] = last[r].max(lp);
+        let x: &mut [f64; W] = (&mut row[1..]).try_into().unwrap();
+        for i in 0..W {
+            x[i] -= l * seg[i];
         }
     }
 }
@@ -290,16 +295,27 @@ impl Lu {
             let inv = 1.0 / w[p * s + k];
             self.pivots.push(p);
             self.inv.push(inv);
-            for &r in &self.active {
-                let v = w[r * s + k];
-                if v == 0.0 {
-                    continue;
+            let act = &self.active[..];
+            match lp - k {
+                0 => eliminate::<0>((act, &mut w[..], s, k, inv), p, last, lp),
+                1..=4 => eliminate::<4>((act, &mut w[..], s, k, inv), p, last, lp),
+                5..=8 => eliminate::<8>((act, &mut w[..], s, k, inv), p, last, lp),
+                9..=16 => eliminate::<16>((act, &mut w[..], s, k, inv), p, last, lp),
+                _ => {
+                    for &r in &self.active {
+                        let v = w[r * s + k];
+                        if v == 0.0 {
+                            continue;
+                        }
+                        let l = v * inv;
+                        let (prow, row) = two_rows(w, s, p, r);
+                        row[k] = l;
+                        last[r] = last[r].max(lp);
+                        for (x, pv) in row[k + 1..=lp].iter_mut().zip(&prow[k + 1..=lp]) {
+                            *x -= l * pv;
+                        }
+                    }
                 }
-                let l = v * inv;
-                let (prow, row) = two_rows(w, s, p, r);
-                row[k] = l;
-                last[r] = last[r].max(lp);
-                axpy(&mut row[k + 1..], &prow[k + 1..], l, lp - k);
             }
         }
         true
@@ -436,8 +452,10 @@ pub fn solve(lu: &mut Lu, a: &Matrix, b: &mut [f64]) -> bool {
     true
 }
 
+use std::cell::RefCell;
+
 thread_local! {
-    static CAPTURE: std::cell::RefCell<Option<Vec<Matrix>>> = const { std::cell::RefCell::new(None) };
+    static CAPTURE: RefCell<Option<Vec<Matrix>>> = const { RefCell::new(None) };
 }
 
 /// Runs `f` and returns, with its value, copies of the matrices [`solve`] was given on this
