@@ -87,6 +87,11 @@ pub struct Lu {
     w: Vec<f64>,
     first: Vec<usize>,
     last: Vec<usize>,
+    /// The border: columns `nb..n` (`n`: none).
+    nb: usize,
+    /// Each row's last column before the border (zero from there to `nb`; kept only with a
+    /// border, and for the rows that reach it).
+    lastb: Vec<usize>,
     pivots: Vec<usize>,
     /// `1 / U_kk`.
     inv: Vec<f64>,
@@ -111,18 +116,24 @@ fn two_rows(w: &mut [f64], s: usize, p: usize, r: usize) -> (&[f64], &mut [f64])
 /// The active rows, the buffer and its row length, the step `k` and `1 / pivot`.
 type Step<'a> = (&'a [usize], &'a mut [f64], usize, usize, f64);
 
-/// Step `k` of the elimination with pivot row `p` ending at `lp`, `lp - k <= W`: each active
-/// row with an entry in column `k` gets its multiplier there and loses its multiple of the
-/// pivot row over the `W` columns after `k` (the pivot row's copied once; zero past `lp`).
+/// Step `k` of the elimination with pivot row `p` ending at `lp`, `lp - k <= W` (or with
+/// `border`, its band ending at `lbp`, `lbp - k <= W`, and its border from `nb` within
+/// `PAD`): each active row with an entry in column `k` gets its multiplier there and loses
+/// its multiple of the pivot row over the `W` columns after `k` (and the border; the pivot
+/// row's pieces copied once, zero past their ends).
 #[inline(always)]
-fn eliminate<const W: usize>(
+fn eliminate<const W: usize, const B: bool>(
     (active, w, s, k, inv): Step,
     p: usize,
-    last: &mut [usize],
-    lp: usize,
+    (last, lastb, lp, lbp): Ends,
+    border: Option<usize>,
 ) {
     let mut seg = [0.0f64; W];
     seg.copy_from_slice(&w[p * s + k + 1..p * s + k + 1 + W]);
+    let mut bseg = [0.0f64; PAD];
+    if let (true, Some(nb)) = (B, border) {
+        bseg.copy_from_slice(&w[p * s + nb..p * s + nb + PAD]);
+    }
     for &r in active {
         let row = &mut w[r * s + k..r * s + k + 1 + W];
         let v = row[0];
@@ -132,11 +143,49 @@ fn eliminate<const W: usize>(
         let l = v * inv;
         row[0] = l;
         last[r] = last[r].max(lp);
+        if B {
+            lastb[r] = lastb[r].max(lbp);
+        }
         let x: &mut [f64; W] = (&mut row[1..]).try_into().unwrap();
         for i in 0..W {
             x[i] -= l * seg[i];
         }
+        if let (true, Some(nb)) = (B, border) {
+            let x: &mut [f64; PAD] = (&mut w[r * s + nb..r * s + nb + PAD]).try_into().unwrap();
+            for i in 0..PAD {
+                x[i] -= l * bseg[i];
+            }
+        }
     }
+}
+
+/// [`eliminate`] for a pivot row reaching more than 16 columns past `k` (in one piece).
+fn eliminate_long((active, w, s, k, inv): Step, p: usize, (last, lastb, lp, lbp): Ends) {
+    for &r in active {
+        let v = w[r * s + k];
+        if v == 0.0 {
+            continue;
+        }
+        let l = v * inv;
+        let (prow, row) = two_rows(w, s, p, r);
+        row[k] = l;
+        last[r] = last[r].max(lp);
+        lastb[r] = lastb[r].max(lbp);
+        for (x, pv) in row[k + 1..=lp].iter_mut().zip(&prow[k + 1..=lp]) {
+            *x -= l * pv;
+        }
+    }
+}
+
+/// The row ends: `last`, `lastb` (kept only with a border: `B`), and those of the pivot
+/// row.
+type Ends<'a> = (&'a mut [usize], &'a mut [usize], usize, usize);
+
+/// Whether the pivot row of step `k`, ending at `lp` and its band at `lbp`, is eliminated in
+/// two pieces, band (fixed width up to 16 from `k`, short of the border) and border (fixed
+/// width `PAD`).
+fn split(k: usize, nb: usize, lp: usize, lbp: usize) -> bool {
+    k < nb && lp >= nb && lbp + PAD < nb && lbp <= k + 16 && lp < nb + PAD
 }
 
 /// `a[..W] . b[..W]`.
@@ -196,10 +245,19 @@ impl Lu {
         } else {
             // back to zero: the previous bands (and what the fixed widths may have written),
             // from a multiple of 4 on in fours
-            for (r, (&f, &l)) in self.first.iter().zip(&self.last).enumerate() {
-                let end = (l + PAD).div_ceil(4).min(s / 4) * 4;
-                for q in self.w[r * s + f / 4 * 4..r * s + end].chunks_exact_mut(4) {
+            let nb = self.nb;
+            for (r, &f) in self.first.iter().enumerate() {
+                let l = self.last[r];
+                let lb = if l >= nb { self.lastb[r] } else { l };
+                let row = &mut self.w[r * s..(r + 1) * s];
+                let end = (lb.max(f) + PAD).div_ceil(4).min(s / 4) * 4;
+                for q in row[f / 4 * 4..end].chunks_exact_mut(4) {
                     q.copy_from_slice(&[0.0; 4]);
+                }
+                if l >= nb {
+                    for q in row[nb / 4 * 4..].chunks_exact_mut(4) {
+                        q.copy_from_slice(&[0.0; 4]);
+                    }
                 }
             }
         }
@@ -241,6 +299,10 @@ impl Lu {
             self.count[f + 1] += 1;
         }
         if bad {
+            // what to clear next time: the rows as copied
+            self.nb = n;
+            self.lastb.clear();
+            self.lastb.extend_from_slice(&self.last);
             return false;
         }
         let scale = big4.iter().fold(0.0f64, |m, &v| if v > m { v } else { m });
@@ -258,7 +320,9 @@ impl Lu {
         self.pivots.clear();
         self.inv.clear();
         self.active.clear();
-        let (w, first, last) = (&mut self.w, &self.first, &mut self.last);
+        self.border(s);
+        let nb = self.nb;
+        let (w, first, last, lastb) = (&mut self.w, &self.first, &mut self.last, &mut self.lastb);
         let mut next = 0;
         for k in 0..n {
             while next < n && first[self.order[next]] <= k {
@@ -268,6 +332,11 @@ impl Lu {
             // an active row ends at `k - 1` at the earliest (it starts at or before `k` and
             // its band reaches each pivot column): extend it by the zero it holds there
             let (mut b0, mut b1) = (0.0f64, 0.0f64);
+            if nb < n {
+                for &r in &self.active {
+                    lastb[r] = lastb[r].max(k);
+                }
+            }
             for pair in self.active.chunks(2) {
                 last[pair[0]] = last[pair[0]].max(k);
                 let x = w[pair[0] * s + k].abs();
@@ -291,34 +360,80 @@ impl Lu {
                 }
             }
             let p = self.active.swap_remove(pick);
-            let lp = last[p];
+            let (lp, lbp) = (last[p], lastb[p]);
             let inv = 1.0 / w[p * s + k];
             self.pivots.push(p);
             self.inv.push(inv);
             let act = &self.active[..];
-            match lp - k {
-                0 => eliminate::<0>((act, &mut w[..], s, k, inv), p, last, lp),
-                1..=4 => eliminate::<4>((act, &mut w[..], s, k, inv), p, last, lp),
-                5..=8 => eliminate::<8>((act, &mut w[..], s, k, inv), p, last, lp),
-                9..=16 => eliminate::<16>((act, &mut w[..], s, k, inv), p, last, lp),
-                _ => {
-                    for &r in &self.active {
-                        let v = w[r * s + k];
-                        if v == 0.0 {
-                            continue;
-                        }
-                        let l = v * inv;
-                        let (prow, row) = two_rows(w, s, p, r);
-                        row[k] = l;
-                        last[r] = last[r].max(lp);
-                        for (x, pv) in row[k + 1..=lp].iter_mut().zip(&prow[k + 1..=lp]) {
-                            *x -= l * pv;
-                        }
-                    }
+            let ends: Ends = (&mut last[..], &mut lastb[..], lp, lbp);
+            // a pivot row reaching the border: its band and its border apart
+            if split(k, nb, lp, lbp) {
+                let b = Some(nb);
+                match lbp - k {
+                    0 => eliminate::<0, true>((act, &mut w[..], s, k, inv), p, ends, b),
+                    1..=4 => eliminate::<4, true>((act, &mut w[..], s, k, inv), p, ends, b),
+                    5..=8 => eliminate::<8, true>((act, &mut w[..], s, k, inv), p, ends, b),
+                    _ => eliminate::<16, true>((act, &mut w[..], s, k, inv), p, ends, b),
                 }
+                continue;
+            }
+            if nb < n {
+                match lp - k {
+                    0 => eliminate::<0, true>((act, &mut w[..], s, k, inv), p, ends, None),
+                    1..=4 => eliminate::<4, true>((act, &mut w[..], s, k, inv), p, ends, None),
+                    5..=8 => eliminate::<8, true>((act, &mut w[..], s, k, inv), p, ends, None),
+                    9..=16 => eliminate::<16, true>((act, &mut w[..], s, k, inv), p, ends, None),
+                    _ => eliminate_long((act, &mut w[..], s, k, inv), p, ends),
+                }
+                continue;
+            }
+            match lp - k {
+                0 => eliminate::<0, false>((act, &mut w[..], s, k, inv), p, ends, None),
+                1..=4 => eliminate::<4, false>((act, &mut w[..], s, k, inv), p, ends, None),
+                5..=8 => eliminate::<8, false>((act, &mut w[..], s, k, inv), p, ends, None),
+                9..=16 => eliminate::<16, false>((act, &mut w[..], s, k, inv), p, ends, None),
+                _ => eliminate_long((act, &mut w[..], s, k, inv), p, ends),
             }
         }
         true
+    }
+
+    /// Chooses the border `nb..n` (the columns far from the band that rows reach: those of
+    /// the last span, which the wrap rows of a closed curve couple to the first; the `H`
+    /// column of a given length) and each row's band end `lastb` before it. A row longer than
+    /// `n / 2` reaches the border from the last of its two adjacent zeros; `nb` is the least
+    /// over such rows (none, or a border wider than `n / 2`: no border). The factors are the
+    /// same for any border: it only saves the updates of the zeros between band and border.
+    fn border(&mut self, s: usize) {
+        let n = self.n;
+        let w = &self.w;
+        let mut nb = n;
+        for (r, (&f, &l)) in self.first.iter().zip(&self.last).enumerate() {
+            if l + 1 - f > n / 2 {
+                let row = &w[r * s..];
+                let mut c = l;
+                while c > f + 1 && !(row[c - 1] == 0.0 && row[c - 2] == 0.0) {
+                    c -= 1;
+                }
+                nb = nb.min(c);
+            }
+        }
+        if nb < n / 2 {
+            nb = n;
+        }
+        self.nb = nb;
+        self.lastb.clear();
+        for (r, (&f, &l)) in self.first.iter().zip(&self.last).enumerate() {
+            let mut c = l;
+            if l >= nb && f < nb {
+                c = nb - 1;
+                let row = &w[r * s..];
+                while c > f && row[c] == 0.0 {
+                    c -= 1;
+                }
+            }
+            self.lastb.push(c);
+        }
     }
 
     /// Solves `A x = b` in place with the factors.
@@ -357,13 +472,18 @@ impl Lu {
         // U x = y, in place in y, the term of x_(k+1) last
         for k in (0..n).rev() {
             let p = self.pivots[k];
-            let l = self.last[p];
+            let (l, lb, nb) = (self.last[p], self.lastb[p], self.nb);
             if l == k {
                 self.y[k] *= self.inv[k];
                 continue;
             }
             let (y, x) = self.y.split_at_mut(k + 1);
-            let t = dot(&w[p * s + k + 2..], &x[1..], l - k - 1);
+            let t = if split(k, nb, l, lb) {
+                dot(&w[p * s + k + 2..], &x[1..], lb.max(k + 1) - k - 1)
+                    + dot(&w[p * s + nb..], &x[nb - k - 1..], l + 1 - nb)
+            } else {
+                dot(&w[p * s + k + 2..], &x[1..], l - k - 1)
+            };
             y[k] = ((y[k] - t) - w[p * s + k + 1] * x[0]) * self.inv[k];
         }
         b.copy_from_slice(&self.y[..n]);
@@ -670,6 +790,13 @@ mod tests {
                         // the same Lu on matrices of changing size and pattern
                         if let Some(e) = compare(&mut lu, &a) {
                             assert!(!e[0].is_nan(), "singularity verdicts differ");
+                            // the wrap rows' columns as a border (split updates tested)
+                            if closed && m >= 5 {
+                                assert!(
+                                    lu.nb < a.size(),
+                                    "no border: m {m} p {p} dense {dense} {corner:?}"
+                                );
+                            }
                             assert_stable(e, &format!("m {m} p {p} {closed} {dense} {corner:?}"));
                             assert!(e[2] < 1e-8, "{e:?}");
                             checked += 1;
