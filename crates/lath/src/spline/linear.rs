@@ -725,8 +725,9 @@ mod tests {
                 .collect()
         };
         let b = mul(&xs);
-        let mut y = b.clone();
-        let ok = super::dense_solve(&mut d.clone(), n, &mut y, 1);
+        let mut y1: Vec<[f64; 1]> = b.iter().map(|v| [*v]).collect();
+        let ok = super::dense_solve(&mut d.clone(), n, &mut y1);
+        let y: Vec<f64> = y1.iter().map(|v| v[0]).collect();
         let mut x = b.clone();
         let lu_ok = lu.refactor(a);
         if ok != lu_ok {
