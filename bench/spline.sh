@@ -16,8 +16,11 @@
 #
 # Environment: K (default 2000) copies per file; RUNS (default 5); THREADS (default 1, the
 # rayon pool of `lath batch`: 1 gives the time of one solve on one core, as libspiro's
-# figure is; `THREADS=2` uses both cores); PIN_TOL (default 1e-10). Output: bench/out/spline/summary.txt (also printed), with the
-# machine (lscpu), load (uptime) and commit.
+# figure is; `THREADS=2` uses both cores); PIN_TOL (default 1e-10); BASELINE (optional: the
+# path of another `lath` binary, e.g. one built from an older commit with `--target-dir`,
+# run alternately with this one on the same files, so that both medians and their ratio come
+# from one run under the same load). Output: bench/out/spline/summary.txt (also printed),
+# with the machine (lscpu), load (uptime) and commit.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -59,21 +62,36 @@ summary="$out/summary.txt"
 
 now_ns() { date +%s%N; }
 
+baseline="${BASELINE:-}"
+median_us() { printf '%s\n' "$@" | sort -n | awk -v k="$k" '{a[NR] = $1} END {printf "%.1f", a[int((NR + 1) / 2)] / 1000 / k}'; }
+all_us() { printf '%s\n' "$@" | awk -v k="$k" '{printf "%s%.1f", (NR > 1 ? " " : ""), $1 / 1000 / k}'; }
+time_batch() {
+    local bin="$1" file="$2" outfile="$3" t0 t1
+    rm -f "$outfile"
+    t0=$(now_ns)
+    RAYON_NUM_THREADS="$threads" "$bin" batch "$file" -o "$outfile"
+    t1=$(now_ns)
+    echo $((t1 - t0))
+}
+
 for name in smooth corners; do
     times=()
+    base_times=()
     for ((r = 0; r < runs; r++)); do
-        rm -f "$out/$name.out.jsonl"
-        t0=$(now_ns)
-        RAYON_NUM_THREADS="$threads" "$lath" batch "$out/$name.jsonl" -o "$out/$name.out.jsonl"
-        t1=$(now_ns)
-        times+=($((t1 - t0)))
+        if [ -n "$baseline" ]; then
+            base_times+=($(time_batch "$baseline" "$out/$name.jsonl" "$out/$name.base.jsonl"))
+        fi
+        times+=($(time_batch "$lath" "$out/$name.jsonl" "$out/$name.out.jsonl"))
     done
-    sorted=($(printf '%s\n' "${times[@]}" | sort -n))
-    median=${sorted[$((runs / 2))]}
-    all=$(printf '%s\n' "${times[@]}" | awk -v k="$k" '{printf "%s%.1f", (NR > 1 ? " " : ""), $1 / 1000 / k}')
+    median=$(median_us "${times[@]}")
     check=$("$checker" "$out/$name.jsonl" "$out/$name.out.jsonl" "$pin_tol")
-    awk -v n="$name" -v m="$median" -v k="$k" -v all="$all" -v c="$check" 'BEGIN {
-        printf "%-8s %8.1f us per solve (median of runs: %s us; whole process / K); %s\n",
-            n, m / 1000 / k, all, c }' | tee -a "$summary"
+    printf '%-8s %8s us per solve (median of runs: %s us; whole process / K); %s\n' \
+        "$name" "$median" "$(all_us "${times[@]}")" "$check" | tee -a "$summary"
+    if [ -n "$baseline" ]; then
+        bmed=$(median_us "${base_times[@]}")
+        printf '%-8s %8s us per solve with BASELINE %s (median of runs: %s us, alternating with the runs above): %s times the time of this build\n' \
+            "" "$bmed" "$baseline" "$(all_us "${base_times[@]}")" \
+            "$(awk -v a="$bmed" -v b="$median" 'BEGIN {printf "%.2f", a / b}')" | tee -a "$summary"
+    fi
 done
 echo "load after: $(uptime | sed 's/.*load average/load average/')" | tee -a "$summary"

@@ -63,7 +63,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use lath::fem::FemSolution;
 use lath_io::{
-    AnyMarch, AnySolve, Method, Output, OutputFormat, ProblemInput, Sampling, SpaceMethod,
+    AnyMarch, AnyPins, AnySolve, Method, Output, OutputFormat, ProblemInput, Sampling, SpaceMethod,
     SpaceOutput, SpaceSolveInput,
 };
 use rayon::prelude::*;
@@ -377,22 +377,25 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
             let format_in =
                 lath_io::InputFormat::from_path(file).map_err(|e| read_error(file, e))?;
             let text = lath_io::read_text(file).map_err(|e| read_error(file, e))?;
-            if let Some(input) = lath_io::parse_space_pins(&text, format_in) {
-                let input = input.map_err(|e| read_error(file, e))?;
-                let sol = lath::space::spline::solve(&input.problem, &input.params())
-                    .map_err(|e| core_error(file, Method::Solve, e))?;
-                let text =
-                    lath_io::space_pins::render(&sol, &sampling(input.samples), format, args.comb)
-                        .map_err(|e| render_error(file, e))?;
-                emit(args.output.as_deref(), text.as_bytes())?;
-                return Ok(ExitCode::SUCCESS);
-            }
-            if let Some(input) = lath_io::parse_pins(&text, format_in) {
-                let input = input.map_err(|e| read_error(file, e))?;
-                let sol = lath::spline::solve(&input.problem, &input.params())
-                    .map_err(|e| core_error(file, Method::Solve, e))?;
-                let text = lath_io::pins::render(&sol, &sampling(input.samples), format, args.comb)
-                    .map_err(|e| render_error(file, e))?;
+            if let Some(input) = lath_io::parse_any_pins(&text, format_in) {
+                let text = match input.map_err(|e| read_error(file, e))? {
+                    AnyPins::Space(input) => {
+                        let sol = lath::space::spline::solve(&input.problem, &input.params())
+                            .map_err(|e| core_error(file, Method::Solve, e))?;
+                        lath_io::space_pins::render(
+                            &sol,
+                            &sampling(input.samples),
+                            format,
+                            args.comb,
+                        )
+                    }
+                    AnyPins::Plane(input) => {
+                        let sol = lath::spline::solve(&input.problem, &input.params())
+                            .map_err(|e| core_error(file, Method::Solve, e))?;
+                        lath_io::pins::render(&sol, &sampling(input.samples), format, args.comb)
+                    }
+                }
+                .map_err(|e| render_error(file, e))?;
                 emit(args.output.as_deref(), text.as_bytes())?;
                 return Ok(ExitCode::SUCCESS);
             }
@@ -476,30 +479,33 @@ fn batch_line(line: &str, export: Option<&Export>) -> Result<(String, Option<Str
         };
         let sampling =
             |samples| export.map(|x| (x, export_sampling(samples, x.chord_tolerance, x.accuracy)));
-        if let Some(input) = lath_io::parse_space_pins(line, lath_io::InputFormat::Json) {
-            let input = input.map_err(|e| e.to_string())?;
-            let sol = lath::space::spline::solve(&input.problem, &input.params())
-                .map_err(|e| failed(Method::Solve, e))?;
-            let output = lath_io::space_pins::output(&sol, None, input.samples);
-            if !output.is_finite() {
-                return Err("the result has non-finite numbers".into());
+        if let Some(input) = lath_io::parse_any_pins(line, lath_io::InputFormat::Json) {
+            match input.map_err(|e| e.to_string())? {
+                AnyPins::Space(input) => {
+                    let sol = lath::space::spline::solve(&input.problem, &input.params())
+                        .map_err(|e| failed(Method::Solve, e))?;
+                    let output = lath_io::space_pins::output(&sol, None, input.samples);
+                    if !output.is_finite() {
+                        return Err("the result has non-finite numbers".into());
+                    }
+                    let file = sampling(input.samples).map(|(x, sampling)| {
+                        lath_io::space_pins::render(&sol, &sampling, x.format, x.comb)
+                    });
+                    return Ok((output.to_json_line(), file.map(rendered).transpose()?));
+                }
+                AnyPins::Plane(input) => {
+                    let sol = lath::spline::solve(&input.problem, &input.params())
+                        .map_err(|e| failed(Method::Solve, e))?;
+                    let output = lath_io::pins::output(&sol, None, input.samples);
+                    if !output.is_finite() {
+                        return Err("the result has non-finite numbers".into());
+                    }
+                    let file = sampling(input.samples).map(|(x, sampling)| {
+                        lath_io::pins::render(&sol, &sampling, x.format, x.comb)
+                    });
+                    return Ok((output.to_json_line(), file.map(rendered).transpose()?));
+                }
             }
-            let file = sampling(input.samples).map(|(x, sampling)| {
-                lath_io::space_pins::render(&sol, &sampling, x.format, x.comb)
-            });
-            return Ok((output.to_json_line(), file.map(rendered).transpose()?));
-        }
-        if let Some(input) = lath_io::parse_pins(line, lath_io::InputFormat::Json) {
-            let input = input.map_err(|e| e.to_string())?;
-            let sol = lath::spline::solve(&input.problem, &input.params())
-                .map_err(|e| failed(Method::Solve, e))?;
-            let output = lath_io::pins::output(&sol, None, input.samples);
-            if !output.is_finite() {
-                return Err("the result has non-finite numbers".into());
-            }
-            let file = sampling(input.samples)
-                .map(|(x, sampling)| lath_io::pins::render(&sol, &sampling, x.format, x.comb));
-            return Ok((output.to_json_line(), file.map(rendered).transpose()?));
         }
         let input =
             lath_io::parse_any(line, lath_io::InputFormat::Json).map_err(|e| e.to_string())?;

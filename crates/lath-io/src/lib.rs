@@ -71,7 +71,7 @@ pub mod write;
 pub use cad::{to_dxf, to_obj};
 pub use error::Error;
 pub use output::{fem_space_solution, Method, Output, SpaceOutput};
-pub use pins::{parse_pins, PinsInput};
+pub use pins::{parse_any_pins, parse_pins, AnyPins, PinsInput};
 pub use problem::{
     nearest_branch, parse_any, parse_any_march, parse_any_solve, parse_march, parse_solve,
     parse_space_march, read_any_march, read_any_solve, read_march, read_solve, read_text, AnyMarch,

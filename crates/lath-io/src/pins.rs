@@ -65,6 +65,32 @@ pub fn parse_pins(text: &str, format: InputFormat) -> Option<Result<PinsInput, E
     Some(from_object(obj))
 }
 
+/// A spline problem through pins, plane or spatial.
+#[derive(Clone, Debug, PartialEq)]
+pub enum AnyPins {
+    /// Pins `[x, y]`: [`lath::spline`].
+    Plane(PinsInput),
+    /// Pins `[x, y, z]`: [`lath::space::spline`].
+    Space(crate::SpacePinsInput),
+}
+
+/// The spline problem in `text` (has `pins`), plane or spatial by the coordinates of its first
+/// pin, from one reading of the text; `None` for any other problem (or text that does not
+/// parse: the other readers report that).
+pub fn parse_any_pins(text: &str, format: InputFormat) -> Option<Result<AnyPins, Error>> {
+    let v = to_value(text, format)?;
+    let obj = v.as_object()?;
+    let first = obj.get("pins")?.as_array().and_then(|a| a.first());
+    if first
+        .and_then(|p| p.as_array())
+        .is_some_and(|p| p.len() == 3)
+    {
+        Some(crate::space_pins::from_object(obj).map(AnyPins::Space))
+    } else {
+        Some(from_object(obj).map(AnyPins::Plane))
+    }
+}
+
 pub(crate) fn num(v: &Value, key: &str) -> Result<f64, Error> {
     v.as_f64()
         .ok_or_else(|| Error::input(key, format!("must be a number, got {v}")))
@@ -136,7 +162,7 @@ const KEYS: [&str; 12] = [
     "order",
 ];
 
-fn from_object(obj: &serde_json::Map<String, Value>) -> Result<PinsInput, Error> {
+pub(crate) fn from_object(obj: &serde_json::Map<String, Value>) -> Result<PinsInput, Error> {
     check_keys(obj)?;
     let list = obj["pins"]
         .as_array()

@@ -67,7 +67,7 @@ fn vector(v: &Value, key: &str) -> Result<DVec3, Error> {
     }
 }
 
-fn from_object(obj: &Map<String, Value>) -> Result<SpacePinsInput, Error> {
+pub(crate) fn from_object(obj: &Map<String, Value>) -> Result<SpacePinsInput, Error> {
     check_keys(obj)?;
     let list = obj["pins"]
         .as_array()
