@@ -77,7 +77,7 @@ const PAD: usize = 16;
 /// `k` is row `pivots[k]`; its entries in columns `first..k` are its multipliers (row `k` of
 /// `L`, zero where it was not eliminated), those from column `k` on row `k` of `U`. Rows
 /// join the elimination at their first column; the pivot of column `k` is, of the active
-/// rows within a factor `100` of the column's largest entry (threshold partial pivoting),
+/// rows within a factor `10` of the column's largest entry (threshold partial pivoting),
 /// the one whose band ends first, so that a wrap row of a cyclic band, or the dense `H` row,
 /// is chosen only when needed. The work is the band's: `O(m b^2)` plus `O(m b)` per row that
 /// fills to a far column, with no allocation once the buffers have their size.
@@ -354,7 +354,7 @@ impl Lu {
             let mut pick = 0;
             let mut reach = usize::MAX;
             for (i, &r) in self.active.iter().enumerate() {
-                if w[r * s + k].abs() >= 0.01 * big && last[r] < reach {
+                if w[r * s + k].abs() >= 0.1 * big && last[r] < reach {
                     reach = last[r];
                     pick = i;
                 }
@@ -920,13 +920,12 @@ mod tests {
         );
         let mut lu = super::Lu::default();
         for (i, a) in mats.iter().enumerate() {
-            // the growth threshold pivoting allows reaches a backward error of 6e-7 on a
-            // Jacobian of order 4 (closed, 5 spans; the previous factorisation, which picked
-            // the same pivots, 4e-7), 1e-9 on others of order 3 and 4, 1e-13 elsewhere
-            // (partial pivoting: 1e-16)
+            // the growth threshold pivoting allows: with the threshold 0.01 the backward
+            // error reached 1e-8 on these (6e-7 on an order-4 Jacobian of an earlier solver
+            // version); with 0.1, 8e-14, as fast (examples/bench_lu); partial pivoting 3e-16
             match compare(&mut lu, a) {
                 Some(e) if e[0].is_nan() => eprintln!("matrix {i} (n = {})", a.size()),
-                Some(e) => assert_stable_to(e, &format!("matrix {i} (n = {})", a.size()), 1e-6),
+                Some(e) => assert_stable_to(e, &format!("matrix {i} (n = {})", a.size()), 1e-12),
                 None => {}
             }
         }
