@@ -84,8 +84,9 @@ pub(crate) fn sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind]) -> Vec<[
         .collect()
 }
 
-/// Sweeps of the Gauss-Seidel solve for the slopes in [`smooth_curvature`] (each sweep at
-/// least halves the error of the diagonally dominant system).
+/// Sweeps of the Gauss-Seidel solve for the slopes in [`smooth_curvature`] (the system is
+/// diagonally dominant: between cubics each sweep at least halves the error; the start needs
+/// no more than a few digits).
 const SWEEPS: usize = 20;
 
 /// The curvature of a span in `x = s / L in [0, 1]` as a polynomial `sum_k c[k] x^k` with the
@@ -157,9 +158,8 @@ impl Profile {
 /// collocation values. The curvature is piecewise polynomial in arc length through the guessed
 /// pin curvatures with `kappa' = kappa'' = 0` at free sides ([`Profile`]), its slopes at the
 /// smooth pins such that `kappa''` is continuous there (a spline; Gauss-Seidel from the slopes
-/// of the parabolas through neighbouring curvatures). Each span's force starts with
-/// `F.T = kappa kappa'' - kappa'^2 / 2` (so that `H` starts at zero) and `F.N = kappa'''` at
-/// its start (DES: `lambda'''' = F.N`).
+/// of the parabolas through neighbouring curvatures). Each span's force starts along its start
+/// tangent with `F.T = kappa kappa'' - kappa'^2 / 2`, so that `H` starts at zero.
 pub(crate) fn smooth_curvature(
     z: &mut [f64],
     sides: &[[(f64, f64); 2]],
@@ -223,8 +223,8 @@ pub(crate) fn smooth_curvature(
             z[o + 3] = k2;
             let axial = z[o + 1] * k2 - 0.5 * m0 * m0;
             let (sn, cs) = z[o].sin_cos();
-            z[o + d] = axial * cs - k3[0] * sn;
-            z[o + d + 1] = axial * sn + k3[0] * cs;
+            z[o + d] = axial * cs;
+            z[o + d + 1] = axial * sn;
             k3
         })
         .collect()
@@ -298,8 +298,16 @@ pub(crate) fn start(
     let free = |i: usize| kinds[i].corner || (!closed && (i == 0 || i + 1 == np));
     let w = if d >= 4 {
         let k3 = smooth_curvature(&mut z, &sides, p, closed, free);
-        // lambda^(d) is kappa''' for DES only
-        (d == 4).then_some(k3)
+        // DES: lambda'''' = kappa''' = F.N, the normal force from the start's kappa'''
+        (d == 4).then(|| {
+            for (j, k) in k3.iter().enumerate() {
+                let o = j * p;
+                let (sn, cs) = z[o].sin_cos();
+                z[o + d] -= k[0] * sn;
+                z[o + d + 1] += k[0] * cs;
+            }
+            k3
+        })
     } else {
         None
     };

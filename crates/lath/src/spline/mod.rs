@@ -32,12 +32,15 @@
 //! target; the report's `error_estimate` is that estimate and `nodes` the grid.
 //!
 //! The start: the circle through each pin and its neighbours gives the tangents and
-//! curvatures, the arcs the lengths; `kappa'` from the parabola through neighbouring
-//! curvatures, `kappa''` from the cubic between them, the force along the tangent so that
-//! `H = 0`. When Newton fails from there, the pins are moved in steps from the line
-//! (open) or the circle (closed) through their spacing, where the start is exact, to their
-//! places (a note says so). A given length is reached by continuation from the free-length
-//! spline.
+//! curvatures, the arcs the lengths (a span between two free sides without tension starts
+//! straight); the curvature a spline in arc length through those curvatures (`kappa''`
+//! continuous at smooth pins, `kappa' = kappa'' = 0` at free sides), the force with `H = 0`
+//! and, for DES, `F.N = kappa'''` at the span start, and the collocation values that spline's
+//! `kappa'''` (other orders: one Picard step `w = G(lambda)`). The smooth glyph takes 6
+//! Newton steps from there, 7 from the previous start (Hermite cubics, Picard step). When
+//! Newton fails from there, the pins are moved in steps from the line (open) or the circle
+//! (closed) through their spacing, where the start is exact, to their places (a note says
+//! so). A given length is reached by continuation from the free-length spline.
 //!
 //! The solve refuses (no curve) when Newton fails or a span turns by more than `pi` or grows
 //! longer than [`Params::max_stretch`] times its chord (without tension a DES spline can drift
