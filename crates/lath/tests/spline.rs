@@ -318,9 +318,16 @@ fn a_steep_zigzag_needs_tension_and_gets_it() {
         [4.0, 0.0],
         [5.0, 1.0],
     ];
-    // without tension the spline runs away into loops: refused, with the suggestion
+    // without tension the spline runs away into loops: refused, with the suggestion, and
+    // soon: stagnating Newton runs stop (375 iterations over the homotopy and the finer
+    // grids; 947 when every run went on to 60 steps)
     match solve(&open(&zig), &Params::default()) {
-        Err(Error::Numerical { reason, .. }) => assert!(reason.contains("`tension`"), "{reason}"),
+        Err(Error::Numerical {
+            reason, iterations, ..
+        }) => {
+            assert!(reason.contains("`tension`"), "{reason}");
+            assert!(iterations < 500, "refused after {iterations} iterations");
+        }
         other => panic!("expected a refusal, got {other:?}"),
     }
     for tension in [10.0, 100.0] {

@@ -317,6 +317,7 @@ impl Driver<'_> {
             Some(t) if t.evals.len() == m => t,
             _ => x.clone(),
         };
+        let mut history = [f64::INFINITY; STALL];
         for k in 0..=params.max_iterations {
             let res = max_abs(&x.residual);
             *last = res;
@@ -357,6 +358,13 @@ impl Driver<'_> {
                 span::step_w(p, &ws.spans[j], dp, &mut ws.dw[j * n..(j + 1) * n]);
             }
             let now = norm(&x.residual);
+            // a run that stagnates (less than halved in STALL steps) does not converge: stop
+            // (the homotopy and the finer grids try instead, sooner)
+            let slot = k % STALL;
+            if k >= STALL && now > 0.5 * history[slot] {
+                return None;
+            }
+            history[slot] = now;
             let mut t = 1.0;
             loop {
                 trial.z.clear();
@@ -392,6 +400,9 @@ impl Driver<'_> {
         None
     }
 }
+
+/// Newton steps over which a run must at least halve its residual norm, or stop.
+const STALL: usize = 10;
 
 /// The smallest error estimate claimed, per mean chord of the curve's length: positions are
 /// known to round-off only, which accumulates along the spans.
