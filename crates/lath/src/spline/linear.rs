@@ -34,6 +34,13 @@ impl Matrix {
         self.last.resize(n, 0);
     }
 
+    /// Row `r`'s entries in columns `c0..c0 + len`, to write (the band grows to hold them).
+    pub fn segment(&mut self, r: usize, c0: usize, len: usize) -> &mut [f64] {
+        self.first[r] = self.first[r].min(c0);
+        self.last[r] = self.last[r].max(c0 + len - 1);
+        &mut self.data[r * self.n + c0..r * self.n + c0 + len]
+    }
+
     /// The size `n`.
     pub fn size(&self) -> usize {
         self.n

@@ -161,10 +161,10 @@ impl System {
                     let off = if k == 0 { shift } else { 0.0 };
                     r.push(z[b * p + k] - (end[2 + k] - off));
                     if let Some(jm) = jac.as_deref_mut() {
-                        jm[(row, b * p + k)] += 1.0;
-                        for q in 0..p {
-                            jm[(row, a * p + q)] -= end[ns * (q + 1) + 2 + k];
+                        for (q, v) in jm.segment(row, a * p, p).iter_mut().enumerate() {
+                            *v -= end[ns * (q + 1) + 2 + k];
                         }
+                        jm[(row, b * p + k)] += 1.0;
                     }
                 }
                 Cond::Left(k, _) if k == 2 && self.straight[a] => {
@@ -183,8 +183,8 @@ impl System {
                     let off = if k == 0 { shift } else { 0.0 };
                     r.push(end[2 + k] - off - v);
                     if let Some(jm) = jac.as_deref_mut() {
-                        for q in 0..p {
-                            jm[(row, a * p + q)] += end[ns * (q + 1) + 2 + k];
+                        for (q, v) in jm.segment(row, a * p, p).iter_mut().enumerate() {
+                            *v += end[ns * (q + 1) + 2 + k];
                         }
                     }
                 }
@@ -207,8 +207,8 @@ impl System {
             // the end position
             for c in 0..2 {
                 if let Some(jm) = jac.as_deref_mut() {
-                    for q in 0..p {
-                        jm[(r.len(), j * p + q)] = end[ns * (q + 1) + c];
+                    for (q, v) in jm.segment(r.len(), j * p, p).iter_mut().enumerate() {
+                        *v = end[ns * (q + 1) + c];
                     }
                 }
                 r.push(end[c] - pin[c]);
@@ -226,9 +226,8 @@ impl System {
                     None => z[nu - 1],
                 };
                 if let Some(jm) = jac.as_deref_mut() {
-                    for q in 0..d + 2 {
-                        jm[(r.len(), j * p + q)] = g[q];
-                    }
+                    jm.segment(r.len(), j * p, d + 2)
+                        .copy_from_slice(&g[..d + 2]);
                     if self.h.is_none() {
                         jm[(r.len(), nu - 1)] = -1.0;
                     }
