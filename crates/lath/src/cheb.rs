@@ -107,19 +107,22 @@ pub fn eval(a: &[f64], t: f64) -> f64 {
 /// `T_j T_k = (T_(j+k) + T_|j-k|) / 2` and `integral T_m = 2 / (1 - m^2)` for even `m`, `0` for
 /// odd `m`.
 pub fn square_integral(a: &[f64]) -> f64 {
-    let int = |m: usize| {
-        if m.is_multiple_of(2) {
-            2.0 / (1.0 - (m * m) as f64)
-        } else {
-            0.0
-        }
-    };
+    // integral T_m for m < 2 len
+    let int: Vec<f64> = (0..2 * a.len().max(1))
+        .map(|m| {
+            if m.is_multiple_of(2) {
+                2.0 / (1.0 - (m * m) as f64)
+            } else {
+                0.0
+            }
+        })
+        .collect();
     let mut total = 0.0;
     for (j, aj) in a.iter().enumerate() {
         // the diagonal once, the pairs k < j twice
-        let mut row = 0.5 * aj * (int(2 * j) + int(0));
+        let mut row = 0.5 * aj * (int[2 * j] + int[0]);
         for (k, ak) in a[..j].iter().enumerate() {
-            row += ak * (int(j + k) + int(j - k));
+            row += ak * (int[j + k] + int[j - k]);
         }
         total += aj * row;
     }

@@ -131,15 +131,20 @@ impl AsRef<[f64]> for Eval {
 
 /// `sin` and `cos` of every entry of `x`, four lanes at a time.
 fn sin_cos(x: &[f64], sn: &mut [f64], cs: &mut [f64]) {
-    let lanes = |v: &[f64]| {
+    let (xs, xt) = x.as_chunks::<4>();
+    let (ss, st) = sn.as_chunks_mut::<4>();
+    let (cc, ct) = cs.as_chunks_mut::<4>();
+    for ((v, s), c) in xs.iter().zip(ss.iter_mut()).zip(cc.iter_mut()) {
+        let (vs, vc) = wide::f64x4::from(*v).sin_cos();
+        *s = vs.to_array();
+        *c = vc.to_array();
+    }
+    if !xt.is_empty() {
         let mut a = [0.0; 4];
-        a[..v.len()].copy_from_slice(v);
-        wide::f64x4::from(a).sin_cos()
-    };
-    for ((v, s), c) in x.chunks(4).zip(sn.chunks_mut(4)).zip(cs.chunks_mut(4)) {
-        let (vs, vc) = lanes(v);
-        s.copy_from_slice(&vs.to_array()[..v.len()]);
-        c.copy_from_slice(&vc.to_array()[..v.len()]);
+        a[..xt.len()].copy_from_slice(xt);
+        let (vs, vc) = wide::f64x4::from(a).sin_cos();
+        st.copy_from_slice(&vs.to_array()[..xt.len()]);
+        ct.copy_from_slice(&vc.to_array()[..xt.len()]);
     }
 }
 
