@@ -42,9 +42,11 @@
 //! (closed) through their spacing, where the start is exact, to their places (a note says
 //! so). A given length is reached by continuation from the free-length spline.
 //!
-//! The solve refuses (no curve) when Newton fails or a span turns by more than `pi` or grows
-//! longer than [`Params::max_stretch`] times its chord (without tension a DES spline can drift
-//! towards ever longer loops), saying what the problem lacks (`tension`, a shorter `length`).
+//! A Newton run that does not halve its residual norm in 10 steps is abandoned (the homotopy
+//! and the finer grids then try). The solve refuses (no curve) when Newton fails or a span
+//! turns by more than `pi` or grows longer than [`Params::max_stretch`] times its chord
+//! (without tension a DES spline can drift towards ever longer loops), saying what the problem
+//! lacks (`tension`, a shorter `length`).
 
 mod colloc;
 mod curve;
