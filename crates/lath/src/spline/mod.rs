@@ -404,7 +404,7 @@ impl Driver<'_> {
 }
 
 /// Newton steps over which a run must at least halve its residual norm, or stop.
-const STALL: usize = 10;
+pub(crate) const STALL: usize = 10;
 
 /// The smallest error estimate claimed, per mean chord of the curve's length: positions are
 /// known to round-off only, which accumulates along the spans.

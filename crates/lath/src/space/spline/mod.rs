@@ -66,7 +66,7 @@ pub use problem::SpaceSplineProblem;
 
 use crate::norms::max_abs;
 use crate::space::DVec3;
-use crate::spline::{fail, linear, span_shape, suggest};
+use crate::spline::{fail, linear, span_shape, suggest, STALL};
 use crate::{Energy, Error, Report};
 use problem::PinKind;
 use span::{march, Dims, SpanParams, KS};
@@ -165,12 +165,18 @@ fn newton(
     let mut r = sys.eval(it, Some(&mut jac));
     let target = 1e-3 * params.tolerance;
     let mut norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
-    for _ in 0..params.max_iterations {
+    let mut history = [f64::INFINITY; STALL];
+    for k in 0..params.max_iterations {
         let res = max_abs(&r);
         *best = best.min(res);
         if res <= target {
             return Some(res);
         }
+        // as in the plane: a run that does not halve its residual in STALL steps stops
+        if k >= STALL && norm > 0.5 * history[k % STALL] {
+            return None;
+        }
+        history[k % STALL] = norm;
         *iters += 1;
         let mut dz: Vec<f64> = r.iter().map(|v| -v).collect();
         if !linear::solve(&mut lu, &jac, &mut dz) {
