@@ -1,7 +1,7 @@
 //! Linear algebra of the spline solvers: [`Matrix`], a square matrix that knows each row's
 //! band; [`Lu`], a sparse LU with threshold partial pivoting for the banded (or cyclically
 //! banded) span system (block bidiagonal, `7` unknowns a span for DES: the work is
-//! `O(m b^2)` plus `O(m b)` per wrap row, not `O(m^3)`); and [`dense_solve`], Gaussian
+//! `O(m b^2)` plus `O(m b)` per wrap row, not `O(m^3)`); and `dense_solve`, Gaussian
 //! elimination of the small dense collocation blocks with several right-hand sides.
 
 /// A square matrix stored densely (row-major) that remembers each row's first and last
