@@ -60,20 +60,27 @@ pub(crate) fn sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind]) -> Vec<[
             kinds[i].curvature.unwrap_or(g.1),
         )
     };
+    // the circle through each smooth pin and its neighbours, once (both its spans use it)
+    let at_pin: Vec<Option<(f64, f64)>> = (0..np)
+        .map(|i| {
+            let i = i as isize;
+            smooth(i as usize).then(|| circle(at(i - 1), at(i), at(i + 1), 1))
+        })
+        .collect();
     (0..m)
         .map(|j| {
             let a = j as isize;
             let b = a + 1;
-            let start = if smooth(j) {
-                circle(at(a - 1), at(a), at(b), 1)
+            let start = if let Some(c) = at_pin[j] {
+                c
             } else if exists(a + 2) {
                 circle(at(a), at(b), at(a + 2), 0)
             } else {
                 chord(a, b)
             };
             let bi = (j + 1) % np;
-            let end = if smooth(bi) {
-                circle(at(a), at(b), at(b + 1), 1)
+            let end = if let Some(c) = at_pin[bi] {
+                c
             } else if exists(a - 1) {
                 circle(at(a - 1), at(a), at(b), 2)
             } else {
