@@ -233,6 +233,8 @@ struct Workspace {
     dz: Vec<f64>,
     dw: Vec<f64>,
     trial: Option<Iterate>,
+    /// The iterate of the last solve, for its span buffers.
+    spare: Option<Iterate>,
 }
 
 /// How a [`Driver::newton`] run ends: the residual to reach and the iterations it must at least take.
@@ -263,6 +265,20 @@ impl Drop for Driver<'_> {
 }
 
 impl Driver<'_> {
+    /// The iterate at `(z, w)`, in the span buffers of the last solve's when there is one.
+    fn iterate(&mut self, sys: &System, grid: &Grid, z: Vec<f64>, w: Vec<f64>) -> Iterate {
+        match self.ws.spare.take() {
+            Some(mut x) => {
+                x.z = z;
+                x.w = w;
+                x.evals.resize_with(sys.spans(), Eval::default);
+                x.update(sys, grid);
+                x
+            }
+            None => Iterate::new(sys, grid, z, w),
+        }
+    }
+
     /// The spline of `sys` by continuation from [`guess::trivial_pins`] (the line or the
     /// circle, solved exactly by the start) to the pins, in steps that grow while Newton
     /// converges and halve when it does not (free length only).
@@ -679,16 +695,16 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
     // the collocation values of the start: DES, the start's kappa''' (its curvature is a
     // spline through the pins); other orders, one Picard step w = G(lambda(w = 0))
     let mut x = match (w0, &kappa3) {
-        (Some(w0), _) => Iterate::new(&sys, &grid, z, w0),
+        (Some(w0), _) => driver.iterate(&sys, &grid, z, w0),
         (None, Some(k3)) => {
             let w0 = k3
                 .iter()
                 .flat_map(|c| grid.sigma.iter().map(|s| c[0] + s * (c[1] + s * c[2])))
                 .collect();
-            Iterate::new(&sys, &grid, z, w0)
+            driver.iterate(&sys, &grid, z, w0)
         }
         (None, None) => {
-            let mut x = Iterate::new(&sys, &grid, z, zeros(&grid));
+            let mut x = driver.iterate(&sys, &grid, z, zeros(&grid));
             for (w, r) in
                 x.w.iter_mut()
                     .zip(x.residual[x.residual.len() - m * grid.n..].iter())
@@ -772,7 +788,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         grid = next;
         x.update(&sys, &grid);
     };
-    let z = x.z;
+    let z = std::mem::take(&mut x.z);
     // refuse loops and runaway spans
     for j in 0..m {
         let sp = sys.span(&z, j);
@@ -810,6 +826,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         beta,
         problem.energy,
     );
+    driver.ws.spare = Some(x);
     let energy: f64 = curve
         .pieces
         .iter()
