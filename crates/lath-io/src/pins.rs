@@ -80,11 +80,8 @@ pub enum AnyPins {
 pub fn parse_any_pins(text: &str, format: InputFormat) -> Option<Result<AnyPins, Error>> {
     let v = to_value(text, format)?;
     let obj = v.as_object()?;
-    let first = obj.get("pins")?.as_array().and_then(|a| a.first());
-    if first
-        .and_then(|p| p.as_array())
-        .is_some_and(|p| p.len() == 3)
-    {
+    obj.get("pins")?;
+    if crate::space_pins::first_pin_in_space(obj) {
         Some(crate::space_pins::from_object(obj).map(AnyPins::Space))
     } else {
         Some(from_object(obj).map(AnyPins::Plane))

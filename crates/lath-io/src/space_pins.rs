@@ -53,8 +53,15 @@ impl SpacePinsInput {
 pub fn parse_space_pins(text: &str, format: InputFormat) -> Option<Result<SpacePinsInput, Error>> {
     let v = to_value(text, format)?;
     let obj = v.as_object()?;
-    let first = obj.get("pins")?.as_array()?.first()?.as_array()?;
-    (first.len() == 3).then(|| from_object(obj))
+    first_pin_in_space(obj).then(|| from_object(obj))
+}
+
+/// Whether the first of `pins` has three coordinates (a spatial spline).
+pub(crate) fn first_pin_in_space(obj: &Map<String, Value>) -> bool {
+    let first = obj
+        .get("pins")
+        .and_then(|p| p.as_array()?.first()?.as_array());
+    first.is_some_and(|p| p.len() == 3)
 }
 
 fn vector(v: &Value, key: &str) -> Result<DVec3, Error> {

@@ -132,6 +132,18 @@ pub(crate) fn check_positive(key: &str, v: f64) -> Result<(), Error> {
     }
 }
 
+/// A solver's `tolerance` lies in `(0, 1)`, else an input error for `tolerance`.
+pub(crate) fn check_tolerance(v: f64) -> Result<(), Error> {
+    if v > 0.0 && v < 1.0 {
+        Ok(())
+    } else {
+        Err(Error::input(
+            "tolerance",
+            format!("must lie in (0, 1), got {v}"),
+        ))
+    }
+}
+
 fn check_energy(energy: Energy) -> Result<(), Error> {
     if energy.order() > MAX_ORDER {
         return Err(Error::input(

@@ -214,12 +214,7 @@ fn check(problem: &SpaceProblem, params: &Params) -> Result<(), Error> {
     if params.elements < 1 {
         return Err(Error::input("elements", "must be at least 1"));
     }
-    if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
-        return Err(Error::input(
-            "tolerance",
-            format!("must lie in (0, 1), got {}", params.tolerance),
-        ));
-    }
+    crate::problem::check_tolerance(params.tolerance)?;
     if problem.start.point.is_none() && problem.end.point.is_none() {
         return Err(Error::input(
             "start.point",

@@ -74,12 +74,7 @@ impl Default for Params {
 /// conditions was found; never a curve that misses its conditions.
 pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCurve>, Error> {
     let resolved = problem.resolve()?;
-    if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
-        return Err(Error::input(
-            "tolerance",
-            format!("must lie in (0, 1), got {}", params.tolerance),
-        ));
-    }
+    crate::problem::check_tolerance(params.tolerance)?;
     let energy = problem.energy;
     let order = energy.order();
     let m = 2 * order + 2;

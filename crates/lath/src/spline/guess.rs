@@ -46,7 +46,7 @@ pub(crate) fn circle(a: [f64; 2], b: [f64; 2], c: [f64; 2], which: usize) -> (f6
 /// Tangent angle and curvature guessed at each side of each span: `(start, end)` per span.
 pub(crate) fn sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind]) -> Vec<[(f64, f64); 2]> {
     let np = pins.len();
-    let m = if closed { np } else { np - 1 };
+    let m = super::problem::span_count(np, closed);
     let at = |i: isize| pins[i.rem_euclid(np as isize) as usize];
     let exists = |i: isize| closed || (i >= 0 && i < np as isize);
     let smooth = |i: usize| !kinds[i].corner && (closed || (i > 0 && i + 1 < np));
@@ -258,7 +258,7 @@ pub(crate) fn start(
     dims: Dims,
 ) -> Start {
     let np = pins.len();
-    let m = if closed { np } else { np - 1 };
+    let m = super::problem::span_count(np, closed);
     let (d, p) = (dims.d, dims.params());
     let mut sides = sides(pins, closed, kinds);
     // a span that is straight at the solution starts straight
@@ -339,7 +339,7 @@ pub(crate) fn start(
 /// the homotopy `base + t (pins - base)`, `t` from 0 to 1.
 pub(crate) fn trivial_pins(pins: &[[f64; 2]], closed: bool, winding: f64) -> Vec<[f64; 2]> {
     let np = pins.len();
-    let m = if closed { np } else { np - 1 };
+    let m = super::problem::span_count(np, closed);
     let mut at = vec![0.0];
     for j in 0..m {
         let (a, b) = (pins[j], pins[(j + 1) % np]);

@@ -335,7 +335,7 @@ impl Driver<'_> {
             Some(t) if t.evals.len() == m => t,
             _ => x.clone(),
         };
-        let mut history = [f64::INFINITY; STALL];
+        let mut stall = Stall::new();
         for k in 0..=params.max_iterations {
             let res = max_abs(&x.residual);
             *last = res;
@@ -376,13 +376,9 @@ impl Driver<'_> {
                 span::step_w(p, &ws.spans[j], dp, &mut ws.dw[j * n..(j + 1) * n]);
             }
             let now = norm(&x.residual);
-            // a run that stagnates (less than halved in STALL steps) does not converge: stop
-            // (the homotopy and the finer grids try instead, sooner)
-            let slot = k % STALL;
-            if k >= STALL && now > 0.5 * history[slot] {
+            if stall.stalls(k, now) {
                 return None;
             }
-            history[slot] = now;
             let mut t = 1.0;
             loop {
                 trial.z.clear();
@@ -420,7 +416,25 @@ impl Driver<'_> {
 }
 
 /// Newton steps over which a run must at least halve its residual norm, or stop.
-pub(crate) const STALL: usize = 10;
+const STALL: usize = 10;
+
+/// The residual norms of a Newton run's last [`STALL`] steps, to stop a run that stagnates
+/// (it does not converge; the homotopy and the finer grids try instead, sooner).
+pub(crate) struct Stall([f64; STALL]);
+
+impl Stall {
+    pub fn new() -> Stall {
+        Stall([f64::INFINITY; STALL])
+    }
+
+    /// Whether the norm `now` at step `k` is more than half that of `STALL` steps before.
+    pub fn stalls(&mut self, k: usize, now: f64) -> bool {
+        let slot = k % STALL;
+        let stalled = k >= STALL && now > 0.5 * self.0[slot];
+        self.0[slot] = now;
+        stalled
+    }
+}
 
 /// The smallest error estimate claimed, per mean chord of the curve's length: positions are
 /// known to round-off only, which accumulates along the spans.
@@ -502,12 +516,7 @@ fn regrid(from: &Grid, to: &Grid, w: &[f64]) -> Vec<f64> {
 #[allow(clippy::needless_range_loop)]
 pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution, Error> {
     let kinds = problem.check()?;
-    if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
-        return Err(Error::input(
-            "tolerance",
-            format!("must lie in (0, 1), got {}", params.tolerance),
-        ));
-    }
+    crate::problem::check_tolerance(params.tolerance)?;
     if params.min_nodes < 4 || params.min_nodes > params.max_nodes {
         return Err(Error::input(
             "min_nodes",

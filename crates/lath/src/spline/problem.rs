@@ -43,6 +43,15 @@ impl Default for SplineProblem {
     }
 }
 
+/// The spans of a curve through `pins` pins: one per pin when closed, one fewer when open.
+pub(crate) fn span_count(pins: usize, closed: bool) -> usize {
+    if closed {
+        pins
+    } else {
+        pins.saturating_sub(1)
+    }
+}
+
 /// What holds a pin (resolved from the problem).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct PinKind {
@@ -158,11 +167,7 @@ impl Common<'_> {
 impl SplineProblem {
     /// Number of spans: `pins` for a closed curve, `pins - 1` for an open one.
     pub fn spans(&self) -> usize {
-        if self.closed {
-            self.pins.len()
-        } else {
-            self.pins.len().saturating_sub(1)
-        }
+        span_count(self.pins.len(), self.closed)
     }
 
     /// Checks the input and resolves what holds each pin.

@@ -105,11 +105,7 @@ pub(crate) struct System {
 
 impl System {
     pub fn spans(&self) -> usize {
-        if self.closed {
-            self.pins.len()
-        } else {
-            self.pins.len() - 1
-        }
+        super::problem::span_count(self.pins.len(), self.closed)
     }
     pub fn unknowns(&self) -> usize {
         self.spans() * self.dims.params() + usize::from(self.length.is_some())

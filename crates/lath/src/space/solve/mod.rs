@@ -154,12 +154,7 @@ pub fn solve(
     params: &Params,
 ) -> Result<SpaceSolution<SpaceChebCurve>, Error> {
     let resolved = conditions::resolve(problem)?;
-    if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
-        return Err(Error::input(
-            "tolerance",
-            format!("must lie in (0, 1), got {}", params.tolerance),
-        ));
-    }
+    crate::problem::check_tolerance(params.tolerance)?;
     let energy = problem.energy;
     let order = energy.order();
     let m = 2 * order + 1;

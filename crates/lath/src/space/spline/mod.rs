@@ -66,7 +66,7 @@ pub use problem::SpaceSplineProblem;
 
 use crate::norms::max_abs;
 use crate::space::DVec3;
-use crate::spline::{fail, linear, span_shape, suggest, STALL};
+use crate::spline::{fail, linear, span_shape, suggest, Stall};
 use crate::{Energy, Error, Report};
 use problem::PinKind;
 use span::{march, Dims, SpanParams, KS};
@@ -165,18 +165,16 @@ fn newton(
     let mut r = sys.eval(it, Some(&mut jac));
     let target = 1e-3 * params.tolerance;
     let mut norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let mut history = [f64::INFINITY; STALL];
+    let mut stall = Stall::new();
     for k in 0..params.max_iterations {
         let res = max_abs(&r);
         *best = best.min(res);
         if res <= target {
             return Some(res);
         }
-        // as in the plane: a run that does not halve its residual in STALL steps stops
-        if k >= STALL && norm > 0.5 * history[k % STALL] {
+        if stall.stalls(k, norm) {
             return None;
         }
-        history[k % STALL] = norm;
         *iters += 1;
         let mut dz: Vec<f64> = r.iter().map(|v| -v).collect();
         if !linear::solve(&mut lu, &jac, &mut dz) {
@@ -225,12 +223,7 @@ fn newton(
 /// when no such curve was found near the start; never a curve that misses the pins.
 pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplineSolution, Error> {
     let kinds = problem.check()?;
-    if !(params.tolerance > 0.0 && params.tolerance < 1.0) {
-        return Err(Error::input(
-            "tolerance",
-            format!("must lie in (0, 1), got {}", params.tolerance),
-        ));
-    }
+    crate::problem::check_tolerance(params.tolerance)?;
     let n = problem.energy.order();
     let dims = Dims { n };
     let np = problem.pins.len();

@@ -68,11 +68,7 @@ fn check_vector(key: &str, v: DVec3) -> Result<(), Error> {
 impl SpaceSplineProblem {
     /// Number of spans: `pins` for a closed curve, `pins - 1` for an open one.
     pub fn spans(&self) -> usize {
-        if self.closed {
-            self.pins.len()
-        } else {
-            self.pins.len().saturating_sub(1)
-        }
+        crate::spline::problem::span_count(self.pins.len(), self.closed)
     }
 
     /// The chord of span `j`.

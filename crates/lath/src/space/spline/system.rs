@@ -125,11 +125,7 @@ impl Side {
 
 impl System {
     pub fn spans(&self) -> usize {
-        if self.closed {
-            self.pins.len()
-        } else {
-            self.pins.len() - 1
-        }
+        crate::spline::problem::span_count(self.pins.len(), self.closed)
     }
     /// Whether the holonomy angle is an unknown.
     pub fn holonomy(&self) -> bool {
