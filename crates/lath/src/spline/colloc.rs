@@ -54,17 +54,9 @@ impl Grid {
     /// The grid of `n` points with integrals up to `d`-fold (built once per thread).
     pub fn get(n: usize, d: usize) -> Rc<Grid> {
         thread_local! {
-            static CACHE: RefCell<Vec<(usize, usize, Rc<Grid>)>> = const { RefCell::new(Vec::new()) };
+            static CACHE: Cache<(usize, usize), Grid> = const { RefCell::new(Vec::new()) };
         }
-        CACHE.with(|c| {
-            let mut c = c.borrow_mut();
-            if let Some((_, _, g)) = c.iter().find(|(a, b, _)| *a == n && *b == d) {
-                return g.clone();
-            }
-            let g = Rc::new(Grid::build(n, d));
-            c.push((n, d, g.clone()));
-            g
-        })
+        cached(&CACHE, (n, d), || Grid::build(n, d))
     }
 
     /// `S_j` (`j >= 1`).
@@ -76,13 +68,9 @@ impl Grid {
     /// and of its integral from `sigma = 0`, as matrices (built once per thread and pair).
     pub fn transfer(&self, to: &Grid) -> Rc<Transfer> {
         thread_local! {
-            static CACHE: RefCell<Vec<(usize, usize, Rc<Transfer>)>> = const { RefCell::new(Vec::new()) };
+            static CACHE: Cache<(usize, usize), Transfer> = const { RefCell::new(Vec::new()) };
         }
-        CACHE.with(|c| {
-            let mut c = c.borrow_mut();
-            if let Some((_, _, t)) = c.iter().find(|(a, b, _)| *a == self.n && *b == to.n) {
-                return t.clone();
-            }
+        cached(&CACHE, (self.n, to.n), || {
             let (nf, nt) = (self.n, to.n);
             let mut interp = vec![0.0; nt * nf];
             let mut integral = vec![0.0; nt * nf];
@@ -94,9 +82,7 @@ impl Grid {
                     integral[i * nf + col] = cheb::eval(&ia, 2.0 * s - 1.0);
                 }
             }
-            let t = Rc::new(Transfer { interp, integral });
-            c.push((self.n, to.n, t.clone()));
-            t
+            Transfer { interp, integral }
         })
     }
 
@@ -105,6 +91,25 @@ impl Grid {
     pub fn coeffs(&self, v: &[f64], out: &mut [f64]) {
         mat_vec(&self.to_coeffs, v, out);
     }
+}
+
+/// A thread's built values by key.
+type Cache<K, V> = RefCell<Vec<(K, Rc<V>)>>;
+
+/// The value for `key` in the thread's `cache`, built by `build` the first time.
+fn cached<K: PartialEq + Copy + 'static, V: 'static>(
+    cache: &'static std::thread::LocalKey<Cache<K, V>>,
+    key: K,
+    build: impl FnOnce() -> V,
+) -> Rc<V> {
+    cache.with(|c| {
+        if let Some((_, v)) = c.borrow().iter().find(|(k, _)| *k == key) {
+            return v.clone();
+        }
+        let v = Rc::new(build());
+        c.borrow_mut().push((key, v.clone()));
+        v
+    })
 }
 
 /// From one grid to another ([`Grid::transfer`]): row-major `N_to x N_from` matrices taking
