@@ -254,6 +254,14 @@ fn the_error_estimate_bounds_the_distance_to_a_finer_solution() {
         corners,
         ..SplineProblem::default()
     };
+    let open_glyph = SplineProblem {
+        closed: false,
+        ..glyph(vec![])
+    };
+    let glyph_of = |energy| SplineProblem {
+        energy,
+        ..glyph(vec![])
+    };
     let zigzag = SplineProblem {
         pins: vec![
             [0.0, 0.0],
@@ -273,7 +281,16 @@ fn the_error_estimate_bounds_the_distance_to_a_finer_solution() {
         energy: Energy::Order(2),
         ..SplineProblem::default()
     };
-    for p in [glyph(vec![]), glyph(vec![0, 1, 7, 8]), zigzag, wave] {
+    for p in [
+        glyph(vec![]),
+        glyph(vec![0, 1, 7, 8]),
+        glyph(vec![3, 10]),
+        open_glyph,
+        glyph_of(Energy::Order(0)),
+        glyph_of(Energy::Order(2)),
+        zigzag,
+        wave,
+    ] {
         let s = run(&p);
         let fine = solve(
             &p,

@@ -121,9 +121,24 @@ pub(crate) struct Transfer {
     pub integral: Vec<f64>,
 }
 
-/// `m v` for a row-major matrix `m` with `v.len()` columns, into `out`.
+/// `m v` for a row-major matrix `m` with `v.len()` columns, into `out`: four rows at a time,
+/// each row's sum in column order (the four sums are independent, so they run side by side
+/// instead of waiting on one chain of additions).
 pub(crate) fn mat_vec(m: &[f64], v: &[f64], out: &mut [f64]) {
-    for (o, row) in out.iter_mut().zip(m.chunks_exact(v.len())) {
+    let n = v.len();
+    let (quads, rest) = out.as_chunks_mut::<4>();
+    for (q, o) in quads.iter_mut().enumerate() {
+        let rows: [&[f64]; 4] = std::array::from_fn(|r| &m[(4 * q + r) * n..(4 * q + r + 1) * n]);
+        let mut acc = [0.0f64; 4];
+        for (c, x) in v.iter().enumerate() {
+            for r in 0..4 {
+                acc[r] += rows[r][c] * x;
+            }
+        }
+        *o = acc;
+    }
+    let done = 4 * quads.len();
+    for (o, row) in rest.iter_mut().zip(m[done * n..].chunks_exact(n)) {
         *o = row.iter().zip(v).map(|(a, b)| a * b).sum();
     }
 }

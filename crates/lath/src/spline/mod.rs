@@ -21,9 +21,12 @@
 //!
 //! Nested grids: Newton runs on `N = 8` points a span ([`Params::min_nodes`]), then on
 //! `N = 12, 18, 27, ...`, each grid started from the last one's solution (usually one or two
-//! steps); a coarse grid stops at residual `1e-5`. The distance `D_k` between the curves on
-//! grids `k - 1` and `k` (at grid `k`'s points, scaled by the mean chord) is the error of grid
-//! `k - 1`. With convergence geometric in `N`, the error of grid `k` is about
+//! steps); a coarse grid stops at residual `1e-4` (its collocation rows are in units of
+//! `lambda^(2n+2)`, whose effect on positions is about `L^(2n+3) / (2n+3)!` of it; on the
+//! problems of the estimate test the estimates are the same to three digits as with `1e-5`,
+//! which took one more coarse step on the glyph with corners). The distance `D_k` between the
+//! curves on grids `k - 1` and `k` (at grid `k`'s points, scaled by the mean chord) is the
+//! error of grid `k - 1`. With convergence geometric in `N`, the error of grid `k` is about
 //! `D_k (D_k / D_(k-1))^((N_k - N_(k-1)) / (N_(k-1) - N_(k-2)))`; the estimate is three times
 //! that (taken only when `D_k <= D_(k-1) / 10`, else `D_k` itself), and at least the round-off
 //! of positions, `1e-15` per mean chord of length. The tests check it against the distance to a
@@ -481,15 +484,15 @@ impl Level {
         let integral = &self.grid.transfer(grid).integral;
         let mut worst = 0.0f64;
         let mut q = [vec![0.0; n], vec![0.0; n]];
+        let mut c = [vec![0.0; n], vec![0.0; n]];
         for (j, ev) in x.evals.iter().enumerate() {
             let (l, lq) = (sys.span(&x.z, j).l, self.lengths[j]);
             colloc::mat_vec(integral, &self.cs[j * nc..(j + 1) * nc], &mut q[0]);
             colloc::mat_vec(integral, &self.sn[j * nc..(j + 1) * nc], &mut q[1]);
+            colloc::mat_vec(s1, &ev.cs, &mut c[0]);
+            colloc::mat_vec(s1, &ev.sn, &mut c[1]);
             for i in 0..n {
-                let row = &s1[i * n..(i + 1) * n];
-                let cx: f64 = row.iter().zip(&ev.cs).map(|(a, b)| a * b).sum();
-                let cy: f64 = row.iter().zip(&ev.sn).map(|(a, b)| a * b).sum();
-                let (dx, dy) = (l * cx - lq * q[0][i], l * cy - lq * q[1][i]);
+                let (dx, dy) = (l * c[0][i] - lq * q[0][i], l * c[1][i] - lq * q[1][i]);
                 worst = worst.max(dx * dx + dy * dy);
             }
         }
@@ -638,7 +641,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         min_iterations: 0,
     };
     let coarse = Stop {
-        target: exact.target.max(1e-5),
+        target: exact.target.max(1e-4),
         min_iterations: 1,
     };
     let mut w0 = None;

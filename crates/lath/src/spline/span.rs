@@ -130,7 +130,7 @@ impl AsRef<[f64]> for Eval {
 }
 
 /// `sin` and `cos` of every entry of `x`, four lanes at a time.
-fn sin_cos(x: &[f64], sn: &mut [f64], cs: &mut [f64]) {
+pub(crate) fn sin_cos(x: &[f64], sn: &mut [f64], cs: &mut [f64]) {
     let (xs, xt) = x.as_chunks::<4>();
     let (ss, st) = sn.as_chunks_mut::<4>();
     let (cc, ct) = cs.as_chunks_mut::<4>();
@@ -361,8 +361,13 @@ pub(crate) fn step_w(np: usize, work: &SpanWork, dp: &[f64], dw: &mut [f64]) {
 
 /// The conserved `H / beta` (scaled) from the start derivatives and force, with its gradient
 /// with respect to `(lambda^(0..d-1), fx, fy)`:
-/// `H = sum_{k=1}^{n+1} (-1)^(n+1-k) lambda^(2n+2-k) lambda^(k) - (lambda^(n+1))^2 / 2 + F.T`.
-pub(crate) fn hamiltonian(dims: Dims, p: &SpanParams) -> (f64, [f64; MAX_PARAMS]) {
+/// `H = sum_{k=1}^{n+1} (-1)^(n+1-k) lambda^(2n+2-k) lambda^(k) - (lambda^(n+1))^2 / 2 + F.T`,
+/// given `(sin, cos)` of the start angle `lambda(0)` (for `T`).
+pub(crate) fn hamiltonian(
+    dims: Dims,
+    p: &SpanParams,
+    (sn, cs): (f64, f64),
+) -> (f64, [f64; MAX_PARAMS]) {
     let n = dims.n;
     let lam = &p.lam;
     let mut h = 0.0;
@@ -380,7 +385,6 @@ pub(crate) fn hamiltonian(dims: Dims, p: &SpanParams) -> (f64, [f64; MAX_PARAMS]
     }
     h -= 0.5 * lam[n + 1] * lam[n + 1];
     g[n + 1] -= lam[n + 1];
-    let (sn, cs) = lam[0].sin_cos();
     h += p.f[0] * cs + p.f[1] * sn;
     g[0] += -p.f[0] * sn + p.f[1] * cs;
     g[dims.d] = cs;

@@ -7,7 +7,7 @@
 
 use super::linear::Matrix;
 use super::problem::PinKind;
-use super::span::{hamiltonian, Dims, SpanParams};
+use super::span::{hamiltonian, sin_cos, Dims, SpanParams};
 use std::f64::consts::PI;
 
 /// One scalar condition at a pin between the end values `left` of one span and the start
@@ -197,7 +197,15 @@ impl System {
                 put(r, &mut jac, c, 0, 0, 0.0);
             }
         }
+        // sin and cos of the spans' start angles, four spans at a time
+        let (mut sn4, mut cs4) = ([0.0; 4], [0.0; 4]);
         for j in 0..m {
+            if j % 4 == 0 {
+                let lanes = (m - j).min(4);
+                let angles: [f64; 4] = std::array::from_fn(|q| z[(j + q.min(lanes - 1)) * p]);
+                sin_cos(&angles, &mut sn4, &mut cs4);
+            }
+            let start = (sn4[j % 4], cs4[j % 4]);
             let pin = self.pins[(j + 1) % np];
             let end = ends[j].as_ref();
             // the end position
@@ -216,7 +224,7 @@ impl System {
                 }
                 r.push(z[j * p + 1]);
             } else {
-                let (hv, g) = hamiltonian(dims, &self.span(z, j));
+                let (hv, g) = hamiltonian(dims, &self.span(z, j), start);
                 let target = match self.h {
                     Some(h) => h,
                     None => z[nu - 1],
