@@ -83,11 +83,24 @@ const PAD: usize = 16;
 /// only its band `first[r]..=last[r]`, zero elsewhere (the band grows with the fill): pivot
 /// `k` is row `pivots[k]`; its entries in columns `first..k` are its multipliers (row `k` of
 /// `L`, zero where it was not eliminated), those from column `k` on row `k` of `U`. Rows
-/// join the elimination at their first column; the pivot of column `k` is, of the active
-/// rows within a factor `10` of the column's largest entry (threshold partial pivoting),
-/// the one whose band ends first, so that a wrap row of a cyclic band, or the dense `H` row,
+/// join the elimination at their first column and are updated at each step from then on
+/// (whatever their entry, so that the pattern of the factors depends on the rows' bands and
+/// the pivots only); the pivot of column `k` is, of the active rows within a factor `1 /
+/// PICK` of the column's largest entry (threshold partial pivoting), the one whose band ends
+/// first (of those, the largest), so that a wrap row of a cyclic band, or the dense `H` row,
 /// is chosen only when needed. The work is the band's: `O(m b^2)` plus `O(m b)` per row that
 /// fills to a far column, with no allocation once the buffers have their size.
+///
+/// Symbolic work once, numeric work per Newton step: a full factorisation records its
+/// elimination as a [`Program`] (per pivot, its row, the rows it updates and the kernel), and
+/// the next [`Lu::refactor`] of a matrix with the same rows (size, each row's first and last
+/// written column, the zeros between a wrap row and the border) replays only the arithmetic
+/// with the recorded pivots. It keeps each recorded pivot that passes the threshold test of
+/// partial pivoting with factor `10` (`|pivot| >= 0.1` times the largest entry of its column
+/// among the rows not yet pivoted: the growth bound of a fresh factorisation with that
+/// threshold) and the singularity test; at the first that does not, it factors afresh (and
+/// records anew). The full factorisation picks with the stricter `PICK` so that its pivots
+/// keep that margin over the next Newton steps.
 #[derive(Clone, Debug, Default)]
 pub struct Lu {
     n: usize,
@@ -107,6 +120,103 @@ pub struct Lu {
     count: Vec<usize>,
     active: Vec<usize>,
     y: Vec<f64>,
+    /// The elimination of the last full factorisation.
+    prog: Program,
+    /// Factorisations replayed, and factored in full (counting the failed replays).
+    replays: usize,
+    fulls: usize,
+}
+
+/// The recorded elimination of a full factorisation of [`Lu`], valid for the matrices whose
+/// rows have the same band (`first`, `last`) and the zeros `gaps`.
+#[derive(Clone, Debug, Default)]
+struct Program {
+    /// Whether it holds a complete factorisation.
+    valid: bool,
+    /// Each row's first and last written column, as [`Matrix`] has them.
+    first: Vec<usize>,
+    last: Vec<usize>,
+    /// The rows that reach the border and their columns before it that are zero (which the
+    /// border's updates skip): `[row, from, to)`.
+    gaps: Vec<[usize; 3]>,
+    /// Per step `k`, in one buffer: the pivot row, the kernel (`0..=3`: fixed width `0, 4, 8,
+    /// 16`; `4`: the columns up to the pivot row's last; plus `8`: band and border apart), the
+    /// pivot row's last column, the count `nu` of the rows it updates, then those rows (the
+    /// other candidates of column `k`).
+    code: Vec<u32>,
+}
+
+/// The words of a step's header in [`Program::code`].
+const HEAD: usize = 4;
+
+/// The threshold of the full factorisation's pivot choice: `0.3` (a replay accepts `0.1`).
+/// Measured on the Jacobians of the glyph's Newton steps (`examples/bench_lu`, the matrices
+/// in turn): with `0.1` the recorded pivots of one step failed at the next in 4 of 6 smooth
+/// and all 7 corner factorisations; `0.3`: 3 of 6 and 2 of 7; `0.5` no fewer, with more fill.
+const PICK: f64 = 0.3;
+
+impl Program {
+    /// Whether the program factors `a`'s pattern (up to the zeros of the gaps).
+    fn matches(&self, a: &Matrix) -> bool {
+        self.valid && a.first == self.first && a.last == self.last
+    }
+}
+
+/// The kernel code of [`Program::code`] for an update of `len` columns after the pivot's.
+fn width_code(len: usize) -> u32 {
+    match len {
+        0 => 0,
+        1..=4 => 1,
+        5..=8 => 2,
+        9..=16 => 3,
+        _ => 4,
+    }
+}
+
+/// A replayed step `k` (see [`Lu`]): row `r` of `rows` gets its multiplier `w[r][k] / pivot`
+/// and loses its multiple of pivot row `p` over the `W` columns after `k` (and with `B` the
+/// `PAD` columns from `nb`), the pivot row's pieces copied once.
+#[inline(always)]
+fn apply<const W: usize, const B: bool>(
+    (w, s, k, inv): (&mut [f64], usize, usize, f64),
+    p: usize,
+    rows: &[u32],
+    nb: usize,
+) {
+    let mut seg = [0.0f64; W];
+    seg.copy_from_slice(&w[p * s + k + 1..p * s + k + 1 + W]);
+    let mut bseg = [0.0f64; PAD];
+    if B {
+        bseg.copy_from_slice(&w[p * s + nb..p * s + nb + PAD]);
+    }
+    for &r in rows {
+        let r = r as usize;
+        let row = &mut w[r * s + k..r * s + k + 1 + W];
+        let l = row[0] * inv;
+        row[0] = l;
+        let x: &mut [f64; W] = (&mut row[1..]).try_into().unwrap();
+        for i in 0..W {
+            x[i] -= l * seg[i];
+        }
+        if B {
+            let x: &mut [f64; PAD] = (&mut w[r * s + nb..r * s + nb + PAD]).try_into().unwrap();
+            for i in 0..PAD {
+                x[i] -= l * bseg[i];
+            }
+        }
+    }
+}
+
+/// [`apply`] for a pivot row ending at `lp`, more than 16 columns past `k`.
+fn apply_long((w, s, k, inv): (&mut [f64], usize, usize, f64), p: usize, lp: usize, rows: &[u32]) {
+    for &r in rows {
+        let (prow, row) = two_rows(w, s, p, r as usize);
+        let l = row[k] * inv;
+        row[k] = l;
+        for (x, pv) in row[k + 1..=lp].iter_mut().zip(&prow[k + 1..=lp]) {
+            *x -= l * pv;
+        }
+    }
 }
 
 /// Row `p` (read) and row `r` (written) of the row-major buffer `w` with rows of length `s`.
@@ -143,11 +253,7 @@ fn eliminate<const W: usize, const B: bool>(
     }
     for &r in active {
         let row = &mut w[r * s + k..r * s + k + 1 + W];
-        let v = row[0];
-        if v == 0.0 {
-            continue;
-        }
-        let l = v * inv;
+        let l = row[0] * inv;
         row[0] = l;
         last[r] = last[r].max(lp);
         if B {
@@ -169,11 +275,7 @@ fn eliminate<const W: usize, const B: bool>(
 /// [`eliminate`] for a pivot row reaching more than 16 columns past `k` (in one piece).
 fn eliminate_long((active, w, s, k, inv): Step, p: usize, (last, lastb, lp, lbp): Ends) {
     for &r in active {
-        let v = w[r * s + k];
-        if v == 0.0 {
-            continue;
-        }
-        let l = v * inv;
+        let l = w[r * s + k] * inv;
         let (prow, row) = two_rows(w, s, p, r);
         row[k] = l;
         last[r] = last[r].max(lp);
@@ -238,6 +340,30 @@ fn dot_exact(a: &[f64], b: &[f64]) -> f64 {
     (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
+/// Copies `row` to `dst` (as long), raising the four running maxima `big4` of `|entry|`;
+/// whether an entry is not finite.
+#[inline]
+fn copy_row(dst: &mut [f64], row: &[f64], big4: &mut [f64; 4]) -> bool {
+    let mut bad = false;
+    let (mut d4, mut s4) = (dst.chunks_exact_mut(4), row.chunks_exact(4));
+    for (d, v) in (&mut d4).zip(&mut s4) {
+        let v: &[f64; 4] = v.try_into().unwrap();
+        d.copy_from_slice(v);
+        for i in 0..4 {
+            let x = v[i].abs();
+            bad |= !x.is_finite();
+            big4[i] = if x > big4[i] { x } else { big4[i] };
+        }
+    }
+    for (d, v) in d4.into_remainder().iter_mut().zip(s4.remainder()) {
+        *d = *v;
+        let x = v.abs();
+        bad |= !x.is_finite();
+        big4[0] = if x > big4[0] { x } else { big4[0] };
+    }
+    bad
+}
+
 impl Lu {
     /// Factors `a` (left as it is); `false` if an entry is not finite or a pivot vanishes (the
     /// largest entry of a column among the candidate rows is below `1e-15` times the largest
@@ -246,6 +372,29 @@ impl Lu {
         let n = a.size();
         // rows of a multiple of 4 entries, at least PAD past the last column
         let s = n.div_ceil(4) * 4 + PAD;
+        self.clear(n, s);
+        if self.prog.matches(a) {
+            if let Some(ok) = self.replay(a, s) {
+                self.replays += 1;
+                return ok;
+            }
+            // what the replay wrote lies within the recorded bands
+            self.clear(n, s);
+        }
+        self.fulls += 1;
+        self.factor(a, s)
+    }
+
+    /// How many factorisations were replayed, and how many factored in full (including the
+    /// replays that failed): `[replayed, full]` (for the tests and benches).
+    #[doc(hidden)]
+    pub fn counts(&self) -> [usize; 2] {
+        [self.replays, self.fulls]
+    }
+
+    /// Sizes the buffer for `n x n` with rows of `s`, all zero (clearing only the bands the last
+    /// factorisation wrote, and what the fixed widths may have written past them).
+    fn clear(&mut self, n: usize, s: usize) {
         if self.n != n || self.w.len() != n * s {
             self.w.clear();
             self.w.resize(n * s, 0.0);
@@ -269,6 +418,13 @@ impl Lu {
             }
         }
         self.n = n;
+    }
+
+    /// The full factorisation (see [`Lu::refactor`]), recording its [`Program`].
+    fn factor(&mut self, a: &Matrix, s: usize) -> bool {
+        let n = self.n;
+        self.prog.valid = false;
+        self.prog.code.clear();
         self.first.clear();
         self.last.clear();
         self.count.clear();
@@ -284,23 +440,11 @@ impl Lu {
                 bad = true;
                 continue;
             }
-            let dst = &mut self.w[r * s + f..r * s + f + row.len()];
-            let (mut d4, mut s4) = (dst.chunks_exact_mut(4), row.chunks_exact(4));
-            for (d, v) in (&mut d4).zip(&mut s4) {
-                let v: &[f64; 4] = v.try_into().unwrap();
-                d.copy_from_slice(v);
-                for i in 0..4 {
-                    let x = v[i].abs();
-                    bad |= !x.is_finite();
-                    big4[i] = if x > big4[i] { x } else { big4[i] };
-                }
-            }
-            for (d, v) in d4.into_remainder().iter_mut().zip(s4.remainder()) {
-                *d = *v;
-                let x = v.abs();
-                bad |= !x.is_finite();
-                big4[0] = if x > big4[0] { x } else { big4[0] };
-            }
+            bad |= copy_row(
+                &mut self.w[r * s + f..r * s + f + row.len()],
+                row,
+                &mut big4,
+            );
             self.first.push(f);
             self.last.push(f + row.len() - 1);
             self.count[f + 1] += 1;
@@ -329,6 +473,16 @@ impl Lu {
         self.active.clear();
         self.border(s);
         let nb = self.nb;
+        // the pattern the program is valid for
+        self.prog.first.clone_from(&a.first);
+        self.prog.last.clone_from(&a.last);
+        self.prog.gaps.clear();
+        for (r, (&f, &l)) in self.first.iter().zip(&self.last).enumerate() {
+            let lb = self.lastb[r];
+            if f < nb && l >= nb && lb + 1 < nb {
+                self.prog.gaps.push([r, lb + 1, nb]);
+            }
+        }
         let (w, first, last, lastb) = (&mut self.w, &self.first, &mut self.last, &mut self.lastb);
         let mut next = 0;
         for k in 0..n {
@@ -359,15 +513,31 @@ impl Lu {
                 return false;
             }
             let mut pick = 0;
-            let mut reach = usize::MAX;
+            let (mut reach, mut size) = (usize::MAX, 0.0);
             for (i, &r) in self.active.iter().enumerate() {
-                if w[r * s + k].abs() >= 0.1 * big && last[r] < reach {
-                    reach = last[r];
+                let x = w[r * s + k].abs();
+                if x >= PICK * big && (last[r] < reach || (last[r] == reach && x > size)) {
+                    (reach, size) = (last[r], x);
                     pick = i;
                 }
             }
-            let p = self.active.swap_remove(pick);
+            let p = self.active[pick];
             let (lp, lbp) = (last[p], lastb[p]);
+            // the step's program: the kernel as below, the updated rows (those preferred to
+            // the pivot first), the zero ones
+            let code = &mut self.prog.code;
+            let kind = if split(k, nb, lp, lbp) {
+                8 | width_code(lbp - k)
+            } else {
+                width_code(lp - k)
+            };
+            code.extend_from_slice(&[p as u32, kind, lp as u32, self.active.len() as u32 - 1]);
+            for (i, &r) in self.active.iter().enumerate() {
+                if i != pick {
+                    code.push(r as u32);
+                }
+            }
+            self.active.swap_remove(pick);
             let inv = 1.0 / w[p * s + k];
             self.pivots.push(p);
             self.inv.push(inv);
@@ -402,7 +572,82 @@ impl Lu {
                 _ => eliminate_long((act, &mut w[..], s, k, inv), p, ends),
             }
         }
+        self.prog.valid = true;
         true
+    }
+
+    /// Replays the [`Program`] on `a` (of its pattern): `None` if a recorded pivot is not the
+    /// one the full factorisation would choose (or a gap holds a nonzero), else the verdict of
+    /// [`Lu::refactor`].
+    fn replay(&mut self, a: &Matrix, s: usize) -> Option<bool> {
+        let n = self.n;
+        let mut big4 = [0.0f64; 4];
+        let mut bad = false;
+        for r in 0..n {
+            // not empty: the recorded pattern had no empty row
+            let (f, row) = a.row(r);
+            bad |= copy_row(
+                &mut self.w[r * s + f..r * s + f + row.len()],
+                row,
+                &mut big4,
+            );
+        }
+        if bad {
+            return Some(false);
+        }
+        for &[r, c0, c1] in &self.prog.gaps {
+            let (f, row) = a.row(r);
+            // zero bits but the sign's
+            if row[c0 - f..c1 - f]
+                .iter()
+                .fold(0u64, |m, v| m | v.to_bits() << 1)
+                != 0
+            {
+                return None;
+            }
+        }
+        let scale = big4.iter().fold(0.0f64, |m, &v| if v > m { v } else { m });
+        let (w, code, nb) = (&mut self.w[..], &self.prog.code[..], self.nb);
+        let mut at = 0;
+        for k in 0..n {
+            let head = &code[at..at + HEAD];
+            let (p, kind, lp) = (head[0] as usize, head[1], head[2] as usize);
+            let nu = head[3] as usize;
+            let rows = &code[at + HEAD..at + HEAD + nu];
+            at += HEAD + nu;
+            // the column's largest entry among the candidates
+            let piv = w[p * s + k];
+            let mut big = piv.abs();
+            for &r in rows {
+                let x = w[r as usize * s + k].abs();
+                big = if x > big { x } else { big };
+            }
+            if big <= 1e-300 || big <= scale * 1e-15 {
+                return Some(false);
+            }
+            // the recorded pivot within the threshold
+            // (a NaN pivot fails it too)
+            let within = piv.abs() >= 0.1 * big;
+            if !within {
+                return None;
+            }
+            let inv = 1.0 / piv;
+            self.inv[k] = inv;
+            let step = (&mut w[..], s, k, inv);
+            match kind {
+                0 => apply::<0, false>(step, p, rows, nb),
+                1 => apply::<4, false>(step, p, rows, nb),
+                2 => apply::<8, false>(step, p, rows, nb),
+                3 => apply::<16, false>(step, p, rows, nb),
+                4 => apply_long(step, p, lp, rows),
+                8 => apply::<0, true>(step, p, rows, nb),
+                9 => apply::<4, true>(step, p, rows, nb),
+                10 => apply::<8, true>(step, p, rows, nb),
+                11 => apply::<16, true>(step, p, rows, nb),
+                _ => return None,
+            }
+        }
+        Some(true)
     }
 
     /// Chooses the border `nb..n` (the columns far from the band that rows reach: those of
@@ -859,6 +1104,162 @@ mod tests {
         // a good one after the failures
         let d = span_matrix(4, 5, 2, false, false, &[], 14);
         assert_stable(compare(&mut lu, &d).unwrap(), "after the failures");
+    }
+
+    /// `a` with each entry in the band times `1 + eps * rnd` (the same pattern, other numbers).
+    fn perturbed(a: &super::Matrix, eps: f64, seed: u64) -> super::Matrix {
+        let mut b = a.clone();
+        let mut st = seed;
+        for r in 0..a.size() {
+            let (f, row) = a.row(r);
+            for (i, v) in row.iter().enumerate() {
+                b[(r, f + i)] = v * (1.0 + eps * rnd(&mut st));
+            }
+        }
+        b
+    }
+
+    #[test]
+    fn replayed_factorisations_match_the_dense_solve() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut replayed = 0;
+        for (m, p, reach) in [(5, 5, 2), (15, 7, 4), (6, 13, 6), (2, 9, 5)] {
+            for closed in [false, true] {
+                for dense in [false, true] {
+                    for corner in [vec![], vec![3, 4, p + 3, p + 4, 2 * p + 5]] {
+                        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+                        let a = span_matrix(m, p, reach, closed, dense, &corner, seed);
+                        let mut lu = super::Lu::default();
+                        let what = format!("m {m} p {p} {closed} {dense} {corner:?}");
+                        let Some(e) = compare(&mut lu, &a) else {
+                            continue;
+                        };
+                        assert_stable(e, &what);
+                        assert_eq!(lu.counts(), [0, 1]);
+                        // the same matrix replayed: the recorded factors, bit for bit
+                        let n = a.size();
+                        let b0: Vec<f64> = (0..n).map(|i| (1.3 * i as f64).cos()).collect();
+                        let mut x1 = b0.clone();
+                        lu.solve(&mut x1);
+                        assert!(lu.refactor(&a));
+                        let mut x2 = b0.clone();
+                        lu.solve(&mut x2);
+                        assert_eq!(lu.counts(), [1, 1], "{what}");
+                        assert_eq!(x1, x2, "{what}");
+                        // other numbers of the same pattern (a Newton step further)
+                        for (i, eps) in [1e-3, 1e-2, 0.1].into_iter().enumerate() {
+                            let b = perturbed(&a, eps, seed + i as u64);
+                            let before = lu.counts();
+                            let e = compare(&mut lu, &b).unwrap();
+                            assert_stable(e, &format!("{what} eps {eps}"));
+                            let after = lu.counts();
+                            assert_eq!(after[0] + after[1], before[0] + before[1] + 1);
+                            replayed += after[0] - before[0];
+                        }
+                    }
+                }
+            }
+        }
+        // most perturbations keep the recorded pivots
+        assert!(replayed >= 40, "{replayed}");
+    }
+
+    #[test]
+    fn bad_recorded_pivots_fall_back_to_a_full_factorisation() {
+        // the pivots recorded on `a` are tiny in `b` (entries near the diagonal scaled down, far
+        // ones up): the replay must refuse them and factor afresh, and `b`'s next replay use
+        // the pivots recorded for it
+        let mut lu = super::Lu::default();
+        let a = span_matrix(8, 7, 4, true, false, &[], 21);
+        assert_stable(compare(&mut lu, &a).unwrap(), "a");
+        assert!(lu.refactor(&a));
+        assert_eq!(lu.counts(), [1, 1]);
+        let mut b = a.clone();
+        for r in 0..a.size() {
+            let (f, row) = a.row(r);
+            for c in f..f + row.len() {
+                b[(r, c)] = a[(r, c)] * if c.abs_diff(r) < 2 { 1e-6 } else { 3.0 };
+            }
+        }
+        assert_stable(compare(&mut lu, &b).unwrap(), "b");
+        // a failed replay counts as a full factorisation (and a replay not)
+        assert_eq!(lu.counts(), [1, 2]);
+        assert_stable(
+            compare(&mut lu, &perturbed(&b, 1e-3, 5)).unwrap(),
+            "b again",
+        );
+        assert_eq!(lu.counts(), [2, 2]);
+        assert_stable(compare(&mut lu, &a).unwrap(), "a again");
+        assert_eq!(lu.counts(), [2, 3]);
+    }
+
+    #[test]
+    fn a_pattern_change_factors_afresh() {
+        let mut lu = super::Lu::default();
+        let a = span_matrix(6, 7, 4, true, false, &[], 31);
+        let c = span_matrix(6, 7, 4, true, false, &[3, 4, 10, 11], 32);
+        let d = span_matrix(6, 7, 4, true, true, &[], 33);
+        let mut counts = Vec::new();
+        for (m, what) in [
+            (&a, "a"),
+            (&a, "a"),
+            (&c, "c"),
+            (&c, "c"),
+            (&d, "d"),
+            (&a, "a"),
+        ] {
+            assert_stable(compare(&mut lu, m).unwrap(), what);
+            counts.push(lu.counts());
+        }
+        assert_eq!(
+            counts,
+            [[0, 1], [1, 1], [1, 2], [2, 2], [2, 3], [2, 4]],
+            "replays and full factorisations"
+        );
+        // a zero written in a row's band (the band as before): the replay runs the updates
+        // of the band whatever its entries
+        let mut e = a.clone();
+        e[(9, 10)] = 0.0;
+        e[(40, 41)] = 0.0;
+        assert_stable(compare(&mut lu, &e).unwrap(), "a zero in the band");
+        // a nonzero in a gap between a wrap row's entries and the border
+        let mut g = a.clone();
+        let (f, row) = a.row(a.size() - 1);
+        assert!(f < 10 && row.len() > 30, "a wrap row");
+        let before = lu.counts();
+        g[(a.size() - 1, 20)] = 0.5;
+        assert_stable(compare(&mut lu, &g).unwrap(), "a nonzero in the gap");
+        assert_eq!(
+            lu.counts()[1],
+            before[1] + 1,
+            "the gap changed: factored afresh"
+        );
+    }
+
+    #[test]
+    fn a_singular_matrix_of_the_recorded_pattern_is_refused() {
+        let mut lu = super::Lu::default();
+        let a = span_matrix(6, 5, 2, true, false, &[], 41);
+        assert!(lu.refactor(&a));
+        // a not finite entry: refused by the replay
+        let mut c = a.clone();
+        c[(7, 7)] = f64::INFINITY;
+        assert!(!lu.refactor(&c));
+        assert_eq!(lu.counts(), [1, 1]);
+        // rows 0 and 1 have the same band (their own span's columns): make them equal
+        let mut b = a.clone();
+        let (f, row) = a.row(0);
+        assert_eq!((f, row.len()), (a.row(1).0, a.row(1).1.len()));
+        for (i, v) in row.iter().enumerate() {
+            b[(1, f + i)] = *v;
+        }
+        // (the replay meets a vanishing pivot, the full factorisation refuses the matrix)
+        assert!(!lu.refactor(&b));
+        assert_eq!(lu.counts(), [1, 2]);
+        // and the pattern good afterwards, recorded anew
+        assert_stable(compare(&mut lu, &a).unwrap(), "after the refusals");
+        assert!(lu.refactor(&a));
+        assert_eq!(lu.counts(), [2, 3]);
     }
 
     #[test]
