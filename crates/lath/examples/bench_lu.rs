@@ -559,7 +559,12 @@ fn main() {
             // for a profiler: the new factorisation only, on the solve's matrices in turn
             let mut x = b.clone();
             for i in 0..count {
-                let a = &mats[i % mats.len()];
+                // (LUSEQ: the solve's matrices in turn, else the last)
+                let a = if std::env::var_os("LUSEQ").is_some() {
+                    &mats[i % mats.len()]
+                } else {
+                    a
+                };
                 x.clear();
                 x.resize(a.size(), 0.5);
                 new.refactor(std::hint::black_box(a));

@@ -150,9 +150,10 @@ struct Program {
 const HEAD: usize = 4;
 
 /// The threshold of the full factorisation's pivot choice: `0.3` (a replay accepts `0.1`).
-/// Measured on the Jacobians of the glyph's Newton steps (`examples/bench_lu`, the matrices
-/// in turn): with `0.1` the recorded pivots of one step failed at the next in 4 of 6 smooth
-/// and all 7 corner factorisations; `0.3`: 3 of 6 and 2 of 7; `0.5` no fewer, with more fill.
+/// Measured on the Jacobians of the glyph's Newton steps (`examples/bench_lu`, a solve's
+/// matrices in turn, one `Lu`): the recorded pivots failed on the next matrix in 4 of 6
+/// (smooth), 3 of 7 (corners) and 7 of 11 (order 2) factorisations with `0.1`; 3, 2 and 3 with
+/// `0.3`; with `0.5` no fewer for the smooth glyph, and more fill.
 const PICK: f64 = 0.3;
 
 impl Program {
@@ -162,61 +163,74 @@ impl Program {
     }
 }
 
-/// The kernel code of [`Program::code`] for an update of `len` columns after the pivot's.
+/// The kernel code of [`Program::code`] for an update of `len` columns after the pivot's:
+/// fixed widths `0, 4, 8, 16, 12` as `0, 1, 2, 3, 5`; `4`: longer.
 fn width_code(len: usize) -> u32 {
     match len {
         0 => 0,
         1..=4 => 1,
         5..=8 => 2,
-        9..=16 => 3,
+        9..=12 => 5,
+        13..=16 => 3,
         _ => 4,
     }
 }
 
 /// A replayed step `k` (see [`Lu`]): row `r` of `rows` gets its multiplier `w[r][k] / pivot`
-/// and loses its multiple of pivot row `p` over the `W` columns after `k` (and with `B` the
-/// `PAD` columns from `nb`), the pivot row's pieces copied once.
+/// and loses its multiple of pivot row `p` over the `W` columns after `k` (and, `BW > 0`, the
+/// `BW` columns from `nb`), the pivot row's pieces copied once. Returns the largest `|w[r][k]|`.
 #[inline(always)]
-fn apply<const W: usize, const B: bool>(
+fn apply<const W: usize, const BW: usize>(
     (w, s, k, inv): (&mut [f64], usize, usize, f64),
     p: usize,
     rows: &[u32],
     nb: usize,
-) {
+) -> f64 {
     let mut seg = [0.0f64; W];
     seg.copy_from_slice(&w[p * s + k + 1..p * s + k + 1 + W]);
-    let mut bseg = [0.0f64; PAD];
-    if B {
-        bseg.copy_from_slice(&w[p * s + nb..p * s + nb + PAD]);
-    }
+    let mut bseg = [0.0f64; BW];
+    bseg.copy_from_slice(&w[p * s + nb..p * s + nb + BW]);
+    let mut big = 0.0f64;
     for &r in rows {
         let r = r as usize;
         let row = &mut w[r * s + k..r * s + k + 1 + W];
-        let l = row[0] * inv;
+        let v = row[0];
+        big = if v.abs() > big { v.abs() } else { big };
+        let l = v * inv;
         row[0] = l;
         let x: &mut [f64; W] = (&mut row[1..]).try_into().unwrap();
         for i in 0..W {
             x[i] -= l * seg[i];
         }
-        if B {
-            let x: &mut [f64; PAD] = (&mut w[r * s + nb..r * s + nb + PAD]).try_into().unwrap();
-            for i in 0..PAD {
+        if BW > 0 {
+            let x: &mut [f64; BW] = (&mut w[r * s + nb..r * s + nb + BW]).try_into().unwrap();
+            for i in 0..BW {
                 x[i] -= l * bseg[i];
             }
         }
     }
+    big
 }
 
 /// [`apply`] for a pivot row ending at `lp`, more than 16 columns past `k`.
-fn apply_long((w, s, k, inv): (&mut [f64], usize, usize, f64), p: usize, lp: usize, rows: &[u32]) {
+fn apply_long(
+    (w, s, k, inv): (&mut [f64], usize, usize, f64),
+    p: usize,
+    lp: usize,
+    rows: &[u32],
+) -> f64 {
+    let mut big = 0.0f64;
     for &r in rows {
         let (prow, row) = two_rows(w, s, p, r as usize);
-        let l = row[k] * inv;
+        let v = row[k];
+        big = if v.abs() > big { v.abs() } else { big };
+        let l = v * inv;
         row[k] = l;
         for (x, pv) in row[k + 1..=lp].iter_mut().zip(&prow[k + 1..=lp]) {
             *x -= l * pv;
         }
     }
+    big
 }
 
 /// Row `p` (read) and row `r` (written) of the row-major buffer `w` with rows of length `s`.
@@ -344,24 +358,23 @@ fn dot_exact(a: &[f64], b: &[f64]) -> f64 {
 /// whether an entry is not finite.
 #[inline]
 fn copy_row(dst: &mut [f64], row: &[f64], big4: &mut [f64; 4]) -> bool {
-    let mut bad = false;
-    let (mut d4, mut s4) = (dst.chunks_exact_mut(4), row.chunks_exact(4));
-    for (d, v) in (&mut d4).zip(&mut s4) {
-        let v: &[f64; 4] = v.try_into().unwrap();
-        d.copy_from_slice(v);
+    dst.copy_from_slice(row);
+    // `x * 0` is NaN for an infinite or NaN `x`, else zero
+    let mut z = [0.0f64; 4];
+    let c4 = row.chunks_exact(4);
+    for v in c4.remainder() {
+        let x = v.abs();
+        z[0] += v * 0.0;
+        big4[0] = if x > big4[0] { x } else { big4[0] };
+    }
+    for v in c4 {
         for i in 0..4 {
             let x = v[i].abs();
-            bad |= !x.is_finite();
+            z[i] += v[i] * 0.0;
             big4[i] = if x > big4[i] { x } else { big4[i] };
         }
     }
-    for (d, v) in d4.into_remainder().iter_mut().zip(s4.remainder()) {
-        *d = *v;
-        let x = v.abs();
-        bad |= !x.is_finite();
-        big4[0] = if x > big4[0] { x } else { big4[0] };
-    }
-    bad
+    (z[0] + z[1] + z[2] + z[3]).is_nan()
 }
 
 impl Lu {
@@ -372,15 +385,15 @@ impl Lu {
         let n = a.size();
         // rows of a multiple of 4 entries, at least PAD past the last column
         let s = n.div_ceil(4) * 4 + PAD;
-        self.clear(n, s);
-        if self.prog.matches(a) {
+        if self.prog.matches(a) && self.n == n {
+            self.clear_fill(s);
             if let Some(ok) = self.replay(a, s) {
                 self.replays += 1;
                 return ok;
             }
-            // what the replay wrote lies within the recorded bands
-            self.clear(n, s);
         }
+        // (after a failed replay: what it wrote lies within the recorded bands)
+        self.clear(n, s);
         self.fulls += 1;
         self.factor(a, s)
     }
@@ -418,6 +431,28 @@ impl Lu {
             }
         }
         self.n = n;
+    }
+
+    /// [`Lu::clear`] before a replay: only the columns after each row's band in the matrix
+    /// (the replay copies the matrix's rows over the rest).
+    fn clear_fill(&mut self, s: usize) {
+        let nb = self.nb;
+        for (r, &f) in self.first.iter().enumerate() {
+            let l = self.last[r];
+            let to = if l >= nb {
+                s
+            } else {
+                (l.max(f) + PAD).div_ceil(4).min(s / 4) * 4
+            };
+            // from the multiple of 4 at or before (the copy rewrites the entries up to
+            // `from`), in fours
+            let from = (self.prog.last[r] + 1) / 4 * 4;
+            if from < to {
+                for q in self.w[r * s + from..r * s + to].chunks_exact_mut(4) {
+                    q.copy_from_slice(&[0.0; 4]);
+                }
+            }
+        }
     }
 
     /// The full factorisation (see [`Lu::refactor`]), recording its [`Program`].
@@ -527,7 +562,8 @@ impl Lu {
             // the pivot first), the zero ones
             let code = &mut self.prog.code;
             let kind = if split(k, nb, lp, lbp) {
-                8 | width_code(lbp - k)
+                // the border in 8 columns where they hold it
+                8 | if lp < nb + 8 { 16 } else { 0 } | width_code(lbp - k)
             } else {
                 width_code(lp - k)
             };
@@ -615,36 +651,39 @@ impl Lu {
             let nu = head[3] as usize;
             let rows = &code[at + HEAD..at + HEAD + nu];
             at += HEAD + nu;
-            // the column's largest entry among the candidates
+            // the step, then the tests on the column's entries (a failed step leaves only
+            // entries within the recorded bands, which the fallback clears)
             let piv = w[p * s + k];
-            let mut big = piv.abs();
-            for &r in rows {
-                let x = w[r as usize * s + k].abs();
-                big = if x > big { x } else { big };
-            }
-            if big <= 1e-300 || big <= scale * 1e-15 {
-                return Some(false);
-            }
-            // the recorded pivot within the threshold
-            // (a NaN pivot fails it too)
-            let within = piv.abs() >= 0.1 * big;
-            if !within {
-                return None;
-            }
             let inv = 1.0 / piv;
             self.inv[k] = inv;
             let step = (&mut w[..], s, k, inv);
-            match kind {
-                0 => apply::<0, false>(step, p, rows, nb),
-                1 => apply::<4, false>(step, p, rows, nb),
-                2 => apply::<8, false>(step, p, rows, nb),
-                3 => apply::<16, false>(step, p, rows, nb),
+            let big = match kind {
+                0 => apply::<0, 0>(step, p, rows, nb),
+                1 => apply::<4, 0>(step, p, rows, nb),
+                2 => apply::<8, 0>(step, p, rows, nb),
+                5 => apply::<12, 0>(step, p, rows, nb),
+                3 => apply::<16, 0>(step, p, rows, nb),
                 4 => apply_long(step, p, lp, rows),
-                8 => apply::<0, true>(step, p, rows, nb),
-                9 => apply::<4, true>(step, p, rows, nb),
-                10 => apply::<8, true>(step, p, rows, nb),
-                11 => apply::<16, true>(step, p, rows, nb),
+                8 => apply::<0, PAD>(step, p, rows, nb),
+                9 => apply::<4, PAD>(step, p, rows, nb),
+                10 => apply::<8, PAD>(step, p, rows, nb),
+                13 => apply::<12, PAD>(step, p, rows, nb),
+                11 => apply::<16, PAD>(step, p, rows, nb),
+                24 => apply::<0, 8>(step, p, rows, nb),
+                25 => apply::<4, 8>(step, p, rows, nb),
+                26 => apply::<8, 8>(step, p, rows, nb),
+                29 => apply::<12, 8>(step, p, rows, nb),
+                27 => apply::<16, 8>(step, p, rows, nb),
                 _ => return None,
+            };
+            let big = if piv.abs() > big { piv.abs() } else { big };
+            if big <= 1e-300 || big <= scale * 1e-15 {
+                return Some(false);
+            }
+            // the recorded pivot within the threshold (a NaN fails it too)
+            let within = piv.abs() >= 0.1 * big;
+            if !within {
+                return None;
             }
         }
         Some(true)
