@@ -570,7 +570,7 @@ fn main() {
                 new.refactor(std::hint::black_box(a));
                 new.solve(&mut x);
             }
-            println!("{name}: {:?} (replayed, full)", new.counts());
+            println!("{name}: {:?} (replayed, resumed, full)", new.counts());
             return;
         }
         // the last matrix again and again (the new one replays it)
@@ -631,7 +631,7 @@ fn main() {
                 i_new += 1;
             },
         );
-        let [replayed, full] = new.counts();
+        let [replayed, resumed, full] = new.counts();
         // the solutions of each matrix, old against new
         let mut diff = 0.0f64;
         for (a, b) in mats.iter().zip(&bs) {
@@ -648,7 +648,7 @@ fn main() {
         }
         println!(
             "  the {m} matrices in turn: factor + solve median (min) old {:.2} ({:.2}) us, new \
-             {:.2} ({:.2}) us: {:.2}x; {replayed} replayed, {full} full; solutions differ by \
+             {:.2} ({:.2}) us: {:.2}x; {replayed} replayed, {resumed} resumed, {full} full; solutions differ by \
              {diff:.1e} (relative)",
             t_old * 1e-3,
             m_old * 1e-3,

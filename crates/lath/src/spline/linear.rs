@@ -98,9 +98,11 @@ const PAD: usize = 16;
 /// with the recorded pivots. It keeps each recorded pivot that passes the threshold test of
 /// partial pivoting with factor `10` (`|pivot| >= 0.1` times the largest entry of its column
 /// among the rows not yet pivoted: the growth bound of a fresh factorisation with that
-/// threshold) and the singularity test; at the first that does not, it factors afresh (and
-/// records anew). The full factorisation picks with the stricter `PICK` so that its pivots
-/// keep that margin over the next Newton steps.
+/// threshold) and the singularity test; at the first that does not, it goes on from there
+/// as the full factorisation (the rows' band ends rebuilt from the program, the rest of the
+/// program recorded anew); a changed pattern factors from the start. The full factorisation
+/// picks with the stricter `PICK` so that its pivots keep that margin over the next Newton
+/// steps.
 #[derive(Clone, Debug, Default)]
 pub struct Lu {
     n: usize,
@@ -122,8 +124,10 @@ pub struct Lu {
     y: Vec<f64>,
     /// The elimination of the last full factorisation.
     prog: Program,
-    /// Factorisations replayed, and factored in full (counting the failed replays).
+    /// Factorisations replayed, replays gone on in full from a failed pivot, factorisations
+    /// from the start.
     replays: usize,
+    resumed: usize,
     fulls: usize,
 }
 
@@ -139,15 +143,29 @@ struct Program {
     /// The rows that reach the border and their columns before it that are zero (which the
     /// border's updates skip): `[row, from, to)`.
     gaps: Vec<[usize; 3]>,
+    /// Each row's band end before the border as the factorisation began (see [`Lu::border`]).
+    lastb0: Vec<usize>,
     /// Per step `k`, in one buffer: the pivot row, the kernel (`0..=3`: fixed width `0, 4, 8,
     /// 16`; `4`: the columns up to the pivot row's last; plus `8`: band and border apart), the
-    /// pivot row's last column, the count `nu` of the rows it updates, then those rows (the
-    /// other candidates of column `k`).
+    /// pivot row's last column, the count `nu` of the rows it updates, the pivot row's last
+    /// column before the border, then the rows it updates (the other candidates of column
+    /// `k`).
     code: Vec<u32>,
 }
 
+/// How a replay ended (see [`Lu::replay`]).
+enum Replay {
+    /// Done: the verdict of [`Lu::refactor`].
+    Verdict(bool),
+    /// The recorded pivot of step `k` (the program's step at `at`) failed the threshold: the
+    /// steps before it done.
+    Resume { k: usize, at: usize, scale: f64 },
+    /// Not the recorded pattern after all (a gap not zero).
+    Restart,
+}
+
 /// The words of a step's header in [`Program::code`].
-const HEAD: usize = 4;
+const HEAD: usize = 5;
 
 /// The threshold of the full factorisation's pivot choice: `0.3` (a replay accepts `0.1`).
 /// Measured on the Jacobians of the glyph's Newton steps (`examples/bench_lu`, a solve's
@@ -178,25 +196,22 @@ fn width_code(len: usize) -> u32 {
 
 /// A replayed step `k` (see [`Lu`]): row `r` of `rows` gets its multiplier `w[r][k] / pivot`
 /// and loses its multiple of pivot row `p` over the `W` columns after `k` (and, `BW > 0`, the
-/// `BW` columns from `nb`), the pivot row's pieces copied once. Returns the largest `|w[r][k]|`.
+/// `BW` columns from `nb`), the pivot row's pieces copied once.
 #[inline(always)]
 fn apply<const W: usize, const BW: usize>(
     (w, s, k, inv): (&mut [f64], usize, usize, f64),
     p: usize,
     rows: &[u32],
     nb: usize,
-) -> f64 {
+) {
     let mut seg = [0.0f64; W];
     seg.copy_from_slice(&w[p * s + k + 1..p * s + k + 1 + W]);
     let mut bseg = [0.0f64; BW];
     bseg.copy_from_slice(&w[p * s + nb..p * s + nb + BW]);
-    let mut big = 0.0f64;
     for &r in rows {
         let r = r as usize;
         let row = &mut w[r * s + k..r * s + k + 1 + W];
-        let v = row[0];
-        big = if v.abs() > big { v.abs() } else { big };
-        let l = v * inv;
+        let l = row[0] * inv;
         row[0] = l;
         let x: &mut [f64; W] = (&mut row[1..]).try_into().unwrap();
         for i in 0..W {
@@ -209,28 +224,18 @@ fn apply<const W: usize, const BW: usize>(
             }
         }
     }
-    big
 }
 
 /// [`apply`] for a pivot row ending at `lp`, more than 16 columns past `k`.
-fn apply_long(
-    (w, s, k, inv): (&mut [f64], usize, usize, f64),
-    p: usize,
-    lp: usize,
-    rows: &[u32],
-) -> f64 {
-    let mut big = 0.0f64;
+fn apply_long((w, s, k, inv): (&mut [f64], usize, usize, f64), p: usize, lp: usize, rows: &[u32]) {
     for &r in rows {
         let (prow, row) = two_rows(w, s, p, r as usize);
-        let v = row[k];
-        big = if v.abs() > big { v.abs() } else { big };
-        let l = v * inv;
+        let l = row[k] * inv;
         row[k] = l;
         for (x, pv) in row[k + 1..=lp].iter_mut().zip(&prow[k + 1..=lp]) {
             *x -= l * pv;
         }
     }
-    big
 }
 
 /// Row `p` (read) and row `r` (written) of the row-major buffer `w` with rows of length `s`.
@@ -387,9 +392,16 @@ impl Lu {
         let s = n.div_ceil(4) * 4 + PAD;
         if self.prog.matches(a) && self.n == n {
             self.clear_fill(s);
-            if let Some(ok) = self.replay(a, s) {
-                self.replays += 1;
-                return ok;
+            match self.replay(a, s) {
+                Replay::Verdict(ok) => {
+                    self.replays += 1;
+                    return ok;
+                }
+                Replay::Resume { k, at, scale } => {
+                    self.resumed += 1;
+                    return self.resume(k, at, s, scale);
+                }
+                Replay::Restart => {}
             }
         }
         // (after a failed replay: what it wrote lies within the recorded bands)
@@ -398,11 +410,12 @@ impl Lu {
         self.factor(a, s)
     }
 
-    /// How many factorisations were replayed, and how many factored in full (including the
-    /// replays that failed): `[replayed, full]` (for the tests and benches).
+    /// How many factorisations were replayed, replayed up to a failed pivot and finished in
+    /// full, and factored from the start: `[replayed, resumed, full]` (for the tests and
+    /// benches).
     #[doc(hidden)]
-    pub fn counts(&self) -> [usize; 2] {
-        [self.replays, self.fulls]
+    pub fn counts(&self) -> [usize; 3] {
+        [self.replays, self.resumed, self.fulls]
     }
 
     /// Sizes the buffer for `n x n` with rows of `s`, all zero (clearing only the bands the last
@@ -518,9 +531,17 @@ impl Lu {
                 self.prog.gaps.push([r, lb + 1, nb]);
             }
         }
+        self.prog.lastb0.clone_from(&self.lastb);
+        self.eliminate_from(0, 0, s, scale)
+    }
+
+    /// Steps `k0..n` of the full factorisation, recording them: the earlier steps done, with
+    /// their pivots and program, `last` and `lastb` as they left them, `active` the rows that
+    /// joined before `k0` not pivoted yet, and the first `next` rows of `order` joined.
+    fn eliminate_from(&mut self, k0: usize, mut next: usize, s: usize, scale: f64) -> bool {
+        let (n, nb) = (self.n, self.nb);
         let (w, first, last, lastb) = (&mut self.w, &self.first, &mut self.last, &mut self.lastb);
-        let mut next = 0;
-        for k in 0..n {
+        for k in k0..n {
             while next < n && first[self.order[next]] <= k {
                 self.active.push(self.order[next]);
                 next += 1;
@@ -567,7 +588,8 @@ impl Lu {
             } else {
                 width_code(lp - k)
             };
-            code.extend_from_slice(&[p as u32, kind, lp as u32, self.active.len() as u32 - 1]);
+            let nu = self.active.len() as u32 - 1;
+            code.extend_from_slice(&[p as u32, kind, lp as u32, nu, lbp as u32]);
             for (i, &r) in self.active.iter().enumerate() {
                 if i != pick {
                     code.push(r as u32);
@@ -615,7 +637,7 @@ impl Lu {
     /// Replays the [`Program`] on `a` (of its pattern): `None` if a recorded pivot is not the
     /// one the full factorisation would choose (or a gap holds a nonzero), else the verdict of
     /// [`Lu::refactor`].
-    fn replay(&mut self, a: &Matrix, s: usize) -> Option<bool> {
+    fn replay(&mut self, a: &Matrix, s: usize) -> Replay {
         let n = self.n;
         let mut big4 = [0.0f64; 4];
         let mut bad = false;
@@ -629,7 +651,7 @@ impl Lu {
             );
         }
         if bad {
-            return Some(false);
+            return Replay::Verdict(false);
         }
         for &[r, c0, c1] in &self.prog.gaps {
             let (f, row) = a.row(r);
@@ -639,7 +661,7 @@ impl Lu {
                 .fold(0u64, |m, v| m | v.to_bits() << 1)
                 != 0
             {
-                return None;
+                return Replay::Restart;
             }
         }
         let scale = big4.iter().fold(0.0f64, |m, &v| if v > m { v } else { m });
@@ -650,14 +672,26 @@ impl Lu {
             let (p, kind, lp) = (head[0] as usize, head[1], head[2] as usize);
             let nu = head[3] as usize;
             let rows = &code[at + HEAD..at + HEAD + nu];
-            at += HEAD + nu;
-            // the step, then the tests on the column's entries (a failed step leaves only
-            // entries within the recorded bands, which the fallback clears)
+            // the column's largest entry among the candidates
             let piv = w[p * s + k];
+            let mut big = piv.abs();
+            for &r in rows {
+                let x = w[r as usize * s + k].abs();
+                big = if x > big { x } else { big };
+            }
+            if big <= 1e-300 || big <= scale * 1e-15 {
+                return Replay::Verdict(false);
+            }
+            // the recorded pivot within the threshold (a NaN fails it too)
+            let within = piv.abs() >= 0.1 * big;
+            if !within {
+                return Replay::Resume { k, at, scale };
+            }
+            at += HEAD + nu;
             let inv = 1.0 / piv;
             self.inv[k] = inv;
             let step = (&mut w[..], s, k, inv);
-            let big = match kind {
+            match kind {
                 0 => apply::<0, 0>(step, p, rows, nb),
                 1 => apply::<4, 0>(step, p, rows, nb),
                 2 => apply::<8, 0>(step, p, rows, nb),
@@ -674,19 +708,62 @@ impl Lu {
                 26 => apply::<8, 8>(step, p, rows, nb),
                 29 => apply::<12, 8>(step, p, rows, nb),
                 27 => apply::<16, 8>(step, p, rows, nb),
-                _ => return None,
-            };
-            let big = if piv.abs() > big { piv.abs() } else { big };
-            if big <= 1e-300 || big <= scale * 1e-15 {
-                return Some(false);
-            }
-            // the recorded pivot within the threshold (a NaN fails it too)
-            let within = piv.abs() >= 0.1 * big;
-            if !within {
-                return None;
+                _ => return Replay::Restart,
             }
         }
-        Some(true)
+        Replay::Verdict(true)
+    }
+
+    /// Goes on with the full factorisation from step `k` of a replay, where the recorded pivot
+    /// failed the threshold (the program's step at `at`): the rows' band ends as the recorded
+    /// steps before `k` left them, the candidates of column `k` active, the program from there
+    /// recorded anew.
+    fn resume(&mut self, k: usize, at: usize, s: usize, scale: f64) -> bool {
+        let (n, nb) = (self.n, self.nb);
+        self.last.clone_from(&self.prog.last);
+        self.lastb.clone_from(&self.prog.lastb0);
+        let (code, last, lastb) = (&self.prog.code, &mut self.last, &mut self.lastb);
+        let mut i = 0;
+        for j in 0..k {
+            let head = &code[i..i + HEAD];
+            let (p, kind, lp, nu, lbp) = (
+                head[0] as usize,
+                head[1],
+                head[2] as usize,
+                head[3] as usize,
+                head[4] as usize,
+            );
+            let rows = &code[i + HEAD..i + HEAD + nu];
+            i += HEAD + nu;
+            // as in the steps of `eliminate_from`
+            for r in rows.iter().map(|&r| r as usize).chain([p]) {
+                last[r] = last[r].max(j);
+                if nb < n {
+                    lastb[r] = lastb[r].max(j);
+                }
+            }
+            for &r in rows {
+                let r = r as usize;
+                last[r] = last[r].max(lp);
+                if nb < n || kind == 4 {
+                    lastb[r] = lastb[r].max(lbp);
+                }
+            }
+        }
+        debug_assert_eq!(i, at);
+        let head = &code[at..at + HEAD];
+        self.active.clear();
+        self.active.push(head[0] as usize);
+        let nu = head[3] as usize;
+        self.active
+            .extend(code[at + HEAD..at + HEAD + nu].iter().map(|&r| r as usize));
+        self.prog.code.truncate(at);
+        self.prog.valid = false;
+        self.pivots.truncate(k);
+        self.inv.truncate(k);
+        let first = &self.first;
+        let next = self.order.partition_point(|&r| first[r] <= k);
+        self.eliminate_from(k, next, s, scale)
     }
 
     /// Chooses the border `nb..n` (the columns far from the band that rows reach: those of
@@ -1174,7 +1251,7 @@ mod tests {
                             continue;
                         };
                         assert_stable(e, &what);
-                        assert_eq!(lu.counts(), [0, 1]);
+                        assert_eq!(lu.counts(), [0, 0, 1]);
                         // the same matrix replayed: the recorded factors, bit for bit
                         let n = a.size();
                         let b0: Vec<f64> = (0..n).map(|i| (1.3 * i as f64).cos()).collect();
@@ -1183,7 +1260,7 @@ mod tests {
                         assert!(lu.refactor(&a));
                         let mut x2 = b0.clone();
                         lu.solve(&mut x2);
-                        assert_eq!(lu.counts(), [1, 1], "{what}");
+                        assert_eq!(lu.counts(), [1, 0, 1], "{what}");
                         assert_eq!(x1, x2, "{what}");
                         // other numbers of the same pattern (a Newton step further)
                         for (i, eps) in [1e-3, 1e-2, 0.1].into_iter().enumerate() {
@@ -1192,7 +1269,8 @@ mod tests {
                             let e = compare(&mut lu, &b).unwrap();
                             assert_stable(e, &format!("{what} eps {eps}"));
                             let after = lu.counts();
-                            assert_eq!(after[0] + after[1], before[0] + before[1] + 1);
+                            let sum = |c: [usize; 3]| c.iter().sum::<usize>();
+                            assert_eq!(sum(after), sum(before) + 1);
                             replayed += after[0] - before[0];
                         }
                     }
@@ -1206,13 +1284,13 @@ mod tests {
     #[test]
     fn bad_recorded_pivots_fall_back_to_a_full_factorisation() {
         // the pivots recorded on `a` are tiny in `b` (entries near the diagonal scaled down, far
-        // ones up): the replay must refuse them and factor afresh, and `b`'s next replay use
+        // ones up): the replay must refuse them and go on in full, and `b`'s next replay use
         // the pivots recorded for it
         let mut lu = super::Lu::default();
         let a = span_matrix(8, 7, 4, true, false, &[], 21);
         assert_stable(compare(&mut lu, &a).unwrap(), "a");
         assert!(lu.refactor(&a));
-        assert_eq!(lu.counts(), [1, 1]);
+        assert_eq!(lu.counts(), [1, 0, 1]);
         let mut b = a.clone();
         for r in 0..a.size() {
             let (f, row) = a.row(r);
@@ -1221,15 +1299,15 @@ mod tests {
             }
         }
         assert_stable(compare(&mut lu, &b).unwrap(), "b");
-        // a failed replay counts as a full factorisation (and a replay not)
-        assert_eq!(lu.counts(), [1, 2]);
+        // the replay failed at a pivot and went on in full from there
+        assert_eq!(lu.counts(), [1, 1, 1]);
         assert_stable(
             compare(&mut lu, &perturbed(&b, 1e-3, 5)).unwrap(),
             "b again",
         );
-        assert_eq!(lu.counts(), [2, 2]);
+        assert_eq!(lu.counts(), [2, 1, 1]);
         assert_stable(compare(&mut lu, &a).unwrap(), "a again");
-        assert_eq!(lu.counts(), [2, 3]);
+        assert_eq!(lu.counts(), [2, 2, 1]);
     }
 
     #[test]
@@ -1252,7 +1330,14 @@ mod tests {
         }
         assert_eq!(
             counts,
-            [[0, 1], [1, 1], [1, 2], [2, 2], [2, 3], [2, 4]],
+            [
+                [0, 0, 1],
+                [1, 0, 1],
+                [1, 0, 2],
+                [2, 0, 2],
+                [2, 0, 3],
+                [2, 0, 4]
+            ],
             "replays and full factorisations"
         );
         // a zero written in a row's band (the band as before): the replay runs the updates
@@ -1269,8 +1354,8 @@ mod tests {
         g[(a.size() - 1, 20)] = 0.5;
         assert_stable(compare(&mut lu, &g).unwrap(), "a nonzero in the gap");
         assert_eq!(
-            lu.counts()[1],
-            before[1] + 1,
+            lu.counts()[2],
+            before[2] + 1,
             "the gap changed: factored afresh"
         );
     }
@@ -1284,7 +1369,7 @@ mod tests {
         let mut c = a.clone();
         c[(7, 7)] = f64::INFINITY;
         assert!(!lu.refactor(&c));
-        assert_eq!(lu.counts(), [1, 1]);
+        assert_eq!(lu.counts(), [1, 0, 1]);
         // rows 0 and 1 have the same band (their own span's columns): make them equal
         let mut b = a.clone();
         let (f, row) = a.row(0);
@@ -1292,13 +1377,14 @@ mod tests {
         for (i, v) in row.iter().enumerate() {
             b[(1, f + i)] = *v;
         }
-        // (the replay meets a vanishing pivot, the full factorisation refuses the matrix)
+        // (the replay meets a vanishing pivot, the factorisation going on from there refuses
+        // the matrix)
         assert!(!lu.refactor(&b));
-        assert_eq!(lu.counts(), [1, 2]);
+        assert_eq!(lu.counts(), [1, 1, 1]);
         // and the pattern good afterwards, recorded anew
         assert_stable(compare(&mut lu, &a).unwrap(), "after the refusals");
         assert!(lu.refactor(&a));
-        assert_eq!(lu.counts(), [2, 3]);
+        assert_eq!(lu.counts(), [2, 1, 2]);
     }
 
     #[test]
