@@ -145,8 +145,8 @@ struct Program {
     gaps: Vec<[usize; 3]>,
     /// Each row's band end before the border as the factorisation began (see [`Lu::border`]).
     lastb0: Vec<usize>,
-    /// Per step `k`, in one buffer: the pivot row, the kernel (`0..=3`: fixed width `0, 4, 8,
-    /// 16`; `4`: the columns up to the pivot row's last; plus `8`: band and border apart), the
+    /// Per step `k`, in one buffer: the pivot row, the kernel (a [`width_code`]; plus `8`: band
+    /// and border apart, the border in `PAD` columns, plus `16` in 8, plus `32` in 4), the
     /// pivot row's last column, the count `nu` of the rows it updates, the pivot row's last
     /// column before the border, then the rows it updates (the other candidates of column
     /// `k`).
@@ -182,13 +182,15 @@ impl Program {
 }
 
 /// The kernel code of [`Program::code`] for an update of `len` columns after the pivot's:
-/// fixed widths `0, 4, 8, 16, 12` as `0, 1, 2, 3, 5`; `4`: longer.
+/// fixed widths `0, 4, 8, 16, 12, 6, 10` as `0, 1, 2, 3, 5, 6, 7`; `4`: longer.
 fn width_code(len: usize) -> u32 {
     match len {
         0 => 0,
         1..=4 => 1,
-        5..=8 => 2,
-        9..=12 => 5,
+        5..=6 => 6,
+        7..=8 => 2,
+        9..=10 => 7,
+        11..=12 => 5,
         13..=16 => 3,
         _ => 4,
     }
@@ -583,8 +585,13 @@ impl Lu {
             // the pivot first), the zero ones
             let code = &mut self.prog.code;
             let kind = if split(k, nb, lp, lbp) {
-                // the border in 8 columns where they hold it
-                8 | if lp < nb + 8 { 16 } else { 0 } | width_code(lbp - k)
+                // the border in 4 or 8 columns where they hold it
+                let bw = match lp - nb {
+                    0..=3 => 32,
+                    4..=7 => 16,
+                    _ => 0,
+                };
+                8 | bw | width_code(lbp - k)
             } else {
                 width_code(lp - k)
             };
@@ -694,20 +701,33 @@ impl Lu {
             match kind {
                 0 => apply::<0, 0>(step, p, rows, nb),
                 1 => apply::<4, 0>(step, p, rows, nb),
+                6 => apply::<6, 0>(step, p, rows, nb),
                 2 => apply::<8, 0>(step, p, rows, nb),
+                7 => apply::<10, 0>(step, p, rows, nb),
                 5 => apply::<12, 0>(step, p, rows, nb),
                 3 => apply::<16, 0>(step, p, rows, nb),
                 4 => apply_long(step, p, lp, rows),
                 8 => apply::<0, PAD>(step, p, rows, nb),
                 9 => apply::<4, PAD>(step, p, rows, nb),
+                14 => apply::<6, PAD>(step, p, rows, nb),
                 10 => apply::<8, PAD>(step, p, rows, nb),
+                15 => apply::<10, PAD>(step, p, rows, nb),
                 13 => apply::<12, PAD>(step, p, rows, nb),
                 11 => apply::<16, PAD>(step, p, rows, nb),
                 24 => apply::<0, 8>(step, p, rows, nb),
                 25 => apply::<4, 8>(step, p, rows, nb),
+                30 => apply::<6, 8>(step, p, rows, nb),
                 26 => apply::<8, 8>(step, p, rows, nb),
+                31 => apply::<10, 8>(step, p, rows, nb),
                 29 => apply::<12, 8>(step, p, rows, nb),
                 27 => apply::<16, 8>(step, p, rows, nb),
+                40 => apply::<0, 4>(step, p, rows, nb),
+                41 => apply::<4, 4>(step, p, rows, nb),
+                46 => apply::<6, 4>(step, p, rows, nb),
+                42 => apply::<8, 4>(step, p, rows, nb),
+                47 => apply::<10, 4>(step, p, rows, nb),
+                45 => apply::<12, 4>(step, p, rows, nb),
+                43 => apply::<16, 4>(step, p, rows, nb),
                 _ => return Replay::Restart,
             }
         }
