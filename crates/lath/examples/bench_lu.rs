@@ -1,16 +1,18 @@
 //! In-process timing of the factorisation and solve (`Lu::refactor` + `Lu::solve`) of the span
 //! systems the spline solvers produce, the present `Lu` (which replays the elimination it
-//! recorded) side by side with the previous one (`OldLu` below, the same pivoting, every step
-//! of it each time): `cargo run --release -p
-//! lath --example bench_lu [rounds] [case]` (`case`: a part of the case names to run only
-//! those). The matrices are the Jacobians of the last Newton step of a solve (captured with
-//! `linear::capture`): libspiro's 15-point glyph closed (smooth, and with corners at pins 0,
-//! 1, 7, 8; DES and order 2), open with free and with given length, and a closed spatial
-//! spline (8 pins on a saddle). Prints the median (and minimum) over `rounds` rounds (old and
-//! new interleaved, 5 calls a round) of the time a factor + solve, and the largest difference
-//! of the two solutions; then the same for the solve's matrices factored in turn by one `Lu`
-//! (as its Newton steps do: a call a matrix, a round a pass over them), with the count of
-//! replayed and full factorisations.
+//! recorded) side by side with the previous one (`OldLu` below, threshold pivoting every step
+//! each time): `cargo run --release -p lath --example bench_lu [rounds] [case]` (`case`: a
+//! part of the case names to run only those). The matrices are the Jacobians of the Newton
+//! steps of a solve (captured with `linear::capture`): libspiro's 15-point glyph closed
+//! (smooth, and with corners at pins 0, 1, 7, 8; DES and order 2), open with free and with
+//! given length, and a closed spatial spline (8 pins on a saddle). Prints, over `rounds`
+//! rounds (old and new interleaved), the median (and minimum) time of a factor + solve: of
+//! the last matrix again and again (5 calls a round; the new one replays it), then of the
+//! solve's matrices in turn by one `Lu` each (as the Newton steps of a batch use it: a round
+//! a pass over them), with the counts of replayed, resumed (replayed up to a pivot that
+//! failed, then factored in full from there) and full factorisations; and the largest
+//! difference of the two solutions. `LUPROF=count` (and `LUSEQ` for the matrices in turn):
+//! only the new one, `count` times, for a profiler.
 
 use lath::space::spline::{solve as space_solve, Params as SpaceParams, SpaceSplineProblem};
 use lath::space::DVec3;
