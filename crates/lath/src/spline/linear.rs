@@ -83,11 +83,26 @@ const PAD: usize = 16;
 /// only its band `first[r]..=last[r]`, zero elsewhere (the band grows with the fill): pivot
 /// `k` is row `pivots[k]`; its entries in columns `first..k` are its multipliers (row `k` of
 /// `L`, zero where it was not eliminated), those from column `k` on row `k` of `U`. Rows
-/// join the elimination at their first column; the pivot of column `k` is, of the active
-/// rows within a factor `10` of the column's largest entry (threshold partial pivoting),
-/// the one whose band ends first, so that a wrap row of a cyclic band, or the dense `H` row,
+/// join the elimination at their first column and are updated at each step from then on
+/// (whatever their entry, so that the pattern of the factors depends on the rows' bands and
+/// the pivots only); the pivot of column `k` is, of the active rows within a factor `1 /
+/// PICK` of the column's largest entry (threshold partial pivoting), the one whose band ends
+/// first (of those, the largest), so that a wrap row of a cyclic band, or the dense `H` row,
 /// is chosen only when needed. The work is the band's: `O(m b^2)` plus `O(m b)` per row that
 /// fills to a far column, with no allocation once the buffers have their size.
+///
+/// Symbolic work once, numeric work per Newton step: a full factorisation records its
+/// elimination as a [`Program`] (per pivot, its row, the rows it updates and the kernel), and
+/// the next [`Lu::refactor`] of a matrix with the same rows (size, each row's first and last
+/// written column, the zeros between a wrap row and the border) replays only the arithmetic
+/// with the recorded pivots. It keeps each recorded pivot that passes the threshold test of
+/// partial pivoting with factor `10` (`|pivot| >= 0.1` times the largest entry of its column
+/// among the rows not yet pivoted: the growth bound of a fresh factorisation with that
+/// threshold) and the singularity test; at the first that does not, it goes on from there
+/// as the full factorisation (the rows' band ends rebuilt from the program, the rest of the
+/// program recorded anew); a changed pattern factors from the start. The full factorisation
+/// picks with the stricter `PICK` so that its pivots keep that margin over the next Newton
+/// steps.
 #[derive(Clone, Debug, Default)]
 pub struct Lu {
     n: usize,
@@ -107,6 +122,122 @@ pub struct Lu {
     count: Vec<usize>,
     active: Vec<usize>,
     y: Vec<f64>,
+    /// The elimination of the last full factorisation.
+    prog: Program,
+    /// Factorisations replayed, replays gone on in full from a failed pivot, factorisations
+    /// from the start.
+    replays: usize,
+    resumed: usize,
+    fulls: usize,
+}
+
+/// The recorded elimination of a full factorisation of [`Lu`], valid for the matrices whose
+/// rows have the same band (`first`, `last`) and the zeros `gaps`.
+#[derive(Clone, Debug, Default)]
+struct Program {
+    /// Whether it holds a complete factorisation.
+    valid: bool,
+    /// Each row's first and last written column, as [`Matrix`] has them.
+    first: Vec<usize>,
+    last: Vec<usize>,
+    /// The rows that reach the border and their columns before it that are zero (which the
+    /// border's updates skip): `[row, from, to)`.
+    gaps: Vec<[usize; 3]>,
+    /// Each row's band end before the border as the factorisation began (see [`Lu::border`]).
+    lastb0: Vec<usize>,
+    /// Per step `k`, in one buffer: the pivot row, the kernel (a [`width_code`]; plus `8`: band
+    /// and border apart, the border in `PAD` columns, plus `16` in 8, plus `32` in 4), the
+    /// pivot row's last column, the count `nu` of the rows it updates, the pivot row's last
+    /// column before the border, then the rows it updates (the other candidates of column
+    /// `k`).
+    code: Vec<u32>,
+}
+
+/// How a replay ended (see [`Lu::replay`]).
+enum Replay {
+    /// Done: the verdict of [`Lu::refactor`].
+    Verdict(bool),
+    /// The recorded pivot of step `k` (the program's step at `at`) failed the threshold: the
+    /// steps before it done.
+    Resume { k: usize, at: usize, scale: f64 },
+    /// Not the recorded pattern after all (a gap not zero).
+    Restart,
+}
+
+/// The words of a step's header in [`Program::code`].
+const HEAD: usize = 5;
+
+/// The threshold of the full factorisation's pivot choice: `0.3` (a replay accepts `0.1`).
+/// Measured on the Jacobians of the glyph's Newton steps (`examples/bench_lu`, a solve's
+/// matrices in turn, one `Lu`): the recorded pivots failed on the next matrix in 4 of 6
+/// (smooth), 3 of 7 (corners) and 7 of 11 (order 2) factorisations with `0.1`; 3, 2 and 3 with
+/// `0.3`; with `0.5` no fewer for the smooth glyph, and more fill.
+const PICK: f64 = 0.3;
+
+impl Program {
+    /// Whether the program factors `a`'s pattern (up to the zeros of the gaps).
+    fn matches(&self, a: &Matrix) -> bool {
+        self.valid && a.first == self.first && a.last == self.last
+    }
+}
+
+/// The kernel code of [`Program::code`] for an update of `len` columns after the pivot's:
+/// fixed widths `0, 4, 8, 16, 12, 6, 10` as `0, 1, 2, 3, 5, 6, 7`; `4`: longer.
+fn width_code(len: usize) -> u32 {
+    match len {
+        0 => 0,
+        1..=4 => 1,
+        5..=6 => 6,
+        7..=8 => 2,
+        9..=10 => 7,
+        11..=12 => 5,
+        13..=16 => 3,
+        _ => 4,
+    }
+}
+
+/// A replayed step `k` (see [`Lu`]): row `r` of `rows` gets its multiplier `w[r][k] / pivot`
+/// and loses its multiple of pivot row `p` over the `W` columns after `k` (and, `BW > 0`, the
+/// `BW` columns from `nb`), the pivot row's pieces copied once.
+#[inline(always)]
+fn apply<const W: usize, const BW: usize>(
+    (w, s, k, inv): (&mut [f64], usize, usize, f64),
+    p: usize,
+    rows: &[u32],
+    nb: usize,
+) {
+    let mut seg = [0.0f64; W];
+    seg.copy_from_slice(&w[p * s + k + 1..p * s + k + 1 + W]);
+    let mut bseg = [0.0f64; BW];
+    bseg.copy_from_slice(&w[p * s + nb..p * s + nb + BW]);
+    for &r in rows {
+        let r = r as usize;
+        let row = &mut w[r * s + k..r * s + k + 1 + W];
+        let l = row[0] * inv;
+        row[0] = l;
+        let x: &mut [f64; W] = (&mut row[1..]).try_into().unwrap();
+        for i in 0..W {
+            x[i] -= l * seg[i];
+        }
+        if BW > 0 {
+            let x: &mut [f64; BW] = (&mut w[r * s + nb..r * s + nb + BW]).try_into().unwrap();
+            for i in 0..BW {
+                x[i] -= l * bseg[i];
+            }
+        }
+    }
+}
+
+/// [`apply`] for a pivot row ending at `lp`, more than 16 columns past `k`.
+fn apply_long((w, s, k, inv): (&mut [f64], usize, usize, f64), p: usize, lp: usize, rows: &[u32]) {
+    for &r in rows {
+        let (prow, row) = two_rows(w, s, p, r as usize);
+        let l = row[k] * inv;
+        row[k] = l;
+        for (x, pv) in row[k + 1..=lp].iter_mut().zip(&prow[k + 1..=lp]) {
+            *x -= l * pv;
+        }
+    }
 }
 
 /// Row `p` (read) and row `r` (written) of the row-major buffer `w` with rows of length `s`.
@@ -143,11 +274,7 @@ fn eliminate<const W: usize, const B: bool>(
     }
     for &r in active {
         let row = &mut w[r * s + k..r * s + k + 1 + W];
-        let v = row[0];
-        if v == 0.0 {
-            continue;
-        }
-        let l = v * inv;
+        let l = row[0] * inv;
         row[0] = l;
         last[r] = last[r].max(lp);
         if B {
@@ -169,11 +296,7 @@ fn eliminate<const W: usize, const B: bool>(
 /// [`eliminate`] for a pivot row reaching more than 16 columns past `k` (in one piece).
 fn eliminate_long((active, w, s, k, inv): Step, p: usize, (last, lastb, lp, lbp): Ends) {
     for &r in active {
-        let v = w[r * s + k];
-        if v == 0.0 {
-            continue;
-        }
-        let l = v * inv;
+        let l = w[r * s + k] * inv;
         let (prow, row) = two_rows(w, s, p, r);
         row[k] = l;
         last[r] = last[r].max(lp);
@@ -238,6 +361,29 @@ fn dot_exact(a: &[f64], b: &[f64]) -> f64 {
     (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
+/// Copies `row` to `dst` (as long), raising the four running maxima `big4` of `|entry|`;
+/// whether an entry is not finite.
+#[inline]
+fn copy_row(dst: &mut [f64], row: &[f64], big4: &mut [f64; 4]) -> bool {
+    dst.copy_from_slice(row);
+    // `x * 0` is NaN for an infinite or NaN `x`, else zero
+    let mut z = [0.0f64; 4];
+    let c4 = row.chunks_exact(4);
+    for v in c4.remainder() {
+        let x = v.abs();
+        z[0] += v * 0.0;
+        big4[0] = if x > big4[0] { x } else { big4[0] };
+    }
+    for v in c4 {
+        for i in 0..4 {
+            let x = v[i].abs();
+            z[i] += v[i] * 0.0;
+            big4[i] = if x > big4[i] { x } else { big4[i] };
+        }
+    }
+    (z[0] + z[1] + z[2] + z[3]).is_nan()
+}
+
 impl Lu {
     /// Factors `a` (left as it is); `false` if an entry is not finite or a pivot vanishes (the
     /// largest entry of a column among the candidate rows is below `1e-15` times the largest
@@ -246,6 +392,37 @@ impl Lu {
         let n = a.size();
         // rows of a multiple of 4 entries, at least PAD past the last column
         let s = n.div_ceil(4) * 4 + PAD;
+        if self.prog.matches(a) && self.n == n {
+            self.clear_fill(s);
+            match self.replay(a, s) {
+                Replay::Verdict(ok) => {
+                    self.replays += 1;
+                    return ok;
+                }
+                Replay::Resume { k, at, scale } => {
+                    self.resumed += 1;
+                    return self.resume(k, at, s, scale);
+                }
+                Replay::Restart => {}
+            }
+        }
+        // (after a failed replay: what it wrote lies within the recorded bands)
+        self.clear(n, s);
+        self.fulls += 1;
+        self.factor(a, s)
+    }
+
+    /// How many factorisations were replayed, replayed up to a failed pivot and finished in
+    /// full, and factored from the start: `[replayed, resumed, full]` (for the tests and
+    /// benches).
+    #[doc(hidden)]
+    pub fn counts(&self) -> [usize; 3] {
+        [self.replays, self.resumed, self.fulls]
+    }
+
+    /// Sizes the buffer for `n x n` with rows of `s`, all zero (clearing only the bands the last
+    /// factorisation wrote, and what the fixed widths may have written past them).
+    fn clear(&mut self, n: usize, s: usize) {
         if self.n != n || self.w.len() != n * s {
             self.w.clear();
             self.w.resize(n * s, 0.0);
@@ -269,6 +446,35 @@ impl Lu {
             }
         }
         self.n = n;
+    }
+
+    /// [`Lu::clear`] before a replay: only the columns after each row's band in the matrix
+    /// (the replay copies the matrix's rows over the rest).
+    fn clear_fill(&mut self, s: usize) {
+        let nb = self.nb;
+        for (r, &f) in self.first.iter().enumerate() {
+            let l = self.last[r];
+            let to = if l >= nb {
+                s
+            } else {
+                (l.max(f) + PAD).div_ceil(4).min(s / 4) * 4
+            };
+            // from the multiple of 4 at or before (the copy rewrites the entries up to
+            // `from`), in fours
+            let from = (self.prog.last[r] + 1) / 4 * 4;
+            if from < to {
+                for q in self.w[r * s + from..r * s + to].chunks_exact_mut(4) {
+                    q.copy_from_slice(&[0.0; 4]);
+                }
+            }
+        }
+    }
+
+    /// The full factorisation (see [`Lu::refactor`]), recording its [`Program`].
+    fn factor(&mut self, a: &Matrix, s: usize) -> bool {
+        let n = self.n;
+        self.prog.valid = false;
+        self.prog.code.clear();
         self.first.clear();
         self.last.clear();
         self.count.clear();
@@ -284,23 +490,11 @@ impl Lu {
                 bad = true;
                 continue;
             }
-            let dst = &mut self.w[r * s + f..r * s + f + row.len()];
-            let (mut d4, mut s4) = (dst.chunks_exact_mut(4), row.chunks_exact(4));
-            for (d, v) in (&mut d4).zip(&mut s4) {
-                let v: &[f64; 4] = v.try_into().unwrap();
-                d.copy_from_slice(v);
-                for i in 0..4 {
-                    let x = v[i].abs();
-                    bad |= !x.is_finite();
-                    big4[i] = if x > big4[i] { x } else { big4[i] };
-                }
-            }
-            for (d, v) in d4.into_remainder().iter_mut().zip(s4.remainder()) {
-                *d = *v;
-                let x = v.abs();
-                bad |= !x.is_finite();
-                big4[0] = if x > big4[0] { x } else { big4[0] };
-            }
+            bad |= copy_row(
+                &mut self.w[r * s + f..r * s + f + row.len()],
+                row,
+                &mut big4,
+            );
             self.first.push(f);
             self.last.push(f + row.len() - 1);
             self.count[f + 1] += 1;
@@ -329,9 +523,27 @@ impl Lu {
         self.active.clear();
         self.border(s);
         let nb = self.nb;
+        // the pattern the program is valid for
+        self.prog.first.clone_from(&a.first);
+        self.prog.last.clone_from(&a.last);
+        self.prog.gaps.clear();
+        for (r, (&f, &l)) in self.first.iter().zip(&self.last).enumerate() {
+            let lb = self.lastb[r];
+            if f < nb && l >= nb && lb + 1 < nb {
+                self.prog.gaps.push([r, lb + 1, nb]);
+            }
+        }
+        self.prog.lastb0.clone_from(&self.lastb);
+        self.eliminate_from(0, 0, s, scale)
+    }
+
+    /// Steps `k0..n` of the full factorisation, recording them: the earlier steps done, with
+    /// their pivots and program, `last` and `lastb` as they left them, `active` the rows that
+    /// joined before `k0` not pivoted yet, and the first `next` rows of `order` joined.
+    fn eliminate_from(&mut self, k0: usize, mut next: usize, s: usize, scale: f64) -> bool {
+        let (n, nb) = (self.n, self.nb);
         let (w, first, last, lastb) = (&mut self.w, &self.first, &mut self.last, &mut self.lastb);
-        let mut next = 0;
-        for k in 0..n {
+        for k in k0..n {
             while next < n && first[self.order[next]] <= k {
                 self.active.push(self.order[next]);
                 next += 1;
@@ -359,15 +571,38 @@ impl Lu {
                 return false;
             }
             let mut pick = 0;
-            let mut reach = usize::MAX;
+            let (mut reach, mut size) = (usize::MAX, 0.0);
             for (i, &r) in self.active.iter().enumerate() {
-                if w[r * s + k].abs() >= 0.1 * big && last[r] < reach {
-                    reach = last[r];
+                let x = w[r * s + k].abs();
+                if x >= PICK * big && (last[r] < reach || (last[r] == reach && x > size)) {
+                    (reach, size) = (last[r], x);
                     pick = i;
                 }
             }
-            let p = self.active.swap_remove(pick);
+            let p = self.active[pick];
             let (lp, lbp) = (last[p], lastb[p]);
+            // the step's program: the kernel as below, the updated rows (those preferred to
+            // the pivot first), the zero ones
+            let code = &mut self.prog.code;
+            let kind = if split(k, nb, lp, lbp) {
+                // the border in 4 or 8 columns where they hold it
+                let bw = match lp - nb {
+                    0..=3 => 32,
+                    4..=7 => 16,
+                    _ => 0,
+                };
+                8 | bw | width_code(lbp - k)
+            } else {
+                width_code(lp - k)
+            };
+            let nu = self.active.len() as u32 - 1;
+            code.extend_from_slice(&[p as u32, kind, lp as u32, nu, lbp as u32]);
+            for (i, &r) in self.active.iter().enumerate() {
+                if i != pick {
+                    code.push(r as u32);
+                }
+            }
+            self.active.swap_remove(pick);
             let inv = 1.0 / w[p * s + k];
             self.pivots.push(p);
             self.inv.push(inv);
@@ -402,7 +637,153 @@ impl Lu {
                 _ => eliminate_long((act, &mut w[..], s, k, inv), p, ends),
             }
         }
+        self.prog.valid = true;
         true
+    }
+
+    /// Replays the [`Program`] on `a` (of its pattern): `None` if a recorded pivot is not the
+    /// one the full factorisation would choose (or a gap holds a nonzero), else the verdict of
+    /// [`Lu::refactor`].
+    fn replay(&mut self, a: &Matrix, s: usize) -> Replay {
+        let n = self.n;
+        let mut big4 = [0.0f64; 4];
+        let mut bad = false;
+        for r in 0..n {
+            // not empty: the recorded pattern had no empty row
+            let (f, row) = a.row(r);
+            bad |= copy_row(
+                &mut self.w[r * s + f..r * s + f + row.len()],
+                row,
+                &mut big4,
+            );
+        }
+        if bad {
+            return Replay::Verdict(false);
+        }
+        for &[r, c0, c1] in &self.prog.gaps {
+            let (f, row) = a.row(r);
+            // zero bits but the sign's
+            if row[c0 - f..c1 - f]
+                .iter()
+                .fold(0u64, |m, v| m | v.to_bits() << 1)
+                != 0
+            {
+                return Replay::Restart;
+            }
+        }
+        let scale = big4.iter().fold(0.0f64, |m, &v| if v > m { v } else { m });
+        let (w, code, nb) = (&mut self.w[..], &self.prog.code[..], self.nb);
+        let mut at = 0;
+        for k in 0..n {
+            let head = &code[at..at + HEAD];
+            let (p, kind, lp) = (head[0] as usize, head[1], head[2] as usize);
+            let nu = head[3] as usize;
+            let rows = &code[at + HEAD..at + HEAD + nu];
+            // the column's largest entry among the candidates
+            let piv = w[p * s + k];
+            let mut big = piv.abs();
+            for &r in rows {
+                let x = w[r as usize * s + k].abs();
+                big = if x > big { x } else { big };
+            }
+            if big <= 1e-300 || big <= scale * 1e-15 {
+                return Replay::Verdict(false);
+            }
+            // the recorded pivot within the threshold (a NaN fails it too)
+            let within = piv.abs() >= 0.1 * big;
+            if !within {
+                return Replay::Resume { k, at, scale };
+            }
+            at += HEAD + nu;
+            let inv = 1.0 / piv;
+            self.inv[k] = inv;
+            let step = (&mut w[..], s, k, inv);
+            match kind {
+                0 => apply::<0, 0>(step, p, rows, nb),
+                1 => apply::<4, 0>(step, p, rows, nb),
+                6 => apply::<6, 0>(step, p, rows, nb),
+                2 => apply::<8, 0>(step, p, rows, nb),
+                7 => apply::<10, 0>(step, p, rows, nb),
+                5 => apply::<12, 0>(step, p, rows, nb),
+                3 => apply::<16, 0>(step, p, rows, nb),
+                4 => apply_long(step, p, lp, rows),
+                8 => apply::<0, PAD>(step, p, rows, nb),
+                9 => apply::<4, PAD>(step, p, rows, nb),
+                14 => apply::<6, PAD>(step, p, rows, nb),
+                10 => apply::<8, PAD>(step, p, rows, nb),
+                15 => apply::<10, PAD>(step, p, rows, nb),
+                13 => apply::<12, PAD>(step, p, rows, nb),
+                11 => apply::<16, PAD>(step, p, rows, nb),
+                24 => apply::<0, 8>(step, p, rows, nb),
+                25 => apply::<4, 8>(step, p, rows, nb),
+                30 => apply::<6, 8>(step, p, rows, nb),
+                26 => apply::<8, 8>(step, p, rows, nb),
+                31 => apply::<10, 8>(step, p, rows, nb),
+                29 => apply::<12, 8>(step, p, rows, nb),
+                27 => apply::<16, 8>(step, p, rows, nb),
+                40 => apply::<0, 4>(step, p, rows, nb),
+                41 => apply::<4, 4>(step, p, rows, nb),
+                46 => apply::<6, 4>(step, p, rows, nb),
+                42 => apply::<8, 4>(step, p, rows, nb),
+                47 => apply::<10, 4>(step, p, rows, nb),
+                45 => apply::<12, 4>(step, p, rows, nb),
+                43 => apply::<16, 4>(step, p, rows, nb),
+                _ => return Replay::Restart,
+            }
+        }
+        Replay::Verdict(true)
+    }
+
+    /// Goes on with the full factorisation from step `k` of a replay, where the recorded pivot
+    /// failed the threshold (the program's step at `at`): the rows' band ends as the recorded
+    /// steps before `k` left them, the candidates of column `k` active, the program from there
+    /// recorded anew.
+    fn resume(&mut self, k: usize, at: usize, s: usize, scale: f64) -> bool {
+        let (n, nb) = (self.n, self.nb);
+        self.last.clone_from(&self.prog.last);
+        self.lastb.clone_from(&self.prog.lastb0);
+        let (code, last, lastb) = (&self.prog.code, &mut self.last, &mut self.lastb);
+        let mut i = 0;
+        for j in 0..k {
+            let head = &code[i..i + HEAD];
+            let (p, kind, lp, nu, lbp) = (
+                head[0] as usize,
+                head[1],
+                head[2] as usize,
+                head[3] as usize,
+                head[4] as usize,
+            );
+            let rows = &code[i + HEAD..i + HEAD + nu];
+            i += HEAD + nu;
+            // as in the steps of `eliminate_from`
+            for r in rows.iter().map(|&r| r as usize).chain([p]) {
+                last[r] = last[r].max(j);
+                if nb < n {
+                    lastb[r] = lastb[r].max(j);
+                }
+            }
+            for &r in rows {
+                let r = r as usize;
+                last[r] = last[r].max(lp);
+                if nb < n || kind == 4 {
+                    lastb[r] = lastb[r].max(lbp);
+                }
+            }
+        }
+        debug_assert_eq!(i, at);
+        let head = &code[at..at + HEAD];
+        self.active.clear();
+        self.active.push(head[0] as usize);
+        let nu = head[3] as usize;
+        self.active
+            .extend(code[at + HEAD..at + HEAD + nu].iter().map(|&r| r as usize));
+        self.prog.code.truncate(at);
+        self.prog.valid = false;
+        self.pivots.truncate(k);
+        self.inv.truncate(k);
+        let first = &self.first;
+        let next = self.order.partition_point(|&r| first[r] <= k);
+        self.eliminate_from(k, next, s, scale)
     }
 
     /// Chooses the border `nb..n` (the columns far from the band that rows reach: those of
@@ -859,6 +1240,171 @@ mod tests {
         // a good one after the failures
         let d = span_matrix(4, 5, 2, false, false, &[], 14);
         assert_stable(compare(&mut lu, &d).unwrap(), "after the failures");
+    }
+
+    /// `a` with each entry in the band times `1 + eps * rnd` (the same pattern, other numbers).
+    fn perturbed(a: &super::Matrix, eps: f64, seed: u64) -> super::Matrix {
+        let mut b = a.clone();
+        let mut st = seed;
+        for r in 0..a.size() {
+            let (f, row) = a.row(r);
+            for (i, v) in row.iter().enumerate() {
+                b[(r, f + i)] = v * (1.0 + eps * rnd(&mut st));
+            }
+        }
+        b
+    }
+
+    #[test]
+    fn replayed_factorisations_match_the_dense_solve() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut replayed = 0;
+        for (m, p, reach) in [(5, 5, 2), (15, 7, 4), (6, 13, 6), (2, 9, 5)] {
+            for closed in [false, true] {
+                for dense in [false, true] {
+                    for corner in [vec![], vec![3, 4, p + 3, p + 4, 2 * p + 5]] {
+                        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+                        let a = span_matrix(m, p, reach, closed, dense, &corner, seed);
+                        let mut lu = super::Lu::default();
+                        let what = format!("m {m} p {p} {closed} {dense} {corner:?}");
+                        let Some(e) = compare(&mut lu, &a) else {
+                            continue;
+                        };
+                        assert_stable(e, &what);
+                        assert_eq!(lu.counts(), [0, 0, 1]);
+                        // the same matrix replayed: the recorded factors, bit for bit
+                        let n = a.size();
+                        let b0: Vec<f64> = (0..n).map(|i| (1.3 * i as f64).cos()).collect();
+                        let mut x1 = b0.clone();
+                        lu.solve(&mut x1);
+                        assert!(lu.refactor(&a));
+                        let mut x2 = b0.clone();
+                        lu.solve(&mut x2);
+                        assert_eq!(lu.counts(), [1, 0, 1], "{what}");
+                        assert_eq!(x1, x2, "{what}");
+                        // other numbers of the same pattern (a Newton step further)
+                        for (i, eps) in [1e-3, 1e-2, 0.1].into_iter().enumerate() {
+                            let b = perturbed(&a, eps, seed + i as u64);
+                            let before = lu.counts();
+                            let e = compare(&mut lu, &b).unwrap();
+                            assert_stable(e, &format!("{what} eps {eps}"));
+                            let after = lu.counts();
+                            let sum = |c: [usize; 3]| c.iter().sum::<usize>();
+                            assert_eq!(sum(after), sum(before) + 1);
+                            replayed += after[0] - before[0];
+                        }
+                    }
+                }
+            }
+        }
+        // most perturbations keep the recorded pivots
+        assert!(replayed >= 40, "{replayed}");
+    }
+
+    #[test]
+    fn bad_recorded_pivots_fall_back_to_a_full_factorisation() {
+        // the pivots recorded on `a` are tiny in `b` (entries near the diagonal scaled down, far
+        // ones up): the replay must refuse them and go on in full, and `b`'s next replay use
+        // the pivots recorded for it
+        let mut lu = super::Lu::default();
+        let a = span_matrix(8, 7, 4, true, false, &[], 21);
+        assert_stable(compare(&mut lu, &a).unwrap(), "a");
+        assert!(lu.refactor(&a));
+        assert_eq!(lu.counts(), [1, 0, 1]);
+        let mut b = a.clone();
+        for r in 0..a.size() {
+            let (f, row) = a.row(r);
+            for c in f..f + row.len() {
+                b[(r, c)] = a[(r, c)] * if c.abs_diff(r) < 2 { 1e-6 } else { 3.0 };
+            }
+        }
+        assert_stable(compare(&mut lu, &b).unwrap(), "b");
+        // the replay failed at a pivot and went on in full from there
+        assert_eq!(lu.counts(), [1, 1, 1]);
+        assert_stable(
+            compare(&mut lu, &perturbed(&b, 1e-3, 5)).unwrap(),
+            "b again",
+        );
+        assert_eq!(lu.counts(), [2, 1, 1]);
+        assert_stable(compare(&mut lu, &a).unwrap(), "a again");
+        assert_eq!(lu.counts(), [2, 2, 1]);
+    }
+
+    #[test]
+    fn a_pattern_change_factors_afresh() {
+        let mut lu = super::Lu::default();
+        let a = span_matrix(6, 7, 4, true, false, &[], 31);
+        let c = span_matrix(6, 7, 4, true, false, &[3, 4, 10, 11], 32);
+        let d = span_matrix(6, 7, 4, true, true, &[], 33);
+        let mut counts = Vec::new();
+        for (m, what) in [
+            (&a, "a"),
+            (&a, "a"),
+            (&c, "c"),
+            (&c, "c"),
+            (&d, "d"),
+            (&a, "a"),
+        ] {
+            assert_stable(compare(&mut lu, m).unwrap(), what);
+            counts.push(lu.counts());
+        }
+        assert_eq!(
+            counts,
+            [
+                [0, 0, 1],
+                [1, 0, 1],
+                [1, 0, 2],
+                [2, 0, 2],
+                [2, 0, 3],
+                [2, 0, 4]
+            ],
+            "replays and full factorisations"
+        );
+        // a zero written in a row's band (the band as before): the replay runs the updates
+        // of the band whatever its entries
+        let mut e = a.clone();
+        e[(9, 10)] = 0.0;
+        e[(40, 41)] = 0.0;
+        assert_stable(compare(&mut lu, &e).unwrap(), "a zero in the band");
+        // a nonzero in a gap between a wrap row's entries and the border
+        let mut g = a.clone();
+        let (f, row) = a.row(a.size() - 1);
+        assert!(f < 10 && row.len() > 30, "a wrap row");
+        let before = lu.counts();
+        g[(a.size() - 1, 20)] = 0.5;
+        assert_stable(compare(&mut lu, &g).unwrap(), "a nonzero in the gap");
+        assert_eq!(
+            lu.counts()[2],
+            before[2] + 1,
+            "the gap changed: factored afresh"
+        );
+    }
+
+    #[test]
+    fn a_singular_matrix_of_the_recorded_pattern_is_refused() {
+        let mut lu = super::Lu::default();
+        let a = span_matrix(6, 5, 2, true, false, &[], 41);
+        assert!(lu.refactor(&a));
+        // a not finite entry: refused by the replay
+        let mut c = a.clone();
+        c[(7, 7)] = f64::INFINITY;
+        assert!(!lu.refactor(&c));
+        assert_eq!(lu.counts(), [1, 0, 1]);
+        // rows 0 and 1 have the same band (their own span's columns): make them equal
+        let mut b = a.clone();
+        let (f, row) = a.row(0);
+        assert_eq!((f, row.len()), (a.row(1).0, a.row(1).1.len()));
+        for (i, v) in row.iter().enumerate() {
+            b[(1, f + i)] = *v;
+        }
+        // (the replay meets a vanishing pivot, the factorisation going on from there refuses
+        // the matrix)
+        assert!(!lu.refactor(&b));
+        assert_eq!(lu.counts(), [1, 1, 1]);
+        // and the pattern good afterwards, recorded anew
+        assert_stable(compare(&mut lu, &a).unwrap(), "after the refusals");
+        assert!(lu.refactor(&a));
+        assert_eq!(lu.counts(), [2, 1, 2]);
     }
 
     #[test]
