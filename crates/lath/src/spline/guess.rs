@@ -128,7 +128,7 @@ impl Profile {
             a[i * k..(i + 1) * k].copy_from_slice(&row[..k]);
             b[i] = *rhs;
         }
-        let independent = super::linear::dense_solve(&mut a[..k * k], k, &mut b[..k]);
+        let independent = super::dense::dense_solve(&mut a[..k * k], k, &mut b[..k]);
         debug_assert!(
             independent,
             "the end conditions of a profile are independent"

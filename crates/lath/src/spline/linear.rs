@@ -1,8 +1,8 @@
 //! Linear algebra of the spline solvers: [`Matrix`], a square matrix that knows each row's
 //! band; [`Lu`], a sparse LU with threshold partial pivoting for the banded (or cyclically
 //! banded) span system (block bidiagonal, `7` unknowns a span for DES: the work is
-//! `O(m b^2)` plus `O(m b)` per wrap row, not `O(m^3)`); and `dense_solve`, Gaussian
-//! elimination of the small dense collocation blocks with several right-hand sides.
+//! `O(m b^2)` plus `O(m b)` per wrap row, not `O(m^3)`). The small dense collocation
+//! blocks are eliminated in the `dense` module.
 
 /// A square matrix stored densely (row-major) that remembers each row's first and last
 /// written column, so that clearing it and reading its rows cost the band, not `n^2`.
@@ -497,64 +497,9 @@ impl Lu {
     }
 }
 
-/// Solves `a X = B` in place for a small dense `a` (row-major `n x n`, overwritten) and `R`
-/// right-hand sides `b` (`n` rows of `R`, becomes `X`), by Gaussian elimination with partial
-/// pivoting. Returns `false` if a pivot vanishes.
-pub(crate) fn dense_solve<const R: usize>(a: &mut [f64], n: usize, b: &mut [[f64; R]]) -> bool {
-    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    for k in 0..n {
-        let mut p = k;
-        let mut best = a[k * n + k].abs();
-        for r in k + 1..n {
-            let v = a[r * n + k].abs();
-            if v > best {
-                best = v;
-                p = r;
-            }
-        }
-        if best <= 1e-300 || best <= scale * 1e-15 {
-            return false;
-        }
-        if p != k {
-            for c in k..n {
-                a.swap(k * n + c, p * n + c);
-            }
-            b.swap(k, p);
-        }
-        let inv = 1.0 / a[k * n + k];
-        let (top, bottom) = a.split_at_mut((k + 1) * n);
-        let prow = &top[k * n + k + 1..(k + 1) * n];
-        let (btop, bbottom) = b.split_at_mut(k + 1);
-        let brow = btop[k];
-        for (row, bro) in bottom.chunks_exact_mut(n).zip(bbottom.iter_mut()) {
-            let l = row[k] * inv;
-            if l == 0.0 {
-                continue;
-            }
-            for (v, pv) in row[k + 1..].iter_mut().zip(prow) {
-                *v -= l * pv;
-            }
-            for (v, pv) in bro.iter_mut().zip(&brow) {
-                *v -= l * pv;
-            }
-        }
-    }
-    for k in (0..n).rev() {
-        let inv = 1.0 / a[k * n + k];
-        let (top, bottom) = b.split_at_mut(k + 1);
-        let mut bk = top[k];
-        for (akc, x) in a[k * n + k + 1..(k + 1) * n].iter().zip(bottom.iter()) {
-            for (v, xv) in bk.iter_mut().zip(x) {
-                *v -= akc * xv;
-            }
-        }
-        for v in bk.iter_mut() {
-            *v *= inv;
-        }
-        top[k] = bk;
-    }
-    true
-}
+/// The tests compare the sparse LU with the dense elimination of the collocation blocks.
+#[cfg(test)]
+use super::dense::dense_solve;
 
 /// Solves `a x = b` in place (`b` becomes `x`) with the factors in `lu`. Returns `false` if a
 /// pivot vanishes (the matrix is singular to working precision).

@@ -50,6 +50,7 @@
 
 mod colloc;
 mod curve;
+mod dense;
 mod guess;
 #[doc(hidden)]
 pub mod linear;
@@ -61,6 +62,8 @@ mod system;
 
 pub use curve::SplineCurve;
 pub use problem::SplineProblem;
+#[doc(hidden)]
+pub use span::SpanBench;
 
 use crate::norms::{max_abs, norm};
 use crate::{Energy, Error, Report};

@@ -20,7 +20,7 @@
 //! exactly the Newton step of the full system.
 
 use super::colloc::Grid;
-use super::linear::dense_solve;
+use super::dense::{dense_solve, solve_blocks};
 
 /// Largest state: `2 + (2 MAX_ORDER + 2) + 1`.
 pub(crate) const MAX_STATE: usize = 2 + 2 * crate::MAX_ORDER + 2 + 1;
@@ -158,12 +158,127 @@ pub(crate) fn eval(
     ev: &mut Eval,
 ) {
     match dims.d {
+        2 => eval_n::<2>(dims, grid, p, w, r0, ev),
+        4 => eval_n::<4>(dims, grid, p, w, r0, ev),
+        6 => eval_n::<6>(dims, grid, p, w, r0, ev),
+        8 => eval_n::<8>(dims, grid, p, w, r0, ev),
+        10 => eval_n::<10>(dims, grid, p, w, r0, ev),
+        d => unreachable!("d = {d} beyond MAX_ORDER"),
+    }
+}
+
+/// [`eval`] without the kernels specialised on `N` (the reference for tests and benches).
+pub(crate) fn eval_generic(
+    dims: Dims,
+    grid: &Grid,
+    p: &SpanParams,
+    w: &[f64],
+    r0: [f64; 2],
+    ev: &mut Eval,
+) {
+    match dims.d {
         2 => eval_d::<2>(dims, grid, p, w, r0, ev),
         4 => eval_d::<4>(dims, grid, p, w, r0, ev),
         6 => eval_d::<6>(dims, grid, p, w, r0, ev),
         8 => eval_d::<8>(dims, grid, p, w, r0, ev),
         10 => eval_d::<10>(dims, grid, p, w, r0, ev),
         d => unreachable!("d = {d} beyond MAX_ORDER"),
+    }
+}
+
+/// The grids of the solver (`min_nodes = 8` growing by half: `N = 8, 12, 18, 27`) get kernels
+/// for fixed `N`; other `N` take the generic one.
+fn eval_n<const D: usize>(
+    dims: Dims,
+    grid: &Grid,
+    p: &SpanParams,
+    w: &[f64],
+    r0: [f64; 2],
+    ev: &mut Eval,
+) {
+    match grid.n {
+        8 => eval_nd::<D, 8>(dims, grid, p, w, r0, ev),
+        12 => eval_nd::<D, 12>(dims, grid, p, w, r0, ev),
+        18 => eval_nd::<D, 18>(dims, grid, p, w, r0, ev),
+        27 => eval_nd::<D, 27>(dims, grid, p, w, r0, ev),
+        _ => eval_d::<D>(dims, grid, p, w, r0, ev),
+    }
+}
+
+/// The first `N` values of `v` as an array (`v` holds at least `N`: the grid's size).
+fn arr<const N: usize>(v: &[f64]) -> &[f64; N] {
+    v.first_chunk().expect("a vector of the grid's size")
+}
+
+/// [`arr`], mutable.
+fn arr_mut<const N: usize>(v: &mut [f64]) -> &mut [f64; N] {
+    v.first_chunk_mut().expect("a vector of the grid's size")
+}
+
+/// The first `R` rows of `M` of the row-major `v` as an array of rows.
+fn mat<const R: usize, const M: usize>(v: &[f64]) -> &[[f64; M]; R] {
+    v.as_chunks()
+        .0
+        .first_chunk()
+        .expect("a matrix of the grid's size")
+}
+
+/// [`mat`], mutable.
+fn mat_mut<const R: usize, const M: usize>(v: &mut [f64]) -> &mut [[f64; M]; R] {
+    v.as_chunks_mut()
+        .0
+        .first_chunk_mut()
+        .expect("a matrix of the grid's size")
+}
+
+/// [`eval_d`] for `N` points: the same operations in the same order on fixed-size arrays;
+/// `S_d w` column by column (each row's sum in the same order, several rows at once).
+fn eval_nd<const D: usize, const N: usize>(
+    dims: Dims,
+    grid: &Grid,
+    p: &SpanParams,
+    w: &[f64],
+    r0: [f64; 2],
+    ev: &mut Eval,
+) {
+    debug_assert_eq!(grid.n, N);
+    let s: &[[f64; N]; N] = mat(grid.int(D));
+    let w: &[f64; N] = arr(w);
+    let (sigma, weights): (&[f64; N], &[f64; N]) = (arr(&grid.sigma), arr(&grid.weights));
+    let ld = p.l.powi(D as i32);
+    for v in [&mut ev.lam, &mut ev.sn, &mut ev.cs, &mut ev.sw, &mut ev.res] {
+        v.resize(N, 0.0);
+    }
+    // -0.0: the start of `Iterator::sum` for f64
+    let mut sw = [-0.0f64; N];
+    for (j, wj) in w.iter().enumerate() {
+        for (a, row) in sw.iter_mut().zip(s) {
+            *a += row[j] * wj;
+        }
+    }
+    {
+        let lam: &mut [f64; N] = arr_mut(&mut ev.lam);
+        for i in 0..N {
+            lam[i] = p.taylor(D, 0, sigma[i]).0 + ld * sw[i];
+        }
+    }
+    *arr_mut(&mut ev.sw) = sw;
+    sin_cos(&ev.lam, &mut ev.sn, &mut ev.cs);
+    let (sn, cs): (&[f64; N], &[f64; N]) = (arr(&ev.sn), arr(&ev.cs));
+    let res: &mut [f64; N] = arr_mut(&mut ev.res);
+    let (mut x, mut y) = (0.0, 0.0);
+    for i in 0..N {
+        res[i] = w[i] - p.g(dims, sn[i], cs[i]).0;
+        x += weights[i] * cs[i];
+        y += weights[i] * sn[i];
+    }
+    ev.end = [0.0; MAX_STATE];
+    ev.end[0] = r0[0] + p.l * x;
+    ev.end[1] = r0[1] + p.l * y;
+    for k in 0..D {
+        let e: &[f64; N] = arr(&grid.int(D - k)[(N - 1) * N..]);
+        let ew: f64 = e.iter().zip(w).map(|(a, b)| a * b).sum();
+        ev.end[2 + k] = p.taylor(D, k, 1.0).0 + p.l.powi((D - k) as i32) * ew;
     }
 }
 
@@ -208,6 +323,7 @@ fn eval_d<const D: usize>(
 /// Buffers of [`linearise`].
 #[derive(Clone, Debug, Default)]
 pub(crate) struct SpanWork {
+    /// `A` (row-major), or for the kernels of fixed `N` the augmented rows `[A | R B]`.
     a: Vec<f64>,
     /// `A^(-1) [R | B]`, row-major (`N` rows of `1 + params`).
     pub x: Vec<f64>,
@@ -233,7 +349,51 @@ pub(crate) fn linearise(
     work: &mut SpanWork,
     out: &mut [f64; MAX_AUG],
 ) -> bool {
-    // `NC = 1 + params = d + 4` columns `[R | B]`
+    // `d`, `NC = 1 + params = d + 4` columns `[R | B]`, `N` of the solver's grids, and the
+    // blocks of 4 of the augmented rows `[A | R B]`: `(N + NC) / 4` rounded up
+    macro_rules! kernels {
+        ($(($d:literal, $nc:literal, $n:literal, $b:literal)),*) => {
+            match (dims.d, grid.n) {
+                $(($d, $n) => linearise_nd::<$d, $nc, $n, $b>(dims, grid, p, w, ev, work, out),)*
+                _ => linearise_generic(dims, grid, p, w, ev, work, out),
+            }
+        };
+    }
+    kernels!(
+        (2, 6, 8, 4),
+        (2, 6, 12, 5),
+        (2, 6, 18, 6),
+        (2, 6, 27, 9),
+        (4, 8, 8, 4),
+        (4, 8, 12, 5),
+        (4, 8, 18, 7),
+        (4, 8, 27, 9),
+        (6, 10, 8, 5),
+        (6, 10, 12, 6),
+        (6, 10, 18, 7),
+        (6, 10, 27, 10),
+        (8, 12, 8, 5),
+        (8, 12, 12, 6),
+        (8, 12, 18, 8),
+        (8, 12, 27, 10),
+        (10, 14, 8, 6),
+        (10, 14, 12, 7),
+        (10, 14, 18, 8),
+        (10, 14, 27, 11)
+    )
+}
+
+/// [`linearise`] without the kernels specialised on `N` (the reference for tests and
+/// benches).
+pub(crate) fn linearise_generic(
+    dims: Dims,
+    grid: &Grid,
+    p: &SpanParams,
+    w: &[f64],
+    ev: &Eval,
+    work: &mut SpanWork,
+    out: &mut [f64; MAX_AUG],
+) -> bool {
     match dims.d {
         2 => linearise_d::<2, 6>(dims, grid, p, w, ev, work, out),
         4 => linearise_d::<4, 8>(dims, grid, p, w, ev, work, out),
@@ -242,6 +402,147 @@ pub(crate) fn linearise(
         10 => linearise_d::<10, 14>(dims, grid, p, w, ev, work, out),
         d => unreachable!("d = {d} beyond MAX_ORDER"),
     }
+}
+
+/// [`linearise_d`] for `N` points: the same operations in the same order (the same results
+/// bit for bit) on fixed-size arrays, with [`dense_solve_fixed`].
+fn linearise_nd<const D: usize, const NC: usize, const N: usize, const B: usize>(
+    dims: Dims,
+    grid: &Grid,
+    p: &SpanParams,
+    w: &[f64],
+    ev: &Eval,
+    work: &mut SpanWork,
+    out: &mut [f64; MAX_AUG],
+) -> bool {
+    debug_assert_eq!(NC, 1 + dims.params());
+    debug_assert_eq!(grid.n, N);
+    // the end state `d + 3` (a constant here)
+    let ns = D + 3;
+    debug_assert_eq!(ns, dims.state());
+    let s: &[[f64; N]; N] = mat(grid.int(D));
+    let (sigma, weights): (&[f64; N], &[f64; N]) = (arr(&grid.sigma), arr(&grid.weights));
+    let (sn, cs, sw, res): (&[f64; N], &[f64; N], &[f64; N], &[f64; N]) =
+        (arr(&ev.sn), arr(&ev.cs), arr(&ev.sw), arr(&ev.res));
+    let l = p.l;
+    // lp[m] = L^m (the same powi as the generic kernel's, once each)
+    let mut lp = [1.0; MAX_D + 1];
+    for (m, v) in lp.iter_mut().enumerate().take(D + 1) {
+        *v = l.powi(m as i32);
+    }
+    let ld = lp[D];
+    let dld = D as f64 * lp[D - 1];
+    let sg = dims.sign();
+    // A = I - diag(G') L^d S_d and the right-hand sides [R | B]
+    const { assert!(NC == D + 4 && 4 * B >= N + NC) };
+    work.a.resize(N * 4 * B, 0.0);
+    work.x.resize(N * NC, 0.0);
+    work.pow.resize(N * D, 0.0);
+    work.dl.resize(N, 0.0);
+    work.ew.resize((D + 2) * N, 0.0);
+    let t: &mut [[[f64; 4]; B]; N] = work
+        .a
+        .as_chunks_mut()
+        .0
+        .as_chunks_mut()
+        .0
+        .first_chunk_mut()
+        .expect("N rows of B blocks");
+    let x: &mut [[f64; NC]; N] = mat_mut(&mut work.x);
+    let pow: &mut [[f64; D]; N] = mat_mut(&mut work.pow);
+    let dlv: &mut [f64; N] = arr_mut(&mut work.dl);
+    for i in 0..N {
+        let gp = p.g(dims, sn[i], cs[i]).1;
+        let c = -gp * ld;
+        // the augmented row [A_i | R_i B_i | 0...]
+        let (a, rest) = t[i].as_flattened_mut().split_at_mut(N);
+        for (v, sv) in a.iter_mut().zip(&s[i]) {
+            *v = c * sv;
+        }
+        a[i] += 1.0;
+        let sig = sigma[i];
+        let (xr, pad) = rest.split_at_mut(NC);
+        pad.fill(0.0);
+        xr[0] = res[i];
+        let u = l * sig;
+        let mut um = 1.0;
+        for m in 0..D {
+            let t = um * INV_FACT[m];
+            pow[i][m] = t;
+            xr[1 + m] = -gp * t;
+            um *= u;
+        }
+        xr[1 + D] = -sg * sn[i];
+        xr[2 + D] = sg * cs[i];
+        let dl = p.taylor(D, 0, sig).1 + dld * sw[i];
+        dlv[i] = dl;
+        xr[3 + D] = -gp * dl;
+    }
+    if !solve_blocks::<N, NC, B>(t, x) {
+        return false;
+    }
+    // E_p and E_w
+    out[..ns * NC].fill(0.0);
+    out[..D + 2].copy_from_slice(&ev.end[..D + 2]);
+    let ew: &mut [[f64; N]] = &mut work.ew.as_chunks_mut::<N>().0[..D + 2];
+    // positions: x(1) = x0 + L sum W_i cos(lambda_i), dlambda_i/dw_j = L^d S_d[i, j]
+    // (the sums of out[ns q], out[ns q + 1] in registers, in the same order)
+    let (mut sx, mut sy) = (0.0, 0.0);
+    let (mut ewx, mut ewy) = ([0.0; N], [0.0; N]);
+    let (mut ox, mut oy) = ([0.0; D], [0.0; D]);
+    let (mut olx, mut oly) = (0.0, 0.0);
+    for i in 0..N {
+        let (wsn, wcs) = (weights[i] * sn[i], weights[i] * cs[i]);
+        sx += wcs;
+        sy += wsn;
+        let (ax, ay) = (l * ld * wsn, l * ld * wcs);
+        for ((ex, ey), sv) in ewx.iter_mut().zip(ewy.iter_mut()).zip(&s[i]) {
+            *ex -= ax * sv;
+            *ey += ay * sv;
+        }
+        for ((x, y), t) in ox.iter_mut().zip(oy.iter_mut()).zip(&pow[i]) {
+            *x -= l * wsn * t;
+            *y += l * wcs * t;
+        }
+        olx -= l * wsn * dlv[i];
+        oly += l * wcs * dlv[i];
+    }
+    for m in 0..D {
+        out[ns * (1 + m)] = ox[m];
+        out[ns * (1 + m) + 1] = oy[m];
+    }
+    out[ns * (1 + D + 2)] = olx;
+    out[ns * (1 + D + 2) + 1] = oly;
+    ew[0] = ewx;
+    ew[1] = ewy;
+    out[ns * (1 + D + 2)] += sx;
+    out[ns * (1 + D + 2) + 1] += sy;
+    for k in 0..D {
+        let e: &[f64; N] = arr(&grid.int(D - k)[(N - 1) * N..]);
+        let lk = lp[D - k];
+        let ewv: f64 = e.iter().zip(w).map(|(a, b)| a * b).sum();
+        for (v, ej) in ew[2 + k].iter_mut().zip(e) {
+            *v = lk * ej;
+        }
+        for m in 0..D - k {
+            out[ns * (1 + k + m) + 2 + k] += lp[m] * inv_fact(m);
+        }
+        out[ns * (1 + D + 2) + 2 + k] +=
+            p.taylor(D, k, 1.0).1 + (D - k) as f64 * lp[D - k - 1] * ewv;
+    }
+    // condense: out -= E_w X
+    for (c, row) in ew.iter().enumerate() {
+        let mut acc = [0.0; NC];
+        for (e, xr) in row.iter().zip(x.iter()) {
+            for (a, v) in acc.iter_mut().zip(xr) {
+                *a += e * v;
+            }
+        }
+        for (q, a) in acc.iter().enumerate() {
+            out[ns * q + c] -= a;
+        }
+    }
+    true
 }
 
 /// [`linearise`] for `d = D`, `NC = D + 4` (loops of known length).
@@ -258,8 +559,13 @@ fn linearise_d<const D: usize, const NC: usize>(
     let (n, ns) = (grid.n, dims.state());
     let s = grid.int(D);
     let l = p.l;
-    let ld = l.powi(D as i32);
-    let dld = D as f64 * l.powi(D as i32 - 1);
+    // lp[m] = L^m (the same powi as the generic kernel's, once each)
+    let mut lp = [1.0; MAX_D + 1];
+    for (m, v) in lp.iter_mut().enumerate().take(D + 1) {
+        *v = l.powi(m as i32);
+    }
+    let ld = lp[D];
+    let dld = D as f64 * lp[D - 1];
     let sg = dims.sign();
     // A = I - diag(G') L^d S_d and the right-hand sides [R | B]
     work.a.resize(n * n, 0.0);
@@ -326,16 +632,16 @@ fn linearise_d<const D: usize, const NC: usize>(
     out[ns * (1 + D + 2) + 1] += sy;
     for k in 0..D {
         let e = &grid.int(D - k)[(n - 1) * n..];
-        let lk = l.powi((D - k) as i32);
+        let lk = lp[D - k];
         let ewv: f64 = e.iter().zip(w).map(|(a, b)| a * b).sum();
         for (v, ej) in ew[(2 + k) * n..(3 + k) * n].iter_mut().zip(e) {
             *v = lk * ej;
         }
         for m in 0..D - k {
-            out[ns * (1 + k + m) + 2 + k] += l.powi(m as i32) * inv_fact(m);
+            out[ns * (1 + k + m) + 2 + k] += lp[m] * inv_fact(m);
         }
         out[ns * (1 + D + 2) + 2 + k] +=
-            p.taylor(D, k, 1.0).1 + (D - k) as f64 * l.powi((D - k) as i32 - 1) * ewv;
+            p.taylor(D, k, 1.0).1 + (D - k) as f64 * lp[D - k - 1] * ewv;
     }
     // condense: out -= E_w X
     for (c, row) in ew.chunks_exact(n).enumerate() {
@@ -356,6 +662,92 @@ fn linearise_d<const D: usize, const NC: usize>(
 pub(crate) fn step_w(np: usize, work: &SpanWork, dp: &[f64], dw: &mut [f64]) {
     for (d, xr) in dw.iter_mut().zip(work.x.chunks_exact(1 + np)) {
         *d = -(xr[0] + xr[1..].iter().zip(dp).map(|(a, b)| a * b).sum::<f64>());
+    }
+}
+
+/// A bench hook (not API): one span of order `order` on `nodes` points with parameters like
+/// those of the tests, its collocation values settled (the span as an initial value problem),
+/// to time [`linearise`] and [`eval`] against their generic kernels.
+#[doc(hidden)]
+#[derive(Debug)]
+pub struct SpanBench {
+    dims: Dims,
+    grid: std::rc::Rc<Grid>,
+    p: SpanParams,
+    w: Vec<f64>,
+    ev: Eval,
+    work: SpanWork,
+    out: Box<[f64; MAX_AUG]>,
+}
+
+impl SpanBench {
+    /// The span of order `order <= MAX_ORDER` on `nodes >= 2` points.
+    pub fn new(order: usize, nodes: usize) -> SpanBench {
+        let dims = Dims::new(order.min(crate::MAX_ORDER));
+        let grid = Grid::get(nodes.max(2), dims.d);
+        let mut lam = [0.0; MAX_D];
+        for (k, v) in lam.iter_mut().enumerate().take(dims.d) {
+            *v = 0.4 * (1.3 * k as f64 + 0.2).cos();
+        }
+        let p = SpanParams {
+            lam,
+            f: [0.7, -1.1],
+            l: 1.3,
+        };
+        let n = grid.n;
+        let mut b = SpanBench {
+            dims,
+            grid,
+            p,
+            w: vec![0.0; n],
+            ev: Eval::default(),
+            work: SpanWork::default(),
+            out: Box::new([0.0; MAX_AUG]),
+        };
+        let mut dw = vec![0.0; n];
+        for _ in 0..30 {
+            b.eval(false);
+            if !b.linearise(false) {
+                break;
+            }
+            step_w(dims.params(), &b.work, &[0.0; MAX_PARAMS], &mut dw);
+            for (a, d) in b.w.iter_mut().zip(&dw) {
+                *a += d;
+            }
+        }
+        b.eval(false);
+        b
+    }
+
+    /// [`linearise`] (`specialised`) or [`linearise_generic`] at the settled span; returns
+    /// its `false` for a singular block.
+    pub fn linearise(&mut self, specialised: bool) -> bool {
+        let f = if specialised {
+            linearise
+        } else {
+            linearise_generic
+        };
+        let b = self;
+        f(b.dims, &b.grid, &b.p, &b.w, &b.ev, &mut b.work, &mut b.out)
+    }
+
+    /// [`eval`] (`specialised`) or [`eval_generic`] at the settled span.
+    pub fn eval(&mut self, specialised: bool) {
+        let f = if specialised { eval } else { eval_generic };
+        f(
+            self.dims,
+            &self.grid,
+            &self.p,
+            &self.w,
+            [0.0; 2],
+            &mut self.ev,
+        );
+    }
+
+    /// The condensed end values and sensitivities of the last [`SpanBench::linearise`] (the
+    /// `MAX_AUG` layout), to check that the kernels agree.
+    pub fn condensed(&self) -> &[f64] {
+        &self.out[..]
     }
 }
 
@@ -435,58 +827,126 @@ mod tests {
         }
     }
 
+    /// The numbers of points with kernels of their own (the grids of `min_nodes = 8`).
+    const SPECIALISED: [usize; 4] = [8, 12, 18, 27];
+
     #[test]
     #[allow(clippy::needless_range_loop)]
     fn agrees_with_shooting_and_condenses_to_the_total_derivative() {
-        for n in 0..=2 {
-            let dims = Dims::new(n);
-            let grid = Grid::get(24, dims.d);
-            let p = params(dims.d);
-            let r0 = [0.3, -0.2];
-            let (w, ev) = settle(dims, &grid, &p, r0);
-            let shot = shoot::march(dims, &p, r0, 64, false);
-            for c in 0..dims.d + 2 {
-                assert!(
-                    (ev.end[c] - shot[c]).abs() < 1e-12,
-                    "n {n} c {c}: {} vs {}",
-                    ev.end[c],
-                    shot[c]
-                );
-            }
-            let mut work = SpanWork::default();
-            let mut lin = [0.0; MAX_AUG];
-            assert!(linearise(dims, &grid, &p, &w, &ev, &mut work, &mut lin));
-            let ns = dims.state();
-            for q in 0..dims.params() {
-                let h = 1e-6;
-                let mut pp = p;
-                let mut pm = p;
-                match q {
-                    q if q < dims.d => {
-                        pp.lam[q] += h;
-                        pm.lam[q] -= h;
-                    }
-                    q if q < dims.d + 2 => {
-                        pp.f[q - dims.d] += h;
-                        pm.f[q - dims.d] -= h;
-                    }
-                    _ => {
-                        pp.l += h;
-                        pm.l -= h;
+        // every specialised N, an odd and an even generic one, every order
+        for nodes in [8, 10, 12, 18, 24, 27, 31] {
+            for n in 0..=crate::MAX_ORDER {
+                let dims = Dims::new(n);
+                let grid = Grid::get(nodes, dims.d);
+                let p = params(dims.d);
+                let r0 = [0.3, -0.2];
+                let (w, ev) = settle(dims, &grid, &p, r0);
+                // the collocation error is below 1e-12 from 24 points on (orders <= 2)
+                if nodes >= 24 && n <= 2 {
+                    let shot = shoot::march(dims, &p, r0, 64, false);
+                    for c in 0..dims.d + 2 {
+                        assert!(
+                            (ev.end[c] - shot[c]).abs() < 1e-12,
+                            "N {nodes} n {n} c {c}: {} vs {}",
+                            ev.end[c],
+                            shot[c]
+                        );
                     }
                 }
-                let (ep, em) = (
-                    settle(dims, &grid, &pp, r0).1,
-                    settle(dims, &grid, &pm, r0).1,
-                );
-                for c in 0..dims.d + 2 {
-                    let fd = (ep.end[c] - em.end[c]) / (2.0 * h);
-                    let an = lin[ns * (q + 1) + c];
-                    assert!(
-                        (fd - an).abs() < 1e-7 * (1.0 + an.abs()),
-                        "n {n} q {q} c {c}: fd {fd} vs {an}"
+                let mut work = SpanWork::default();
+                let mut lin = [0.0; MAX_AUG];
+                assert!(linearise(dims, &grid, &p, &w, &ev, &mut work, &mut lin));
+                let ns = dims.state();
+                for q in 0..dims.params() {
+                    let h = 1e-6;
+                    let mut pp = p;
+                    let mut pm = p;
+                    match q {
+                        q if q < dims.d => {
+                            pp.lam[q] += h;
+                            pm.lam[q] -= h;
+                        }
+                        q if q < dims.d + 2 => {
+                            pp.f[q - dims.d] += h;
+                            pm.f[q - dims.d] -= h;
+                        }
+                        _ => {
+                            pp.l += h;
+                            pm.l -= h;
+                        }
+                    }
+                    let (ep, em) = (
+                        settle(dims, &grid, &pp, r0).1,
+                        settle(dims, &grid, &pm, r0).1,
                     );
+                    for c in 0..dims.d + 2 {
+                        let fd = (ep.end[c] - em.end[c]) / (2.0 * h);
+                        let an = lin[ns * (q + 1) + c];
+                        assert!(
+                            (fd - an).abs() < 1e-7 * (1.0 + an.abs()),
+                            "N {nodes} n {n} q {q} c {c}: fd {fd} vs {an}"
+                        );
+                    }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_kernels_for_fixed_n_match_the_generic_ones() {
+        // the same operations in the same order: the same bits (and a different span
+        // evaluated first, so that stale buffers would show)
+        for nodes in SPECIALISED.into_iter().chain([10]) {
+            for n in 0..=crate::MAX_ORDER {
+                let dims = Dims::new(n);
+                let grid = Grid::get(nodes, dims.d);
+                let mut p = params(dims.d);
+                p.f = [1.9, 0.4];
+                p.l = 0.8;
+                let r0 = [0.3, -0.2];
+                let (w, _) = settle(dims, &grid, &p, r0);
+                let w: Vec<f64> = w
+                    .iter()
+                    .enumerate()
+                    .map(|(i, v)| v + 0.01 * i as f64)
+                    .collect();
+                let (mut ef, mut eg) = (Eval::default(), Eval::default());
+                eval(dims, &grid, &params(dims.d), &w, r0, &mut ef);
+                eval(dims, &grid, &p, &w, r0, &mut ef);
+                eval_generic(dims, &grid, &p, &w, r0, &mut eg);
+                for (a, b) in [
+                    (&ef.lam, &eg.lam),
+                    (&ef.sn, &eg.sn),
+                    (&ef.cs, &eg.cs),
+                    (&ef.sw, &eg.sw),
+                    (&ef.res, &eg.res),
+                ] {
+                    assert_eq!(a, b, "N {nodes} n {n}");
+                }
+                assert_eq!(ef.end, eg.end, "N {nodes} n {n}");
+                assert!(ef.res.iter().any(|r| r.abs() > 1e-6), "an unsettled span");
+                let (mut wf, mut wg) = (SpanWork::default(), SpanWork::default());
+                let (mut of, mut og) = ([0.0; MAX_AUG], [0.0; MAX_AUG]);
+                assert!(linearise(
+                    dims,
+                    &grid,
+                    &params(dims.d),
+                    &w,
+                    &ef,
+                    &mut wf,
+                    &mut of
+                ));
+                assert!(linearise(dims, &grid, &p, &w, &ef, &mut wf, &mut of));
+                assert!(linearise_generic(
+                    dims, &grid, &p, &w, &eg, &mut wg, &mut og
+                ));
+                assert_eq!(of, og, "N {nodes} n {n}");
+                assert_eq!(wf.x, wg.x, "N {nodes} n {n}");
+                let dp: Vec<f64> = (0..dims.params()).map(|q| 0.1 * q as f64 - 0.3).collect();
+                let (mut df, mut dg) = (vec![0.0; nodes], vec![0.0; nodes]);
+                step_w(dims.params(), &wf, &dp, &mut df);
+                step_w(dims.params(), &wg, &dp, &mut dg);
+                assert_eq!(df, dg, "N {nodes} n {n}");
             }
         }
     }
