@@ -138,18 +138,16 @@ pub(crate) fn solve_blocks<const N: usize, const R: usize, const B: usize>(
         }
         let inv = 1.0 / t[k].as_flattened()[k];
         let (top, bottom) = t.split_at_mut(k + 1);
-        let first = (k + 1) / 4;
-        let prow = &top[k][first..];
-        for row in bottom.iter_mut() {
-            let l = row.as_flattened()[k] * inv;
-            if l == 0.0 {
-                continue;
-            }
-            let l = f64x4::new([l; 4]);
-            for (v, pv) in row[first..].iter_mut().zip(prow) {
-                *v = (f64x4::new(*v) - l * f64x4::new(*pv)).to_array();
-            }
+        // from the block of column k + 1, a constant in each arm (loops of known length)
+        macro_rules! from_block {
+            ($($f:literal)*) => {
+                match (k + 1) / 4 {
+                    $($f => eliminate::<$f, B>(k, inv, &top[k], bottom),)*
+                    _ => unreachable!("N <= 44"),
+                }
+            };
         }
+        from_block!(0 1 2 3 4 5 6 7 8 9 10);
     }
     for (xr, row) in x.iter_mut().zip(t.iter()) {
         *xr = *row.as_flattened()[N..].first_chunk().expect("4 B >= N + R");
@@ -170,6 +168,48 @@ pub(crate) fn solve_blocks<const N: usize, const R: usize, const B: usize>(
         top[k] = bk;
     }
     true
+}
+
+/// The row updates of elimination step `k`: `t_r -= (t_rk / t_kk) t_k` for the rows `t_r` of
+/// `bottom` (below `k`), on the blocks `F..B`, two rows at a time (each pivot block loaded
+/// once for both). A row whose multiplier is zero is left as it is.
+#[inline(always)]
+fn eliminate<const F: usize, const B: usize>(
+    k: usize,
+    inv: f64,
+    prow: &[[f64; 4]; B],
+    bottom: &mut [[[f64; 4]; B]],
+) {
+    let (pairs, rest) = bottom.as_chunks_mut::<2>();
+    for [r0, r1] in pairs {
+        let (l0, l1) = (r0.as_flattened()[k] * inv, r1.as_flattened()[k] * inv);
+        if l0 == 0.0 || l1 == 0.0 {
+            for (row, l) in [(r0, l0), (r1, l1)] {
+                if l != 0.0 {
+                    let l = f64x4::new([l; 4]);
+                    for b in F..B {
+                        row[b] = (f64x4::new(row[b]) - l * f64x4::new(prow[b])).to_array();
+                    }
+                }
+            }
+            continue;
+        }
+        let (l0, l1) = (f64x4::new([l0; 4]), f64x4::new([l1; 4]));
+        for b in F..B {
+            let pv = f64x4::new(prow[b]);
+            r0[b] = (f64x4::new(r0[b]) - l0 * pv).to_array();
+            r1[b] = (f64x4::new(r1[b]) - l1 * pv).to_array();
+        }
+    }
+    for row in rest {
+        let l = row.as_flattened()[k] * inv;
+        if l != 0.0 {
+            let l = f64x4::new([l; 4]);
+            for b in F..B {
+                row[b] = (f64x4::new(row[b]) - l * f64x4::new(prow[b])).to_array();
+            }
+        }
+    }
 }
 
 #[cfg(test)]
