@@ -18,6 +18,12 @@
 //! `dw = -A^(-1) (R + B dp)`, `B = dR/dp`, so the end values `E(w, p)` enter the pin
 //! conditions as the condensed `E - E_w A^(-1) R + (E_p - E_w A^(-1) B) dp` ([`linearise`]),
 //! exactly the Newton step of the full system.
+//!
+//! Kernels: [`eval`] and [`linearise`] dispatch on `d` and, for the grids the solver visits
+//! (`min_nodes = 8` growing by half: `N = 8, 12, 18, 27`), on `N`, to code on fixed-size arrays
+//! (known loop lengths, no bounds checks, the row updates of the elimination in SSE2 blocks);
+//! other `N` take the generic kernels (`eval_generic`, `linearise_generic`). Both do the same
+//! floating-point operations in the same order, so they agree bit for bit (tested).
 
 use super::colloc::Grid;
 use super::dense::{dense_solve, solve_blocks};
@@ -405,7 +411,8 @@ pub(crate) fn linearise_generic(
 }
 
 /// [`linearise_d`] for `N` points: the same operations in the same order (the same results
-/// bit for bit) on fixed-size arrays, with [`dense_solve_fixed`].
+/// bit for bit) on fixed-size arrays, `A` and `[R | B]` side by side in the augmented rows of
+/// [`solve_blocks`] (`B` blocks of 4 a row).
 fn linearise_nd<const D: usize, const NC: usize, const N: usize, const B: usize>(
     dims: Dims,
     grid: &Grid,
@@ -667,7 +674,7 @@ pub(crate) fn step_w(np: usize, work: &SpanWork, dp: &[f64], dw: &mut [f64]) {
 
 /// A bench hook (not API): one span of order `order` on `nodes` points with parameters like
 /// those of the tests, its collocation values settled (the span as an initial value problem),
-/// to time [`linearise`] and [`eval`] against their generic kernels.
+/// to time `span::linearise` and `span::eval` against their generic kernels.
 #[doc(hidden)]
 #[derive(Debug)]
 pub struct SpanBench {
@@ -719,7 +726,7 @@ impl SpanBench {
         b
     }
 
-    /// [`linearise`] (`specialised`) or [`linearise_generic`] at the settled span; returns
+    /// `span::linearise` (`specialised`) or `linearise_generic` at the settled span; returns
     /// its `false` for a singular block.
     pub fn linearise(&mut self, specialised: bool) -> bool {
         let f = if specialised {
@@ -731,7 +738,7 @@ impl SpanBench {
         f(b.dims, &b.grid, &b.p, &b.w, &b.ev, &mut b.work, &mut b.out)
     }
 
-    /// [`eval`] (`specialised`) or [`eval_generic`] at the settled span.
+    /// `span::eval` (`specialised`) or `eval_generic` at the settled span.
     pub fn eval(&mut self, specialised: bool) {
         let f = if specialised { eval } else { eval_generic };
         f(
