@@ -20,7 +20,7 @@
 //! exactly the Newton step of the full system.
 //!
 //! Kernels: [`eval`] and [`linearise`] dispatch on `d` and, for the grids the solver visits
-//! (`min_nodes = 8` growing by half: `N = 8, 12, 18, 27`), on `N`, to code on fixed-size arrays
+//! (`min_nodes = 8` growing by half: `N = 8, 12, 18, 27`; `eval` up to 18), on `N`, to code on fixed-size arrays
 //! (known loop lengths, no bounds checks, the row updates of the elimination in SSE2 blocks);
 //! other `N` take the generic kernels (`eval_generic`, `linearise_generic`). Both do the same
 //! floating-point operations in the same order, so they agree bit for bit (tested).
@@ -192,8 +192,9 @@ pub(crate) fn eval_generic(
     }
 }
 
-/// The grids of the solver (`min_nodes = 8` growing by half: `N = 8, 12, 18, 27`) get kernels
-/// for fixed `N`; other `N` take the generic one.
+/// The first grids of the solver (`min_nodes = 8` growing by half: `N = 8, 12, 18`) get
+/// kernels for fixed `N`; other `N` take the generic one (at `N = 27` the fixed kernel's `N`
+/// row sums no longer fit the registers: measured no faster).
 fn eval_n<const D: usize>(
     dims: Dims,
     grid: &Grid,
@@ -206,7 +207,6 @@ fn eval_n<const D: usize>(
         8 => eval_nd::<D, 8>(dims, grid, p, w, r0, ev),
         12 => eval_nd::<D, 12>(dims, grid, p, w, r0, ev),
         18 => eval_nd::<D, 18>(dims, grid, p, w, r0, ev),
-        27 => eval_nd::<D, 27>(dims, grid, p, w, r0, ev),
         _ => eval_d::<D>(dims, grid, p, w, r0, ev),
     }
 }
