@@ -59,22 +59,31 @@ pub fn integrate_sigma(a: &[f64]) -> Vec<f64> {
     b
 }
 
-/// `scale` times the coefficients of `integral_{-1}^t f` into `b` (`b.len() == a.len() + 1`).
+/// `scale` times the coefficients of `integral_{-1}^t f` into `b` (`b.len() == a.len() + 1`):
+/// `b_k = scale (a_(k-1) - a_(k+1)) / (2k)` (`2 a_0` for `k = 1`, `a_k = 0` past the end) and
+/// `b_0` such that `g(-1) = sum_k (-1)^k b_k = 0`.
 pub fn integrate_into(a: &[f64], scale: f64, b: &mut [f64]) {
     let n = a.len();
     debug_assert_eq!(b.len(), n + 1);
-    let get = |k: usize| if k < n { a[k] } else { 0.0 };
-    for (k, bk) in b.iter_mut().enumerate().skip(1) {
-        let prev = if k == 1 { 2.0 * get(0) } else { get(k - 1) };
-        *bk = scale * (prev - get(k + 1)) / (2.0 * k as f64);
+    let b = &mut b[..n + 1];
+    // the alternating sum in order from -0.0, as `Iterator::sum` adds
+    let mut sum = -0.0;
+    let mut put = |k: usize, prev: f64, next: f64| {
+        let v = scale * (prev - next) / (2.0 * k as f64);
+        b[k] = v;
+        sum += if k.is_multiple_of(2) { v } else { -v };
+    };
+    if n > 0 {
+        put(1, 2.0 * a[0], if n > 2 { a[2] } else { 0.0 });
     }
-    // g(-1) = 0, with T_k(-1) = (-1)^k
-    b[0] = -b
-        .iter()
-        .enumerate()
-        .skip(1)
-        .map(|(k, v)| if k % 2 == 0 { *v } else { -*v })
-        .sum::<f64>();
+    // 2 <= k <= n - 2: both neighbours inside
+    for (i, w) in a.windows(3).enumerate().skip(1) {
+        put(i + 1, w[0], w[2]);
+    }
+    for k in (n.saturating_sub(1)).max(2)..=n {
+        put(k, a[k - 1], 0.0);
+    }
+    b[0] = -sum;
 }
 
 /// Coefficients of the derivative `f'(t)`, one shorter than `a` (at least one).
@@ -108,15 +117,14 @@ pub fn eval(a: &[f64], t: f64) -> f64 {
 /// odd `m`.
 pub fn square_integral(a: &[f64]) -> f64 {
     // integral T_m for m < 2 len
-    let int: Vec<f64> = (0..2 * a.len().max(1))
-        .map(|m| {
-            if m.is_multiple_of(2) {
-                2.0 / (1.0 - (m * m) as f64)
-            } else {
-                0.0
-            }
-        })
-        .collect();
+    let m = 2 * a.len().max(1);
+    let long: Vec<f64>;
+    let int: &[f64] = if m <= INT_T.len() {
+        &INT_T[..m]
+    } else {
+        long = (0..m).map(int_t).collect();
+        &long
+    };
     let mut total = 0.0;
     for (j, aj) in a.iter().enumerate() {
         // the diagonal once, the pairs k < j twice
@@ -129,14 +137,52 @@ pub fn square_integral(a: &[f64]) -> f64 {
     total
 }
 
+/// `integral_{-1}^1 T_m dt`: `2 / (1 - m^2)` for even `m`, `0` for odd `m`.
+const fn int_t(m: usize) -> f64 {
+    if m.is_multiple_of(2) {
+        2.0 / (1.0 - (m * m) as f64)
+    } else {
+        0.0
+    }
+}
+
+/// [`int_t`] for `m < 256`, computed once.
+const INT_T: [f64; 256] = {
+    let mut t = [0.0; 256];
+    let mut m = 0;
+    while m < t.len() {
+        t[m] = int_t(m);
+        m += 1;
+    }
+    t
+};
+
 /// The series of `p(sigma) = sum_m c[m] sigma^m` in `t = 2 sigma - 1` (`sigma = (1 + t) / 2`),
 /// by Horner's rule with `t T_k = (T_(k+1) + T_|k-1|) / 2`.
 pub fn from_monomials_in_sigma(c: &[f64]) -> Vec<f64> {
     let mut s = vec![0.0; c.len().max(1)];
+    from_monomials_in_sigma_into(c, &mut s);
+    s
+}
+
+/// [`from_monomials_in_sigma`] into `s` (`s.len() == c.len().max(1)`), without allocating
+/// for up to 32 monomials.
+pub fn from_monomials_in_sigma_into(c: &[f64], s: &mut [f64]) {
+    debug_assert_eq!(s.len(), c.len().max(1));
+    s.fill(0.0);
+    let mut stack = [0.0; 33];
+    let mut heap = Vec::new();
+    let ts_all: &mut [f64] = if c.len() < stack.len() {
+        &mut stack[..]
+    } else {
+        heap.resize(c.len() + 1, 0.0);
+        &mut heap[..]
+    };
     for (deg, &cm) in c.iter().enumerate().rev() {
         // s <- s (1 + t) / 2 + cm, s of degree c.len() - 1 - deg
         let len = c.len() - 1 - deg;
-        let mut ts = vec![0.0; len + 1];
+        let ts = &mut ts_all[..len + 1];
+        ts.fill(0.0);
         for (k, &v) in s[..len].iter().enumerate() {
             if k == 0 {
                 ts[1] += v;
@@ -150,7 +196,6 @@ pub fn from_monomials_in_sigma(c: &[f64]) -> Vec<f64> {
         }
         s[0] += cm;
     }
-    s
 }
 
 /// Clenshaw-Curtis weights for the `n` Lobatto points on `[-1, 1]`: `sum w_j f(t_j)` integrates
@@ -182,6 +227,98 @@ pub fn tail(a: &[f64], k: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The straightforward forms of [`integrate_into`], [`square_integral`] and
+    /// [`from_monomials_in_sigma`] (as first written): the faster ones must give the same bits.
+    mod reference {
+        pub fn integrate_into(a: &[f64], scale: f64, b: &mut [f64]) {
+            let n = a.len();
+            let get = |k: usize| if k < n { a[k] } else { 0.0 };
+            for (k, bk) in b.iter_mut().enumerate().skip(1) {
+                let prev = if k == 1 { 2.0 * get(0) } else { get(k - 1) };
+                *bk = scale * (prev - get(k + 1)) / (2.0 * k as f64);
+            }
+            b[0] = -b
+                .iter()
+                .enumerate()
+                .skip(1)
+                .map(|(k, v)| if k % 2 == 0 { *v } else { -*v })
+                .sum::<f64>();
+        }
+
+        pub fn square_integral(a: &[f64]) -> f64 {
+            let int: Vec<f64> = (0..2 * a.len().max(1))
+                .map(|m| {
+                    if m.is_multiple_of(2) {
+                        2.0 / (1.0 - (m * m) as f64)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let mut total = 0.0;
+            for (j, aj) in a.iter().enumerate() {
+                let mut row = 0.5 * aj * (int[2 * j] + int[0]);
+                for (k, ak) in a[..j].iter().enumerate() {
+                    row += ak * (int[j + k] + int[j - k]);
+                }
+                total += aj * row;
+            }
+            total
+        }
+
+        pub fn from_monomials_in_sigma(c: &[f64]) -> Vec<f64> {
+            let mut s = vec![0.0; c.len().max(1)];
+            for (deg, &cm) in c.iter().enumerate().rev() {
+                let len = c.len() - 1 - deg;
+                let mut ts = vec![0.0; len + 1];
+                for (k, &v) in s[..len].iter().enumerate() {
+                    if k == 0 {
+                        ts[1] += v;
+                    } else {
+                        ts[k + 1] += 0.5 * v;
+                        ts[k - 1] += 0.5 * v;
+                    }
+                }
+                for (k, t) in ts.iter().enumerate() {
+                    s[k] = 0.5 * (if k < len { s[k] } else { 0.0 } + t);
+                }
+                s[0] += cm;
+            }
+            s
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn fast_forms_give_the_same_bits(
+            a in proptest::collection::vec(-1e3f64..1e3, 0..140),
+            zeros in proptest::collection::vec(0usize..3, 140),
+            scale in -2.0f64..2.0,
+        ) {
+            // with signed zeros among the values (their signs must come out the same too)
+            let a: Vec<f64> = a
+                .iter()
+                .zip(&zeros)
+                .map(|(v, z)| match z { 0 => 0.0, 1 => -0.0, _ => *v })
+                .collect();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let mut fast = vec![7.0; a.len() + 1];
+            let mut slow = vec![7.0; a.len() + 1];
+            integrate_into(&a, scale, &mut fast);
+            reference::integrate_into(&a, scale, &mut slow);
+            proptest::prop_assert_eq!(bits(&fast), bits(&slow));
+            proptest::prop_assert_eq!(
+                square_integral(&a).to_bits(),
+                reference::square_integral(&a).to_bits()
+            );
+            let c = &a[..a.len().min(40)];
+            proptest::prop_assert_eq!(
+                bits(&from_monomials_in_sigma(c)),
+                bits(&reference::from_monomials_in_sigma(c))
+            );
+        }
+    }
 
     fn interp(f: impl Fn(f64) -> f64, n: usize) -> Vec<f64> {
         let t = lobatto(n);

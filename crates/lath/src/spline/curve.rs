@@ -21,7 +21,7 @@ pub(crate) struct Piece {
 
 impl Piece {
     /// The piece of a span from its parameters, collocation values `w` and the tangent
-    /// `(cos, sin) lambda` at the grid's points.
+    /// `(cos, sin) lambda` at the grid's points; `coeffs` is scratch of `3 N` values.
     #[allow(clippy::too_many_arguments)]
     fn new(
         dims: Dims,
@@ -32,28 +32,30 @@ impl Piece {
         sn: &[f64],
         r0: [f64; 2],
         s0: f64,
+        coeffs: &mut [f64],
     ) -> Piece {
         let n = grid.n;
         let d = dims.d;
         // d series of lengths n + 1 ..= n + d, then two of length n + 1
         let total = d * n + d * (d + 1) / 2 + 2 * (n + 1);
         let mut series = vec![0.0; total];
-        let mut coeffs = vec![0.0; n];
-        grid.coeffs(w, &mut coeffs);
+        let (cw, rest) = coeffs[..3 * n].split_at_mut(n);
+        let (cc, csn) = rest.split_at_mut(n);
+        grid.coeffs(w, cw);
+        coeffs2(&grid.to_coeffs, [cs, sn], [cc, csn]);
         let mut at = 0;
         for j in 1..=d {
             let (done, rest) = series.split_at_mut(at);
             let from = if j == 1 {
-                &coeffs[..]
+                &cw[..]
             } else {
                 &done[at - (n + j - 1)..]
             };
             cheb::integrate_into(from, 0.5, &mut rest[..n + j]);
             at += n + j;
         }
-        for v in [cs, sn] {
-            grid.coeffs(v, &mut coeffs);
-            cheb::integrate_into(&coeffs, 0.5, &mut series[at..at + n + 1]);
+        for c in [&cc[..], &csn[..]] {
+            cheb::integrate_into(c, 0.5, &mut series[at..at + n + 1]);
             at += n + 1;
         }
         Piece {
@@ -110,22 +112,50 @@ impl Piece {
     pub fn energy(&self, dims: Dims) -> f64 {
         let (d, k) = (dims.d, dims.n + 1);
         let l = self.params.l;
-        let mut series: Vec<f64> = self
-            .int(d - k)
-            .iter()
-            .map(|v| l.powi((d - k) as i32) * v)
-            .collect();
-        let monomials: Vec<f64> = (0..d - k)
-            .map(|m| self.params.lam[k + m] * l.powi(m as i32) * super::span::inv_fact(m))
-            .collect();
-        for (a, b) in series
-            .iter_mut()
-            .zip(cheb::from_monomials_in_sigma(&monomials))
-        {
+        let scale = l.powi((d - k) as i32);
+        let int = self.int(d - k);
+        let mut stack = [0.0; 96];
+        let mut heap = Vec::new();
+        let series: &mut [f64] = if int.len() <= stack.len() {
+            &mut stack[..int.len()]
+        } else {
+            heap.resize(int.len(), 0.0);
+            &mut heap[..]
+        };
+        for (a, v) in series.iter_mut().zip(int) {
+            *a = scale * v;
+        }
+        // the Taylor part: d - k <= 2 MAX_ORDER + 1 monomials
+        let mut monomials = [0.0; 2 * crate::MAX_ORDER + 2];
+        let monomials = &mut monomials[..d - k];
+        for (m, c) in monomials.iter_mut().enumerate() {
+            *c = self.params.lam[k + m] * l.powi(m as i32) * super::span::inv_fact(m);
+        }
+        let mut taylor = [0.0; 2 * crate::MAX_ORDER + 2];
+        let taylor = &mut taylor[..monomials.len().max(1)];
+        cheb::from_monomials_in_sigma_into(monomials, taylor);
+        for (a, b) in series.iter_mut().zip(taylor.iter()) {
             *a += b;
         }
         // integral over sigma in [0, 1] is half the one over t
-        0.25 * cheb::square_integral(&series) * l
+        0.25 * cheb::square_integral(series) * l
+    }
+}
+
+/// `out[c] = M v[c]` for two vectors at once (`M` row-major, `out[c].len()` rows of
+/// `v[c].len()` columns), as [`Grid::coeffs`] does each: every row read once, each sum formed
+/// in order from `-0.0` as `Iterator::sum` does, so the values are the same bits.
+fn coeffs2(m: &[f64], v: [&[f64]; 2], out: [&mut [f64]; 2]) {
+    let n = v[0].len();
+    let [o0, o1] = out;
+    for (i, row) in m.chunks_exact(n).take(o0.len()).enumerate() {
+        let (mut a, mut b) = (-0.0, -0.0);
+        for ((&x, &p), &q) in row.iter().zip(v[0]).zip(v[1]) {
+            a += x * p;
+            b += x * q;
+        }
+        o0[i] = a;
+        o1[i] = b;
     }
 }
 
@@ -165,13 +195,15 @@ impl SplineCurve {
     ) -> SplineCurve {
         let n = grid.n;
         let mut s0 = 0.0;
+        let mut coeffs = vec![0.0; 3 * n];
         let pieces = spans
             .iter()
             .zip(starts)
             .zip(tangents)
             .enumerate()
             .map(|(j, ((p, r0), (cs, sn)))| {
-                let piece = Piece::new(dims, grid, *p, &w[j * n..(j + 1) * n], cs, sn, *r0, s0);
+                let w = &w[j * n..(j + 1) * n];
+                let piece = Piece::new(dims, grid, *p, w, cs, sn, *r0, s0, &mut coeffs);
                 s0 += p.l * scale;
                 piece
             })
