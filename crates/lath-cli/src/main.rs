@@ -462,10 +462,13 @@ struct Export {
     accuracy: Option<f64>,
 }
 
-/// One line of a batch: the compact JSON result and, with an export, the curve rendered in
-/// its format; or the error message.
-fn batch_line(line: &str, export: Option<&Export>) -> Result<(String, Option<String>), String> {
-    let compute = || -> Result<(String, Option<String>), String> {
+/// The result of one line of a batch (see [`batch_line`]).
+type LineResult = Result<(Vec<u8>, Option<String>), String>;
+
+/// One line of a batch: the compact JSON result (without its newline) and, with an export, the
+/// curve rendered in its format; or the error message.
+fn batch_line(line: &str, export: Option<&Export>) -> LineResult {
+    let compute = || -> LineResult {
         let failed = |method: Method, e: lath::Error| match e {
             lath::Error::Input { key, reason } => format!("{key}: {reason}"),
             other => format!("{} failed: {other}", method.name()),
@@ -491,7 +494,10 @@ fn batch_line(line: &str, export: Option<&Export>) -> Result<(String, Option<Str
                     let file = sampling(input.samples).map(|(x, sampling)| {
                         lath_io::space_pins::render(&sol, &sampling, x.format, x.comb)
                     });
-                    return Ok((output.to_json_line(), file.map(rendered).transpose()?));
+                    return Ok((
+                        json_line(|b| output.write_json_line(b)),
+                        file.map(rendered).transpose()?,
+                    ));
                 }
                 AnyPins::Plane(input) => {
                     let sol = lath::spline::solve(&input.problem, &input.params())
@@ -503,7 +509,10 @@ fn batch_line(line: &str, export: Option<&Export>) -> Result<(String, Option<Str
                     let file = sampling(input.samples).map(|(x, sampling)| {
                         lath_io::pins::render(&sol, &sampling, x.format, x.comb)
                     });
-                    return Ok((output.to_json_line(), file.map(rendered).transpose()?));
+                    return Ok((
+                        json_line(|b| output.write_json_line(b)),
+                        file.map(rendered).transpose()?,
+                    ));
                 }
             }
         }
@@ -517,7 +526,11 @@ fn batch_line(line: &str, export: Option<&Export>) -> Result<(String, Option<Str
                 let file = sampling(i.samples).map(|(x, sampling)| {
                     lath_io::render_sampled(&sol, Method::Solve, &sampling, x.format, x.comb)
                 });
-                (output.to_json_line(), output.is_finite(), file)
+                (
+                    json_line(|b| output.write_json_line(b)),
+                    output.is_finite(),
+                    file,
+                )
             }
             ProblemInput::March(i) => {
                 let sol =
@@ -526,7 +539,11 @@ fn batch_line(line: &str, export: Option<&Export>) -> Result<(String, Option<Str
                 let file = sampling(i.samples).map(|(x, sampling)| {
                     lath_io::render_sampled(&sol, Method::March, &sampling, x.format, x.comb)
                 });
-                (output.to_json_line(), output.is_finite(), file)
+                (
+                    json_line(|b| output.write_json_line(b)),
+                    output.is_finite(),
+                    file,
+                )
             }
             ProblemInput::SpaceSolve(i) => {
                 if i.method == SpaceMethod::Spectral {
@@ -542,14 +559,22 @@ fn batch_line(line: &str, export: Option<&Export>) -> Result<(String, Option<Str
                             x.comb,
                         )
                     });
-                    (output.to_json_line(), output.is_finite(), file)
+                    (
+                        json_line(|b| output.write_json_line(b)),
+                        output.is_finite(),
+                        file,
+                    )
                 } else {
                     let sol = solve_space(&i).map_err(|e| failed(Method::Fem, e))?;
                     let output = SpaceOutput::from_fem(&sol, &i.problem, i.samples);
                     let file = sampling(i.samples).map(|(x, sampling)| {
                         lath_io::render_fem_sampled(&sol, &i.problem, &sampling, x.format, x.comb)
                     });
-                    (output.to_json_line(), output.is_finite(), file)
+                    (
+                        json_line(|b| output.write_json_line(b)),
+                        output.is_finite(),
+                        file,
+                    )
                 }
             }
             ProblemInput::SpaceMarch(i) => {
@@ -559,7 +584,11 @@ fn batch_line(line: &str, export: Option<&Export>) -> Result<(String, Option<Str
                 let file = sampling(i.samples).map(|(x, sampling)| {
                     lath_io::render_space_sampled(&sol, Method::March, &sampling, x.format, x.comb)
                 });
-                (output.to_json_line(), output.is_finite(), file)
+                (
+                    json_line(|b| output.write_json_line(b)),
+                    output.is_finite(),
+                    file,
+                )
             }
         };
         if !finite {
@@ -623,38 +652,43 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         .collect();
     // A progress bar on standard error when it is a terminal; nothing otherwise.
     let progress = progress_bar(lines.len());
-    let results: Vec<Result<(String, Option<String>), String>> = lines
-        .par_iter()
-        .map(|(_, l)| {
-            let r = batch_line(l, export.as_ref());
-            progress.inc(1);
-            r
-        })
-        .collect();
-    progress.finish_and_clear();
-    let mut out = String::new();
+    let mut sink = Sink::open(args.output.as_deref(), args.out_dir.is_some());
     let mut failed = 0;
-    for ((n, _), r) in lines.iter().zip(results) {
-        match r {
-            Ok((json, curve)) => {
-                out.push_str(&json);
-                if let (Some(dir), Some(x), Some(curve)) = (&args.out_dir, &export, curve) {
-                    let path = dir.join(format!("line-{n}.{}", extension(x.format)));
-                    lath_io::write_atomic(&path, curve.as_bytes())
-                        .map_err(|e| anyhow::anyhow!("cannot write: {e}"))?;
+    // The lines in chunks, each solved in parallel and written in order before the next, so
+    // that the results stream out (no batch-sized buffers) with the order of the input.
+    let chunk = BATCH_CHUNK * rayon::current_num_threads();
+    for part in lines.chunks(chunk) {
+        let results: Vec<LineResult> = part
+            .par_iter()
+            .map(|(_, l)| {
+                let r = batch_line(l, export.as_ref());
+                progress.inc(1);
+                r
+            })
+            .collect();
+        for ((n, _), r) in part.iter().zip(results) {
+            match r {
+                Ok((mut json, curve)) => {
+                    json.push(b'\n');
+                    sink.write(&json);
+                    if let (Some(dir), Some(x), Some(curve)) = (&args.out_dir, &export, curve) {
+                        let path = dir.join(format!("line-{n}.{}", extension(x.format)));
+                        lath_io::write_atomic(&path, curve.as_bytes())
+                            .map_err(|e| anyhow::anyhow!("cannot write: {e}"))?;
+                    }
+                }
+                Err(e) => {
+                    failed += 1;
+                    // `line` first, as documented (serde_json's maps would sort the keys).
+                    let error =
+                        serde_json::to_string(&one_line(&e)).expect("a string always serialises");
+                    sink.write(format!("{{\"line\":{n},\"error\":{error}}}\n").as_bytes());
                 }
             }
-            Err(e) => {
-                failed += 1;
-                // `line` first, as documented (serde_json's maps would sort the keys).
-                let error =
-                    serde_json::to_string(&one_line(&e)).expect("a string always serialises");
-                out.push_str(&format!("{{\"line\":{n},\"error\":{error}}}"));
-            }
         }
-        out.push('\n');
     }
-    emit(args.output.as_deref(), out.as_bytes())?;
+    progress.finish_and_clear();
+    sink.finish()?;
     if failed > 0 {
         eprintln!(
             "lath: {}: {failed} of {} problems failed",
@@ -664,6 +698,87 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         Ok(ExitCode::from(1))
     } else {
         Ok(ExitCode::SUCCESS)
+    }
+}
+
+/// Lines of a batch per chunk and thread: enough to keep the threads busy between the writes.
+const BATCH_CHUNK: usize = 64;
+
+/// The compact JSON of a result, written by `write`.
+fn json_line(write: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
+    let mut out = Vec::new();
+    write(&mut out);
+    out
+}
+
+/// Where the JSON lines of a batch go, in order, as they are computed. A failure to write is
+/// kept and reported by [`Sink::finish`], after every line is done (as when the lines were
+/// written all at once at the end): the curve files of `--out-dir` are written all the same,
+/// and the output file is left as it was.
+enum Sink {
+    /// `-o FILE`: a temporary file beside it, renamed over it by `finish`.
+    File(lath_io::AtomicFile),
+    /// Standard output, streamed.
+    Stdout(std::io::BufWriter<std::io::StdoutLock<'static>>),
+    /// Standard output with `--out-dir`: held until every curve file is written, so that a
+    /// failed one leaves nothing printed.
+    Held(Vec<u8>),
+    /// A write failed: the lines go nowhere and `finish` reports the error.
+    Failed(anyhow::Error),
+}
+
+impl Sink {
+    fn open(out: Option<&Path>, hold: bool) -> Sink {
+        match out.filter(|p| p.as_os_str() != "-") {
+            Some(path) => match lath_io::AtomicFile::create(path) {
+                Ok(file) => Sink::File(file),
+                Err(e) => Sink::Failed(anyhow::anyhow!("cannot write: {e}")),
+            },
+            None if hold => Sink::Held(Vec::new()),
+            None => Sink::Stdout(std::io::BufWriter::with_capacity(
+                1 << 16,
+                std::io::stdout().lock(),
+            )),
+        }
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        use std::io::Write;
+        let result = match self {
+            Sink::File(file) => file.write_all(bytes),
+            Sink::Stdout(out) => out.write_all(bytes).map_err(|e| lath_io::Error::Io {
+                path: "-".into(),
+                source: e,
+            }),
+            Sink::Held(held) => {
+                held.extend_from_slice(bytes);
+                Ok(())
+            }
+            Sink::Failed(_) => Ok(()),
+        };
+        if let Err(e) = result {
+            *self = Sink::Failed(anyhow::anyhow!("cannot write: {e}"));
+        }
+    }
+
+    fn finish(self) -> anyhow::Result<()> {
+        use std::io::Write;
+        match self {
+            Sink::File(file) => file
+                .commit()
+                .map_err(|e| anyhow::anyhow!("cannot write: {e}")),
+            Sink::Stdout(mut out) => out.flush().map_err(|e| {
+                anyhow::anyhow!(
+                    "cannot write: {}",
+                    lath_io::Error::Io {
+                        path: "-".into(),
+                        source: e
+                    }
+                )
+            }),
+            Sink::Held(held) => emit(None, &held),
+            Sink::Failed(e) => Err(e),
+        }
     }
 }
 

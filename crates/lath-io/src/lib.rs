@@ -26,7 +26,7 @@
 //!   data struct with its caption and a [`plot::Figure`] (`lath figures`; [`figures::build`],
 //!   [`figures::all`]).
 //! - [`mod@write`]: choosing a format ([`OutputFormat`], [`render`]) and atomic file writes
-//!   ([`write_atomic`]).
+//!   ([`write_atomic`], in parts: [`AtomicFile`]).
 //!
 //! ```
 //! use lath_io::{parse_solve, parse_space_march, InputFormat};
@@ -59,6 +59,7 @@ mod error;
 pub mod figures;
 pub mod output;
 pub mod pins;
+mod pins_json;
 pub mod pins_output;
 pub mod plot;
 pub mod problem;
@@ -87,7 +88,7 @@ pub use svg::{
 };
 pub use write::{
     render, render_fem, render_fem_sampled, render_sampled, render_space, render_space_sampled,
-    write_atomic, write_stdout, OutputFormat,
+    write_atomic, write_stdout, AtomicFile, OutputFormat,
 };
 
 #[cfg(test)]

@@ -97,6 +97,22 @@ pub struct Output {
     pub span_forces: Option<Vec<[f64; 2]>>,
 }
 
+/// What a plane result says besides its curve and samples: the parts of a [`Solution`].
+pub(crate) struct Header<'a> {
+    pub stiffness: f64,
+    pub energy_kind: lath::Energy,
+    pub force: [f64; 2],
+    pub energy: f64,
+    pub report: &'a lath::Report,
+}
+
+/// About the length of a compact JSON result with this many numbers in its series and these
+/// notes, so that its buffer is allocated once: 24 bytes a number (the longest shortest
+/// round-trip form and a comma) and a kilobyte for the keys and scalars.
+fn json_size_hint(numbers: usize, notes: &[String]) -> usize {
+    1024 + 24 * numbers + notes.iter().map(|n| n.len() + 8).sum::<usize>()
+}
+
 fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
@@ -120,11 +136,44 @@ impl Output {
         method: Method,
         states: &[PlaneState],
     ) -> Self {
-        let r = &solution.report;
-        Output {
-            length: solution.curve.length(),
+        let header = Header {
             stiffness: solution.stiffness,
-            energy_kind: solution.energy_kind.name(),
+            energy_kind: solution.energy_kind,
+            force: solution.force,
+            energy: solution.energy,
+            report: &solution.report,
+        };
+        Self::from_parts(&solution.curve, &header, method, states)
+    }
+
+    /// The output of `curve` with the solver's `header`, sampled at the arc lengths `s` (in
+    /// order): what [`Output::at`] gives for a [`Solution`] of the same parts, without one.
+    pub(crate) fn of_curve_at<C: PlaneCurve>(
+        curve: &C,
+        header: &Header<'_>,
+        method: Method,
+        s: &[f64],
+    ) -> Self {
+        let states: Vec<PlaneState> = s.iter().map(|&s| curve.eval(s)).collect();
+        Self::from_parts(curve, header, method, &states)
+    }
+
+    fn from_parts<C: PlaneCurve>(
+        curve: &C,
+        header: &Header<'_>,
+        method: Method,
+        states: &[PlaneState],
+    ) -> Self {
+        let r = header.report;
+        // M(0) (`Solution::moment0`): the first state's where it is at s = 0 exactly
+        let moment0 = match states.first() {
+            Some(st) if st.s.to_bits() == 0.0f64.to_bits() => st.moment,
+            _ => curve.eval(0.0).moment,
+        };
+        Output {
+            length: curve.length(),
+            stiffness: header.stiffness,
+            energy_kind: header.energy_kind.name(),
             method,
             converged: r.converged,
             iterations: r.iterations,
@@ -132,9 +181,9 @@ impl Output {
             error_estimate: r.error_estimate,
             nodes: r.nodes,
             notes: r.notes.clone(),
-            energy: solution.energy,
-            force: solution.force,
-            moment0: solution.moment0(),
+            energy: header.energy,
+            force: header.force,
+            moment0,
             s: states.iter().map(|st| st.s).collect(),
             point: states.iter().map(|st| st.point).collect(),
             tangent: states.iter().map(|st| st.tangent()).collect(),
@@ -179,7 +228,18 @@ impl Output {
 
     /// Compact JSON on one line, without a newline (one line of `lath batch`).
     pub fn to_json_line(&self) -> String {
-        serde_json::to_string(self).expect("an Output always serialises")
+        let mut out = Vec::new();
+        self.write_json_line(&mut out);
+        String::from_utf8(out).expect("JSON is UTF-8")
+    }
+
+    /// [`Output::to_json_line`] appended to `out` (room reserved for it first).
+    pub fn write_json_line(&self, out: &mut Vec<u8>) {
+        let pins = self.pin_s.as_ref().map_or(0, Vec::len);
+        let forces = self.span_forces.as_ref().map_or(0, Vec::len);
+        let numbers = 9 * self.s.len() + pins + 2 * forces;
+        out.reserve(json_size_hint(numbers, &self.notes));
+        serde_json::to_writer(out, self).expect("an Output always serialises");
     }
 
     /// CSV: the header `s,x,y,angle,curvature,curvature_rate,moment`, then one row per sample.
@@ -408,7 +468,18 @@ impl SpaceOutput {
 
     /// Compact JSON on one line, without a newline (one line of `lath batch`).
     pub fn to_json_line(&self) -> String {
-        serde_json::to_string(self).expect("an Output always serialises")
+        let mut out = Vec::new();
+        self.write_json_line(&mut out);
+        String::from_utf8(out).expect("JSON is UTF-8")
+    }
+
+    /// [`SpaceOutput::to_json_line`] appended to `out` (room reserved for it first).
+    pub fn write_json_line(&self, out: &mut Vec<u8>) {
+        let pins = self.pin_s.as_ref().map_or(0, Vec::len);
+        let forces = self.span_forces.as_ref().map_or(0, Vec::len);
+        let numbers = 20 * self.s.len() + pins + 3 * forces;
+        out.reserve(json_size_hint(numbers, &self.notes));
+        serde_json::to_writer(out, self).expect("an Output always serialises");
     }
 
     /// CSV: the header `s,x,y,z,tx,ty,tz,curvature,curvature_rate,torsion,curvature_torsion,

@@ -59,6 +59,11 @@ pub(crate) fn to_value(text: &str, format: InputFormat) -> Option<Value> {
 /// The spline problem in `text`, if it is one (has `pins`); `None` for any other problem (or
 /// text that does not parse: the other readers report that).
 pub fn parse_pins(text: &str, format: InputFormat) -> Option<Result<PinsInput, Error>> {
+    if format == InputFormat::Json {
+        if let Some(input) = crate::pins_json::read(text) {
+            return Some(Ok(input));
+        }
+    }
     let v = to_value(text, format)?;
     let obj = v.as_object()?;
     obj.get("pins")?;
@@ -78,6 +83,12 @@ pub enum AnyPins {
 /// pin, from one reading of the text; `None` for any other problem (or text that does not
 /// parse: the other readers report that).
 pub fn parse_any_pins(text: &str, format: InputFormat) -> Option<Result<AnyPins, Error>> {
+    // the common case (plane pins, no fault) read straight into its types
+    if format == InputFormat::Json {
+        if let Some(input) = crate::pins_json::read(text) {
+            return Some(Ok(AnyPins::Plane(input)));
+        }
+    }
     let v = to_value(text, format)?;
     let obj = v.as_object()?;
     obj.get("pins")?;

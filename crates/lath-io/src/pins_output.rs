@@ -15,7 +15,7 @@ use lath::spline::SplineSolution;
 use lath::PlaneCurve;
 
 use crate::cad::{to_dxf, to_obj};
-use crate::output::{Method, Output};
+use crate::output::{Header, Method, Output};
 use crate::svg::{to_svg_through, SvgOptions};
 use crate::write::OutputFormat;
 use crate::{Error, Sampling};
@@ -101,7 +101,15 @@ pub fn output(solution: &SplineSolution, s: Option<&[f64]>, samples: usize) -> O
         }
     };
     let s = with_pins(s, &solution.pin_s, length);
-    let mut out = Output::at(&solution.as_plane_solution(), Method::Solve, &s);
+    // the parts of `solution.as_plane_solution()`, without its copy of the curve
+    let header = Header {
+        stiffness: solution.stiffness,
+        energy_kind: solution.energy_kind,
+        force: solution.forces[0],
+        energy: solution.energy,
+        report: &solution.report,
+    };
+    let mut out = Output::of_curve_at(&solution.curve, &header, Method::Solve, &s);
     out.pin_s = Some(solution.pin_s.clone());
     out.span_forces = Some(solution.forces.clone());
     out
