@@ -467,7 +467,7 @@ type LineResult = Result<(Vec<u8>, Option<String>), String>;
 
 /// One line of a batch: the compact JSON result (without its newline) and, with an export, the
 /// curve rendered in its format; or the error message.
-fn batch_line(line: &str, export: Option<&Export>) -> LineResult {
+fn batch_line(line: &str, export: Option<&Export>, buf: Vec<u8>) -> LineResult {
     let compute = || -> LineResult {
         let failed = |method: Method, e: lath::Error| match e {
             lath::Error::Input { key, reason } => format!("{key}: {reason}"),
@@ -495,7 +495,7 @@ fn batch_line(line: &str, export: Option<&Export>) -> LineResult {
                         lath_io::space_pins::render(&sol, &sampling, x.format, x.comb)
                     });
                     return Ok((
-                        json_line(|b| output.write_json_line(b)),
+                        json_line(buf, |b| output.write_json_line(b)),
                         file.map(rendered).transpose()?,
                     ));
                 }
@@ -510,7 +510,7 @@ fn batch_line(line: &str, export: Option<&Export>) -> LineResult {
                         lath_io::pins::render(&sol, &sampling, x.format, x.comb)
                     });
                     return Ok((
-                        json_line(|b| output.write_json_line(b)),
+                        json_line(buf, |b| output.write_json_line(b)),
                         file.map(rendered).transpose()?,
                     ));
                 }
@@ -527,7 +527,7 @@ fn batch_line(line: &str, export: Option<&Export>) -> LineResult {
                     lath_io::render_sampled(&sol, Method::Solve, &sampling, x.format, x.comb)
                 });
                 (
-                    json_line(|b| output.write_json_line(b)),
+                    json_line(buf, |b| output.write_json_line(b)),
                     output.is_finite(),
                     file,
                 )
@@ -540,7 +540,7 @@ fn batch_line(line: &str, export: Option<&Export>) -> LineResult {
                     lath_io::render_sampled(&sol, Method::March, &sampling, x.format, x.comb)
                 });
                 (
-                    json_line(|b| output.write_json_line(b)),
+                    json_line(buf, |b| output.write_json_line(b)),
                     output.is_finite(),
                     file,
                 )
@@ -560,7 +560,7 @@ fn batch_line(line: &str, export: Option<&Export>) -> LineResult {
                         )
                     });
                     (
-                        json_line(|b| output.write_json_line(b)),
+                        json_line(buf, |b| output.write_json_line(b)),
                         output.is_finite(),
                         file,
                     )
@@ -571,7 +571,7 @@ fn batch_line(line: &str, export: Option<&Export>) -> LineResult {
                         lath_io::render_fem_sampled(&sol, &i.problem, &sampling, x.format, x.comb)
                     });
                     (
-                        json_line(|b| output.write_json_line(b)),
+                        json_line(buf, |b| output.write_json_line(b)),
                         output.is_finite(),
                         file,
                     )
@@ -585,7 +585,7 @@ fn batch_line(line: &str, export: Option<&Export>) -> LineResult {
                     lath_io::render_space_sampled(&sol, Method::March, &sampling, x.format, x.comb)
                 });
                 (
-                    json_line(|b| output.write_json_line(b)),
+                    json_line(buf, |b| output.write_json_line(b)),
                     output.is_finite(),
                     file,
                 )
@@ -657,11 +657,15 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     // The lines in chunks, each solved in parallel and written in order before the next, so
     // that the results stream out (no batch-sized buffers) with the order of the input.
     let chunk = BATCH_CHUNK * rayon::current_num_threads();
+    // The JSON buffers of the last chunk, for the next.
+    let mut spare: Vec<Vec<u8>> = Vec::new();
     for part in lines.chunks(chunk) {
+        spare.resize_with(part.len(), Vec::new);
         let results: Vec<LineResult> = part
             .par_iter()
-            .map(|(_, l)| {
-                let r = batch_line(l, export.as_ref());
+            .zip(std::mem::take(&mut spare))
+            .map(|((_, l), buf)| {
+                let r = batch_line(l, export.as_ref(), buf);
                 progress.inc(1);
                 r
             })
@@ -671,6 +675,7 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
                 Ok((mut json, curve)) => {
                     json.push(b'\n');
                     sink.write(&json);
+                    spare.push(json);
                     if let (Some(dir), Some(x), Some(curve)) = (&args.out_dir, &export, curve) {
                         let path = dir.join(format!("line-{n}.{}", extension(x.format)));
                         lath_io::write_atomic(&path, curve.as_bytes())
@@ -704,11 +709,12 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
 /// Lines of a batch per chunk and thread: enough to keep the threads busy between the writes.
 const BATCH_CHUNK: usize = 64;
 
-/// The compact JSON of a result, written by `write`.
-fn json_line(write: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
-    let mut out = Vec::new();
-    write(&mut out);
-    out
+/// The compact JSON of a result, written by `write` into `buf` (emptied first: a buffer of
+/// an earlier line, so that its memory serves again).
+fn json_line(mut buf: Vec<u8>, write: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
+    buf.clear();
+    write(&mut buf);
+    buf
 }
 
 /// Where the JSON lines of a batch go, in order, as they are computed. A failure to write is
