@@ -127,10 +127,13 @@ pub fn square_integral(a: &[f64]) -> f64 {
     };
     let mut total = 0.0;
     for (j, aj) in a.iter().enumerate() {
-        // the diagonal once, the pairs k < j twice
+        // the diagonal once, the pairs k < j twice; those with j - k odd (int = 0) are left
+        // out: each adds a zero, which changes a sum only in the sign of a zero, and `total`
+        // (from +0.0) is never -0.0, so the value is the same bits as with them (for finite
+        // coefficients; a non-finite one makes the total non-finite either way)
         let mut row = 0.5 * aj * (int[2 * j] + int[0]);
-        for (k, ak) in a[..j].iter().enumerate() {
-            row += ak * (int[j + k] + int[j - k]);
+        for k in (j % 2..j).step_by(2) {
+            row += a[k] * (int[j + k] + int[j - k]);
         }
         total += aj * row;
     }

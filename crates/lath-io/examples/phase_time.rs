@@ -1,0 +1,51 @@
+//! Per-line phase times of `lath batch` for plane spline problems, in-process: parse
+//! (`parse_any_pins`), solve (`lath::spline::solve`), output (`pins::output`) and JSON
+//! (`Output::to_json_line`), in microseconds a line, and the mean JSON line length.
+//!
+//!     cargo run --release -p lath-io --example phase_time FILE.jsonl
+//!
+//! Every line must be a plane pins problem that solves (a scratch tool: it panics otherwise).
+//! Wall time on a shared machine is noisy: compare builds alternately, or count instructions
+//! (valgrind --tool=callgrind).
+use std::time::Instant;
+fn main() {
+    let path = std::env::args().nth(1).unwrap();
+    let text = std::fs::read_to_string(path).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let (mut tp, mut ts, mut to, mut tj) = (0.0, 0.0, 0.0, 0.0);
+    let mut total = 0usize;
+    let t0 = Instant::now();
+    for l in &lines {
+        let t = Instant::now();
+        let input = lath_io::parse_any_pins(l, lath_io::InputFormat::Json)
+            .unwrap()
+            .unwrap();
+        let lath_io::AnyPins::Plane(input) = input else {
+            panic!()
+        };
+        let t1 = Instant::now();
+        let sol = lath::spline::solve(&input.problem, &input.params()).unwrap();
+        let t2 = Instant::now();
+        let out = lath_io::pins::output(&sol, None, input.samples);
+        assert!(out.is_finite());
+        let t3 = Instant::now();
+        let j = out.to_json_line();
+        let t4 = Instant::now();
+        total += j.len();
+        tp += (t1 - t).as_secs_f64();
+        ts += (t2 - t1).as_secs_f64();
+        to += (t3 - t2).as_secs_f64();
+        tj += (t4 - t3).as_secs_f64();
+    }
+    let all = t0.elapsed().as_secs_f64();
+    let k = lines.len() as f64 * 1e-6;
+    println!(
+        "per line us: parse {:.1} solve {:.1} output {:.1} json {:.1} all {:.1} (json bytes {})",
+        tp / k,
+        ts / k,
+        to / k,
+        tj / k,
+        all / k,
+        total / lines.len()
+    );
+}
