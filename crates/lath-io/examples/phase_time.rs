@@ -1,6 +1,6 @@
 //! Per-line phase times of `lath batch` for plane spline problems, in-process: parse
 //! (`parse_any_pins`), solve (`lath::spline::solve`), output (`pins::output`) and JSON
-//! (`Output::to_json_line`), in microseconds a line, and the mean JSON line length.
+//! (`Output::write_json_line` into a buffer of the last line, as `lath batch` does), in microseconds a line, and the mean JSON line length.
 //!
 //!     cargo run --release -p lath-io --example phase_time FILE.jsonl
 //!
@@ -14,6 +14,7 @@ fn main() {
     let lines: Vec<&str> = text.lines().collect();
     let (mut tp, mut ts, mut to, mut tj) = (0.0, 0.0, 0.0, 0.0);
     let mut total = 0usize;
+    let mut buf = Vec::new();
     let t0 = Instant::now();
     for l in &lines {
         let t = Instant::now();
@@ -29,9 +30,10 @@ fn main() {
         let out = lath_io::pins::output(&sol, None, input.samples);
         assert!(out.is_finite());
         let t3 = Instant::now();
-        let j = out.to_json_line();
+        buf.clear();
+        out.write_json_line(&mut buf);
         let t4 = Instant::now();
-        total += j.len();
+        total += buf.len();
         tp += (t1 - t).as_secs_f64();
         ts += (t2 - t1).as_secs_f64();
         to += (t3 - t2).as_secs_f64();

@@ -228,9 +228,7 @@ impl Output {
 
     /// Compact JSON on one line, without a newline (one line of `lath batch`).
     pub fn to_json_line(&self) -> String {
-        let mut out = Vec::new();
-        self.write_json_line(&mut out);
-        String::from_utf8(out).expect("JSON is UTF-8")
+        serde_json::to_string(self).expect("an Output always serialises")
     }
 
     /// [`Output::to_json_line`] appended to `out` (room reserved for it first).
@@ -468,9 +466,7 @@ impl SpaceOutput {
 
     /// Compact JSON on one line, without a newline (one line of `lath batch`).
     pub fn to_json_line(&self) -> String {
-        let mut out = Vec::new();
-        self.write_json_line(&mut out);
-        String::from_utf8(out).expect("JSON is UTF-8")
+        serde_json::to_string(self).expect("an Output always serialises")
     }
 
     /// [`SpaceOutput::to_json_line`] appended to `out` (room reserved for it first).
