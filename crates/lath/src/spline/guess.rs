@@ -109,34 +109,54 @@ struct Profile {
     len: f64,
 }
 
+/// The inverse of the end-condition matrix of a [`Profile`] (rows: value, slope and, at a
+/// free side, second derivative at `x = 0`, then the same at `x = 1`; columns: the
+/// coefficients), for `free = [x = 0 free, x = 1 free]`, with its size: `inverse[i][r]` is
+/// coefficient `i`'s factor on condition `r`. It depends on the free sides only (the span's
+/// length scales the right-hand sides), so the four are built once.
+fn inverse(free: [bool; 2]) -> &'static ([[f64; 6]; 6], usize) {
+    static INVERSES: std::sync::OnceLock<[([[f64; 6]; 6], usize); 4]> = std::sync::OnceLock::new();
+    let all = INVERSES.get_or_init(|| {
+        std::array::from_fn(|c| {
+            let free = [c & 1 == 1, c & 2 == 2];
+            let rows: [([f64; 6], bool); 6] = [
+                ([1.0, 0.0, 0.0, 0.0, 0.0, 0.0], true),
+                ([0.0, 1.0, 0.0, 0.0, 0.0, 0.0], true),
+                ([0.0, 0.0, 2.0, 0.0, 0.0, 0.0], free[0]),
+                ([1.0; 6], true),
+                ([0.0, 1.0, 2.0, 3.0, 4.0, 5.0], true),
+                ([0.0, 0.0, 2.0, 6.0, 12.0, 20.0], free[1]),
+            ];
+            let k = rows.iter().filter(|r| r.1).count();
+            let mut a = [0.0; 36];
+            let mut b = [[0.0; 6]; 6];
+            for (i, (row, _)) in rows.iter().filter(|r| r.1).enumerate() {
+                a[i * k..(i + 1) * k].copy_from_slice(&row[..k]);
+                b[i][i] = 1.0;
+            }
+            // a X = I: X = a^(-1), its row i the factors of coefficient i on the conditions
+            let independent = super::dense::dense_solve(&mut a[..k * k], k, &mut b[..k]);
+            assert!(
+                independent,
+                "the end conditions of a profile are independent"
+            );
+            (b, k)
+        })
+    });
+    &all[usize::from(free[0]) + 2 * usize::from(free[1])]
+}
+
 impl Profile {
     fn new(ks: f64, ke: f64, len: f64, free: [bool; 2]) -> Profile {
-        // rows: value, slope (and second derivative) at x = 0, then the same at x = 1, with
-        // the right-hand sides of the three parts
-        let all: [([f64; 6], [f64; 3], bool); 6] = [
-            ([1.0, 0.0, 0.0, 0.0, 0.0, 0.0], [ks, 0.0, 0.0], true),
-            ([0.0, 1.0, 0.0, 0.0, 0.0, 0.0], [0.0, len, 0.0], true),
-            ([0.0, 0.0, 2.0, 0.0, 0.0, 0.0], [0.0; 3], free[0]),
-            ([1.0; 6], [ke, 0.0, 0.0], true),
-            ([0.0, 1.0, 2.0, 3.0, 4.0, 5.0], [0.0, 0.0, len], true),
-            ([0.0, 0.0, 2.0, 6.0, 12.0, 20.0], [0.0; 3], free[1]),
-        ];
-        let k = all.iter().filter(|r| r.2).count();
-        let mut a = [0.0; 36];
-        let mut b = [[0.0; 3]; 6];
-        for (i, (row, rhs, _)) in all.iter().filter(|r| r.2).enumerate() {
-            a[i * k..(i + 1) * k].copy_from_slice(&row[..k]);
-            b[i] = *rhs;
-        }
-        let independent = super::dense::dense_solve(&mut a[..k * k], k, &mut b[..k]);
-        debug_assert!(
-            independent,
-            "the end conditions of a profile are independent"
-        );
+        // the conditions' rows: value and slope at x = 0 (a second derivative after them at a
+        // free side), then value and slope at x = 1; the right-hand sides of the three parts
+        // are ks and ke (base), len at the slope of x = 0 (dm0) and at that of x = 1 (dm1)
+        let (inv, _) = inverse(free);
+        let v1 = 2 + usize::from(free[0]);
         Profile {
-            base: std::array::from_fn(|i| b[i][0]),
-            dm0: std::array::from_fn(|i| b[i][1]),
-            dm1: std::array::from_fn(|i| b[i][2]),
+            base: std::array::from_fn(|i| inv[i][0] * ks + inv[i][v1] * ke),
+            dm0: std::array::from_fn(|i| inv[i][1] * len),
+            dm1: std::array::from_fn(|i| inv[i][v1 + 1] * len),
             len,
         }
     }
