@@ -482,78 +482,109 @@ fn batch_line(line: &str, export: Option<&Export>, buf: Vec<u8>) -> LineResult {
         };
         let sampling =
             |samples| export.map(|x| (x, export_sampling(samples, x.chord_tolerance, x.accuracy)));
-        if let Some(input) = lath_io::parse_any_pins(line, lath_io::InputFormat::Json) {
+        // a spline problem (pins), from one reading of the text; any other through `parse_any`
+        let pins = lath_io::parse_any_pins(line, lath_io::InputFormat::Json);
+        let (json, finite, file) = if let Some(input) = pins {
             match input.map_err(|e| e.to_string())? {
                 AnyPins::Space(input) => {
                     let sol = lath::space::spline::solve(&input.problem, &input.params())
                         .map_err(|e| failed(Method::Solve, e))?;
                     let output = lath_io::space_pins::output(&sol, None, input.samples);
-                    if !output.is_finite() {
-                        return Err("the result has non-finite numbers".into());
-                    }
                     let file = sampling(input.samples).map(|(x, sampling)| {
                         lath_io::space_pins::render(&sol, &sampling, x.format, x.comb)
                     });
-                    return Ok((
+                    (
                         json_line(buf, |b| output.write_json_line(b)),
-                        file.map(rendered).transpose()?,
-                    ));
+                        output.is_finite(),
+                        file,
+                    )
                 }
                 AnyPins::Plane(input) => {
                     let sol = lath::spline::solve(&input.problem, &input.params())
                         .map_err(|e| failed(Method::Solve, e))?;
                     let output = lath_io::pins::output(&sol, None, input.samples);
-                    if !output.is_finite() {
-                        return Err("the result has non-finite numbers".into());
-                    }
                     let file = sampling(input.samples).map(|(x, sampling)| {
                         lath_io::pins::render(&sol, &sampling, x.format, x.comb)
                     });
-                    return Ok((
+                    (
                         json_line(buf, |b| output.write_json_line(b)),
-                        file.map(rendered).transpose()?,
-                    ));
+                        output.is_finite(),
+                        file,
+                    )
                 }
             }
-        }
-        let input =
-            lath_io::parse_any(line, lath_io::InputFormat::Json).map_err(|e| e.to_string())?;
-        let (json, finite, file) = match input {
-            ProblemInput::Solve(i) => {
-                let sol =
-                    lath::solve(&i.problem, &i.params()).map_err(|e| failed(Method::Solve, e))?;
-                let output = Output::new(&sol, Method::Solve, i.samples);
-                let file = sampling(i.samples).map(|(x, sampling)| {
-                    lath_io::render_sampled(&sol, Method::Solve, &sampling, x.format, x.comb)
-                });
-                (
-                    json_line(buf, |b| output.write_json_line(b)),
-                    output.is_finite(),
-                    file,
-                )
-            }
-            ProblemInput::March(i) => {
-                let sol =
-                    lath::march(&i.problem, &i.params()).map_err(|e| failed(Method::March, e))?;
-                let output = Output::new(&sol, Method::March, i.samples);
-                let file = sampling(i.samples).map(|(x, sampling)| {
-                    lath_io::render_sampled(&sol, Method::March, &sampling, x.format, x.comb)
-                });
-                (
-                    json_line(buf, |b| output.write_json_line(b)),
-                    output.is_finite(),
-                    file,
-                )
-            }
-            ProblemInput::SpaceSolve(i) => {
-                if i.method == SpaceMethod::Spectral {
-                    let sol = lath::space::solve(&i.problem, &i.spectral_params())
+        } else {
+            let input =
+                lath_io::parse_any(line, lath_io::InputFormat::Json).map_err(|e| e.to_string())?;
+            match input {
+                ProblemInput::Solve(i) => {
+                    let sol = lath::solve(&i.problem, &i.params())
                         .map_err(|e| failed(Method::Solve, e))?;
-                    let output = SpaceOutput::new(&sol, Method::Solve, i.samples);
+                    let output = Output::new(&sol, Method::Solve, i.samples);
+                    let file = sampling(i.samples).map(|(x, sampling)| {
+                        lath_io::render_sampled(&sol, Method::Solve, &sampling, x.format, x.comb)
+                    });
+                    (
+                        json_line(buf, |b| output.write_json_line(b)),
+                        output.is_finite(),
+                        file,
+                    )
+                }
+                ProblemInput::March(i) => {
+                    let sol = lath::march(&i.problem, &i.params())
+                        .map_err(|e| failed(Method::March, e))?;
+                    let output = Output::new(&sol, Method::March, i.samples);
+                    let file = sampling(i.samples).map(|(x, sampling)| {
+                        lath_io::render_sampled(&sol, Method::March, &sampling, x.format, x.comb)
+                    });
+                    (
+                        json_line(buf, |b| output.write_json_line(b)),
+                        output.is_finite(),
+                        file,
+                    )
+                }
+                ProblemInput::SpaceSolve(i) => {
+                    if i.method == SpaceMethod::Spectral {
+                        let sol = lath::space::solve(&i.problem, &i.spectral_params())
+                            .map_err(|e| failed(Method::Solve, e))?;
+                        let output = SpaceOutput::new(&sol, Method::Solve, i.samples);
+                        let file = sampling(i.samples).map(|(x, sampling)| {
+                            lath_io::render_space_sampled(
+                                &sol,
+                                Method::Solve,
+                                &sampling,
+                                x.format,
+                                x.comb,
+                            )
+                        });
+                        (
+                            json_line(buf, |b| output.write_json_line(b)),
+                            output.is_finite(),
+                            file,
+                        )
+                    } else {
+                        let sol = solve_space(&i).map_err(|e| failed(Method::Fem, e))?;
+                        let output = SpaceOutput::from_fem(&sol, &i.problem, i.samples);
+                        let file = sampling(i.samples).map(|(x, sampling)| {
+                            lath_io::render_fem_sampled(
+                                &sol, &i.problem, &sampling, x.format, x.comb,
+                            )
+                        });
+                        (
+                            json_line(buf, |b| output.write_json_line(b)),
+                            output.is_finite(),
+                            file,
+                        )
+                    }
+                }
+                ProblemInput::SpaceMarch(i) => {
+                    let sol = lath::space::march(&i.problem, &i.params())
+                        .map_err(|e| failed(Method::March, e))?;
+                    let output = SpaceOutput::new(&sol, Method::March, i.samples);
                     let file = sampling(i.samples).map(|(x, sampling)| {
                         lath_io::render_space_sampled(
                             &sol,
-                            Method::Solve,
+                            Method::March,
                             &sampling,
                             x.format,
                             x.comb,
@@ -564,31 +595,7 @@ fn batch_line(line: &str, export: Option<&Export>, buf: Vec<u8>) -> LineResult {
                         output.is_finite(),
                         file,
                     )
-                } else {
-                    let sol = solve_space(&i).map_err(|e| failed(Method::Fem, e))?;
-                    let output = SpaceOutput::from_fem(&sol, &i.problem, i.samples);
-                    let file = sampling(i.samples).map(|(x, sampling)| {
-                        lath_io::render_fem_sampled(&sol, &i.problem, &sampling, x.format, x.comb)
-                    });
-                    (
-                        json_line(buf, |b| output.write_json_line(b)),
-                        output.is_finite(),
-                        file,
-                    )
                 }
-            }
-            ProblemInput::SpaceMarch(i) => {
-                let sol = lath::space::march(&i.problem, &i.params())
-                    .map_err(|e| failed(Method::March, e))?;
-                let output = SpaceOutput::new(&sol, Method::March, i.samples);
-                let file = sampling(i.samples).map(|(x, sampling)| {
-                    lath_io::render_space_sampled(&sol, Method::March, &sampling, x.format, x.comb)
-                });
-                (
-                    json_line(buf, |b| output.write_json_line(b)),
-                    output.is_finite(),
-                    file,
-                )
             }
         };
         if !finite {
