@@ -111,11 +111,11 @@ struct Profile {
 
 /// The inverse of the end-condition matrix of a [`Profile`] (rows: value, slope and, at a
 /// free side, second derivative at `x = 0`, then the same at `x = 1`; columns: the
-/// coefficients), for `free = [x = 0 free, x = 1 free]`, with its size: `inverse[i][r]` is
-/// coefficient `i`'s factor on condition `r`. It depends on the free sides only (the span's
+/// coefficients), for `free = [x = 0 free, x = 1 free]`: `inverse[i][r]` is coefficient
+/// `i`'s factor on condition `r` (zero past the conditions of the case). It depends on the free sides only (the span's
 /// length scales the right-hand sides), so the four are built once.
-fn inverse(free: [bool; 2]) -> &'static ([[f64; 6]; 6], usize) {
-    static INVERSES: std::sync::OnceLock<[([[f64; 6]; 6], usize); 4]> = std::sync::OnceLock::new();
+fn inverse(free: [bool; 2]) -> &'static [[f64; 6]; 6] {
+    static INVERSES: std::sync::OnceLock<[[[f64; 6]; 6]; 4]> = std::sync::OnceLock::new();
     let all = INVERSES.get_or_init(|| {
         std::array::from_fn(|c| {
             let free = [c & 1 == 1, c & 2 == 2];
@@ -140,7 +140,7 @@ fn inverse(free: [bool; 2]) -> &'static ([[f64; 6]; 6], usize) {
                 independent,
                 "the end conditions of a profile are independent"
             );
-            (b, k)
+            b
         })
     });
     &all[usize::from(free[0]) + 2 * usize::from(free[1])]
@@ -151,7 +151,7 @@ impl Profile {
         // the conditions' rows: value and slope at x = 0 (a second derivative after them at a
         // free side), then value and slope at x = 1; the right-hand sides of the three parts
         // are ks and ke (base), len at the slope of x = 0 (dm0) and at that of x = 1 (dm1)
-        let (inv, _) = inverse(free);
+        let inv = inverse(free);
         let v1 = 2 + usize::from(free[0]);
         Profile {
             base: std::array::from_fn(|i| inv[i][0] * ks + inv[i][v1] * ke),
