@@ -106,6 +106,19 @@ pub(crate) struct Header<'a> {
     pub report: &'a lath::Report,
 }
 
+impl Header<'_> {
+    /// The header of `solution`.
+    fn of<C>(solution: &Solution<C>) -> Header<'_> {
+        Header {
+            stiffness: solution.stiffness,
+            energy_kind: solution.energy_kind,
+            force: solution.force,
+            energy: solution.energy,
+            report: &solution.report,
+        }
+    }
+}
+
 /// About the length of a compact JSON result with this many numbers in its series and these
 /// notes, so that its buffer is allocated once: 24 bytes a number (the longest shortest
 /// round-trip form and a comma) and a kilobyte for the keys and scalars.
@@ -121,29 +134,14 @@ impl Output {
     /// Samples `solution` at `samples` points uniform in arc length (`samples >= 2`; fewer
     /// are taken as 2).
     pub fn new<C: PlaneCurve>(solution: &Solution<C>, method: Method, samples: usize) -> Self {
-        Self::from_states(solution, method, &solution.curve.samples(samples.max(2)))
+        let states = solution.curve.samples(samples.max(2));
+        Self::from_parts(&solution.curve, &Header::of(solution), method, &states)
     }
 
     /// Samples `solution` at the arc lengths `s` (in order; for example the adaptive ones of
     /// [`crate::Sampling::plane_positions`]).
     pub fn at<C: PlaneCurve>(solution: &Solution<C>, method: Method, s: &[f64]) -> Self {
-        let states: Vec<PlaneState> = s.iter().map(|&s| solution.curve.eval(s)).collect();
-        Self::from_states(solution, method, &states)
-    }
-
-    fn from_states<C: PlaneCurve>(
-        solution: &Solution<C>,
-        method: Method,
-        states: &[PlaneState],
-    ) -> Self {
-        let header = Header {
-            stiffness: solution.stiffness,
-            energy_kind: solution.energy_kind,
-            force: solution.force,
-            energy: solution.energy,
-            report: &solution.report,
-        };
-        Self::from_parts(&solution.curve, &header, method, states)
+        Self::of_curve_at(&solution.curve, &Header::of(solution), method, s)
     }
 
     /// The output of `curve` with the solver's `header`, sampled at the arc lengths `s` (in
