@@ -30,16 +30,16 @@ fn main() {
         .unwrap_or(21);
     println!("order  d   N | linearise ns: generic  fixed  ratio | eval ns: generic  fixed  ratio");
     for (order, nodes) in [
-        (1, 8),
+        (1, 6),
         (1, 12),
         (1, 18),
         (1, 27),
         (1, 10),
-        (0, 8),
+        (0, 6),
         (0, 18),
-        (2, 8),
+        (2, 6),
         (2, 18),
-        (4, 8),
+        (4, 6),
         (4, 18),
     ] {
         // `BENCH_SPAN_CASE=order,nodes` times that case alone (for profilers)

@@ -6,7 +6,7 @@
 //! [`dense_solve`] takes any `n` (the start's small systems, the generic span blocks);
 //! [`solve_blocks`] is the same elimination, operation for operation (the same results
 //! bit for bit), on augmented rows `[A | B]` of fixed width, for the collocation blocks of the
-//! grids the spline solver uses (`N = 8, 12, 18, 27`): the loops have known bounds, no bounds
+//! grids the spline solver uses (`N = 6, 12, 18, 27`): the loops have known bounds, no bounds
 //! checks, and each row update `t_r -= l_r t_k` is one loop over blocks of 4 columns.
 //!
 //! A pivot below `1e-300` or below `1e-15` times the largest `|a_ij|` counts as singular.

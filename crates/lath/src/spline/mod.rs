@@ -19,11 +19,14 @@
 //! eliminates each span's collocation block first, leaving the block bidiagonal (cyclic when
 //! closed) system of the span parameters, solved by a sparse LU with threshold pivoting.
 //!
-//! Nested grids: Newton runs on `N = 8` points a span ([`Params::min_nodes`]), then on
-//! `N = 12, 18, 27, ...`, each grid started from the last one's solution (usually one or two
-//! steps); a coarse grid stops at residual `1e-4` (its collocation rows are in units of
-//! `lambda^(2n+2)`, whose effect on positions is about `L^(2n+3) / (2n+3)!` of it; on the
-//! problems of the estimate test the estimates are the same to three digits as with `1e-5`,
+//! Nested grids: Newton runs on `N = 6` points a span ([`Params::min_nodes`]), then on half
+//! more each time but at least 12 (`N = 12, 18, 27, ...`), each grid started from the last
+//! one's solution (usually one or two steps). The first grid only has to bring Newton near the
+//! solution (the glyph takes 4 steps there, as on 8 points, each cheaper); its curve is the
+//! first of the differences below, which on the estimate test's problems then gave estimates 2
+//! to 4.3 times the true error, as with 8 points. A coarse grid stops at residual `1e-4` (its
+//! collocation rows are in units of `lambda^(2n+2)`, whose effect on positions is about
+//! `L^(2n+3) / (2n+3)!` of it; on the problems of the estimate test the estimates are the same to three digits as with `1e-5`,
 //! which took one more coarse step on the glyph with corners). The distance `D_k` between the
 //! curves on grids `k - 1` and `k` (at grid `k`'s points, scaled by the mean chord) is the
 //! error of grid `k - 1`. With convergence geometric in `N`, the error of grid `k` is about
@@ -81,7 +84,8 @@ pub struct Params {
     /// Target accuracy of positions relative to the mean chord (default `1e-10`): the error
     /// estimate must be within it, and the residual of the conditions within `1e-3` of it.
     pub tolerance: f64,
-    /// Collocation points per span on the first grid (default 8).
+    /// Collocation points per span on the first grid (default 6; each next grid has half more,
+    /// but at least 12).
     pub min_nodes: usize,
     /// Most collocation points per span (default 64).
     pub max_nodes: usize,
@@ -95,7 +99,7 @@ impl Default for Params {
     fn default() -> Self {
         Params {
             tolerance: 1e-10,
-            min_nodes: 8,
+            min_nodes: 6,
             max_nodes: 64,
             max_iterations: 60,
             max_stretch: 4.0,
@@ -421,6 +425,11 @@ impl Driver<'_> {
     }
 }
 
+/// The fewest collocation points a span of a grid after the first has: the coarse first grid
+/// (6 points) is followed by 12, 18, 27, ... points, as the estimate's grids were when the
+/// first had 8.
+const SECOND_GRID: usize = 12;
+
 /// Newton steps over which a run must at least halve its residual norm, or stop.
 const STALL: usize = 10;
 
@@ -736,7 +745,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
     let mut continued = false;
     let (residual, est) = loop {
         let outcome = driver.newton(&sys, &grid, &mut x, coarse);
-        let finer = (grid.n + grid.n / 2).min(params.max_nodes);
+        let finer = (grid.n + grid.n / 2).max(SECOND_GRID).min(params.max_nodes);
         let est = match (outcome, &previous) {
             (Some(residual), Some(prev)) => {
                 let diff = prev.distance(&sys, &grid, &x);

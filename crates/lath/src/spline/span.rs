@@ -20,7 +20,8 @@
 //! exactly the Newton step of the full system.
 //!
 //! Kernels: [`eval`] and [`linearise`] dispatch on `d` and, for the grids the solver visits
-//! (`min_nodes = 8` growing by half: `N = 8, 12, 18, 27`; `eval` up to 18), on `N`, to code on fixed-size arrays
+//! (`min_nodes = 6`, then twice that, then growing by half: `N = 6, 12, 18, 27`; `eval` up to
+//! 18), on `N`, to code on fixed-size arrays
 //! (known loop lengths, no bounds checks, the row updates of the elimination in SSE2 blocks);
 //! other `N` take the generic kernels (`eval_generic`, `linearise_generic`). Both do the same
 //! floating-point operations in the same order, so they agree bit for bit (tested).
@@ -192,7 +193,7 @@ pub(crate) fn eval_generic(
     }
 }
 
-/// The first grids of the solver (`min_nodes = 8` growing by half: `N = 8, 12, 18`) get
+/// The first grids of the solver (`min_nodes = 6`, then `N = 12, 18`) get
 /// kernels for fixed `N`; other `N` take the generic one (at `N = 27` the fixed kernel's `N`
 /// row sums no longer fit the registers: measured no faster).
 fn eval_n<const D: usize>(
@@ -204,7 +205,7 @@ fn eval_n<const D: usize>(
     ev: &mut Eval,
 ) {
     match grid.n {
-        8 => eval_nd::<D, 8>(dims, grid, p, w, r0, ev),
+        6 => eval_nd::<D, 6>(dims, grid, p, w, r0, ev),
         12 => eval_nd::<D, 12>(dims, grid, p, w, r0, ev),
         18 => eval_nd::<D, 18>(dims, grid, p, w, r0, ev),
         _ => eval_d::<D>(dims, grid, p, w, r0, ev),
@@ -366,23 +367,23 @@ pub(crate) fn linearise(
         };
     }
     kernels!(
-        (2, 6, 8, 4),
+        (2, 6, 6, 3),
         (2, 6, 12, 5),
         (2, 6, 18, 6),
         (2, 6, 27, 9),
-        (4, 8, 8, 4),
+        (4, 8, 6, 4),
         (4, 8, 12, 5),
         (4, 8, 18, 7),
         (4, 8, 27, 9),
-        (6, 10, 8, 5),
+        (6, 10, 6, 4),
         (6, 10, 12, 6),
         (6, 10, 18, 7),
         (6, 10, 27, 10),
-        (8, 12, 8, 5),
+        (8, 12, 6, 5),
         (8, 12, 12, 6),
         (8, 12, 18, 8),
         (8, 12, 27, 10),
-        (10, 14, 8, 6),
+        (10, 14, 6, 5),
         (10, 14, 12, 7),
         (10, 14, 18, 8),
         (10, 14, 27, 11)
@@ -838,14 +839,14 @@ mod tests {
         }
     }
 
-    /// The numbers of points with kernels of their own (the grids of `min_nodes = 8`).
-    const SPECIALISED: [usize; 4] = [8, 12, 18, 27];
+    /// The numbers of points with kernels of their own (the grids of `min_nodes = 6`).
+    const SPECIALISED: [usize; 4] = [6, 12, 18, 27];
 
     #[test]
     #[allow(clippy::needless_range_loop)]
     fn agrees_with_shooting_and_condenses_to_the_total_derivative() {
         // every specialised N, an odd and an even generic one, every order
-        for nodes in [8, 10, 12, 18, 24, 27, 31] {
+        for nodes in [6, 8, 12, 18, 24, 27, 31] {
             for n in 0..=crate::MAX_ORDER {
                 let dims = Dims::new(n);
                 let grid = Grid::get(nodes, dims.d);
