@@ -126,79 +126,46 @@ impl System {
     /// Residuals into `r`, and with `jac` the Jacobian, from the spans' end values `ends`
     /// (with their sensitivities to the span parameters, in the layout of
     /// [`super::span::linearise`], when `jac` is asked for).
-    #[allow(clippy::needless_range_loop)]
     pub fn eval<E: AsRef<[f64]>>(
         &self,
         z: &[f64],
         ends: &[E],
-        mut jac: Option<&mut Matrix>,
+        jac: Option<&mut Matrix>,
+        r: &mut Vec<f64>,
+    ) {
+        match jac {
+            Some(jm) => self.eval_into::<true, E>(z, ends, jm, r),
+            None => self.eval_into::<false, E>(z, ends, &mut Matrix::default(), r),
+        }
+    }
+
+    /// [`System::eval`], writing the Jacobian to `jm` when `JAC` (else `jm` is not touched):
+    /// the residual-only evaluations of the line search compile without the Jacobian's code.
+    #[allow(clippy::needless_range_loop)]
+    fn eval_into<const JAC: bool, E: AsRef<[f64]>>(
+        &self,
+        z: &[f64],
+        ends: &[E],
+        jm: &mut Matrix,
         r: &mut Vec<f64>,
     ) {
         let dims = self.dims;
-        let (d, p, ns) = (dims.d, dims.params(), dims.state());
+        let p = dims.params();
         let m = self.spans();
         let nu = self.unknowns();
         let np = self.pins.len();
-        if let Some(j) = jac.as_deref_mut() {
-            j.reset(nu);
+        if JAC {
+            jm.reset(nu);
         }
         r.clear();
-        // a condition at pin i: left span a (end values), right span b (start values)
-        let put = |r: &mut Vec<f64>,
-                   jac: &mut Option<&mut Matrix>,
-                   c: Cond,
-                   a: usize,
-                   b: usize,
-                   shift: f64| {
-            let row = r.len();
-            let end = ends[a].as_ref();
-            match c {
-                Cond::Cont(k) => {
-                    let off = if k == 0 { shift } else { 0.0 };
-                    r.push(z[b * p + k] - (end[2 + k] - off));
-                    if let Some(jm) = jac.as_deref_mut() {
-                        for (q, v) in jm.segment(row, a * p, p).iter_mut().enumerate() {
-                            *v -= end[ns * (q + 1) + 2 + k];
-                        }
-                        jm[(row, b * p + k)] += 1.0;
-                    }
-                }
-                Cond::Left(k, _) if k == 2 && self.straight[a] => {
-                    // with the line fixed, kappa'(L) = 0 repeats kappa''(L) = 0: the axial
-                    // force F.T = 0 (the H of the free-length line) instead
-                    let o = a * p;
-                    let (sn, cs) = z[o].sin_cos();
-                    r.push(z[o + d] * cs + z[o + d + 1] * sn);
-                    if let Some(jm) = jac.as_deref_mut() {
-                        jm[(row, o)] += -z[o + d] * sn + z[o + d + 1] * cs;
-                        jm[(row, o + d)] += cs;
-                        jm[(row, o + d + 1)] += sn;
-                    }
-                }
-                Cond::Left(k, v) => {
-                    let off = if k == 0 { shift } else { 0.0 };
-                    r.push(end[2 + k] - off - v);
-                    if let Some(jm) = jac.as_deref_mut() {
-                        for (q, v) in jm.segment(row, a * p, p).iter_mut().enumerate() {
-                            *v += end[ns * (q + 1) + 2 + k];
-                        }
-                    }
-                }
-                Cond::Right(k, v) => {
-                    r.push(z[b * p + k] - v);
-                    if let Some(jm) = jac.as_deref_mut() {
-                        jm[(row, b * p + k)] += 1.0;
-                    }
-                }
-            }
-        };
         if !self.closed {
             for &c in &self.conds[0] {
-                put(r, &mut jac, c, 0, 0, 0.0);
+                self.put::<JAC>(z, ends[0].as_ref(), jm, r, c, 0, 0, 0.0);
             }
         }
         // sin and cos of the spans' start angles, four spans at a time
         let (mut sn4, mut cs4) = ([0.0; 4], [0.0; 4]);
+        let ns = dims.state();
         for j in 0..m {
             if j % 4 == 0 {
                 let lanes = (m - j).min(4);
@@ -210,7 +177,7 @@ impl System {
             let end = ends[j].as_ref();
             // the end position
             for c in 0..2 {
-                if let Some(jm) = jac.as_deref_mut() {
+                if JAC {
                     for (q, v) in jm.segment(r.len(), j * p, p).iter_mut().enumerate() {
                         *v = end[ns * (q + 1) + c];
                     }
@@ -219,7 +186,7 @@ impl System {
             }
             // H (or the straight span's kappa(start) = 0)
             if self.straight[j] {
-                if let Some(jm) = jac.as_deref_mut() {
+                if JAC {
                     jm[(r.len(), j * p + 1)] = 1.0;
                 }
                 r.push(z[j * p + 1]);
@@ -229,9 +196,9 @@ impl System {
                     Some(h) => h,
                     None => z[nu - 1],
                 };
-                if let Some(jm) = jac.as_deref_mut() {
-                    jm.segment(r.len(), j * p, d + 2)
-                        .copy_from_slice(&g[..d + 2]);
+                if JAC {
+                    jm.segment(r.len(), j * p, dims.d + 2)
+                        .copy_from_slice(&g[..dims.d + 2]);
                     if self.h.is_none() {
                         jm[(r.len(), nu - 1)] = -1.0;
                     }
@@ -239,31 +206,88 @@ impl System {
                 r.push(hv - target);
             }
             let i = (j + 1) % np;
-            if self.closed || i + 1 < np {
-                let b = (j + 1) % m;
+            let (b, shift) = if self.closed || i + 1 < np {
                 let shift = if self.closed && i == 0 {
                     2.0 * PI * self.winding
                 } else {
                     0.0
                 };
-                for &c in &self.conds[i] {
-                    put(r, &mut jac, c, j, b, shift);
-                }
+                ((j + 1) % m, shift)
             } else {
-                for &c in &self.conds[i] {
-                    put(r, &mut jac, c, j, j, 0.0);
-                }
+                (j, 0.0)
+            };
+            for &c in &self.conds[i] {
+                self.put::<JAC>(z, end, jm, r, c, j, b, shift);
             }
         }
         if let Some(l) = self.length {
-            if let Some(jm) = jac {
+            if JAC {
                 for j in 0..m {
-                    jm[(r.len(), j * p + d + 2)] = 1.0;
+                    jm[(r.len(), j * p + dims.d + 2)] = 1.0;
                 }
             }
-            r.push((0..m).map(|j| z[j * p + d + 2]).sum::<f64>() - l);
+            r.push((0..m).map(|j| z[j * p + dims.d + 2]).sum::<f64>() - l);
         }
         debug_assert_eq!(r.len(), nu);
+    }
+
+    /// The row of condition `c` at a pin between the end values `end` of span `a` and the
+    /// start values of span `b` (`shift`: what the angle gains around a closed curve), with
+    /// its Jacobian row when `JAC`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn put<const JAC: bool>(
+        &self,
+        z: &[f64],
+        end: &[f64],
+        jm: &mut Matrix,
+        r: &mut Vec<f64>,
+        c: Cond,
+        a: usize,
+        b: usize,
+        shift: f64,
+    ) {
+        let (d, p, ns) = (self.dims.d, self.dims.params(), self.dims.state());
+        let row = r.len();
+        match c {
+            Cond::Cont(k) => {
+                let off = if k == 0 { shift } else { 0.0 };
+                r.push(z[b * p + k] - (end[2 + k] - off));
+                if JAC {
+                    for (q, v) in jm.segment(row, a * p, p).iter_mut().enumerate() {
+                        *v -= end[ns * (q + 1) + 2 + k];
+                    }
+                    jm[(row, b * p + k)] += 1.0;
+                }
+            }
+            Cond::Left(k, _) if k == 2 && self.straight[a] => {
+                // with the line fixed, kappa'(L) = 0 repeats kappa''(L) = 0: the axial
+                // force F.T = 0 (the H of the free-length line) instead
+                let o = a * p;
+                let (sn, cs) = z[o].sin_cos();
+                r.push(z[o + d] * cs + z[o + d + 1] * sn);
+                if JAC {
+                    jm[(row, o)] += -z[o + d] * sn + z[o + d + 1] * cs;
+                    jm[(row, o + d)] += cs;
+                    jm[(row, o + d + 1)] += sn;
+                }
+            }
+            Cond::Left(k, v) => {
+                let off = if k == 0 { shift } else { 0.0 };
+                r.push(end[2 + k] - off - v);
+                if JAC {
+                    for (q, v) in jm.segment(row, a * p, p).iter_mut().enumerate() {
+                        *v += end[ns * (q + 1) + 2 + k];
+                    }
+                }
+            }
+            Cond::Right(k, v) => {
+                r.push(z[b * p + k] - v);
+                if JAC {
+                    jm[(row, b * p + k)] += 1.0;
+                }
+            }
+        }
     }
 }
 
