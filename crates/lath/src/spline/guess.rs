@@ -91,6 +91,127 @@ pub(crate) fn sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind]) -> Vec<[
         .collect()
 }
 
+/// The derivatives `(kappa'(0), kappa''(0), kappa'(c), kappa''(c))` of the quintic `y(x)` on
+/// `[0, c]` with `y(0) = y(c) = 0`, `y'(0) = a`, `y''(0) = k0`, `y'(c) = b`, `y''(c) = k1`
+/// (`v = [a, k0, b, k1]`), taken as the curvature's: a span in its chord's frame, linearised
+/// in the angle from the chord (DES with a constant `kappa''' = F.N`).
+fn quintic_ends(c: f64, v: [f64; 4]) -> [f64; 4] {
+    let [a, k0, b, k1] = v;
+    let (y1, y2) = (c * a, c * c * k0);
+    // Y(t) = y(c t) = y1 t + y2 t^2 / 2 + c3 t^3 + c4 t^4 + c5 t^5 with Y(1) = 0,
+    // Y'(1) = c b, Y''(1) = c^2 k1 (the inverse of [[1, 1, 1], [3, 4, 5], [6, 12, 20]])
+    let (r0, r1, r2) = (-y1 - 0.5 * y2, c * b - y1 - y2, c * c * k1 - y2);
+    let c3 = 10.0 * r0 - 4.0 * r1 + 0.5 * r2;
+    let c4 = -15.0 * r0 + 7.0 * r1 - r2;
+    let c5 = 6.0 * r0 - 3.0 * r1 + 0.5 * r2;
+    let (i3, i4) = (1.0 / (c * c * c), 1.0 / (c * c * c * c));
+    [
+        6.0 * c3 * i3,
+        24.0 * c4 * i4,
+        (6.0 * c3 + 24.0 * c4 + 60.0 * c5) * i3,
+        (24.0 * c4 + 120.0 * c5) * i4,
+    ]
+}
+
+/// The length of the circular arc over a chord of length `chord` whose tangent makes the
+/// angles `als`, `ale` with the chord at its ends.
+fn arc(chord: f64, als: f64, ale: f64) -> f64 {
+    let delta = ale - als;
+    if delta.abs() < 1e-8 {
+        chord
+    } else {
+        chord * (0.5 * delta) / (0.5 * delta).sin()
+    }
+}
+
+/// Passes of [`global_sides`], each over the arc lengths of the last one's tangents.
+const FIT_PASSES: usize = 2;
+
+/// DES: the tangents and curvatures at the smooth pins (no corner, end, prescribed angle or
+/// curvature; the others keep those of `sides`) from the linearised spline: each span the
+/// quintic of [`quintic_ends`] in its chord's frame over the arc length its tangents imply,
+/// `kappa'` and `kappa''` continuous at the smooth pins (two linear equations a pin, banded,
+/// cyclic when closed). On the glyph the circles through three pins miss the solution's
+/// tangents by up to 0.6 rad, this fit by 0.06.
+fn global_sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind], sides: &mut [[(f64, f64); 2]]) {
+    let np = pins.len();
+    let m = sides.len();
+    let smooth = |i: usize| {
+        let k = &kinds[i];
+        !k.corner && k.angle.is_none() && k.curvature.is_none() && (closed || (i > 0 && i + 1 < np))
+    };
+    // the unknowns (change of the tangent angle, of the curvature) of each smooth pin
+    let mut slot = vec![usize::MAX; np];
+    let mut nu = 0;
+    for (i, s) in slot.iter_mut().enumerate() {
+        if smooth(i) {
+            *s = nu;
+            nu += 2;
+        }
+    }
+    if nu == 0 {
+        return;
+    }
+    let chords: Vec<(f64, f64)> = (0..m)
+        .map(|j| {
+            let (a, b) = (pins[j], pins[(j + 1) % np]);
+            (
+                (b[1] - a[1]).atan2(b[0] - a[0]),
+                (b[0] - a[0]).hypot(b[1] - a[1]),
+            )
+        })
+        .collect();
+    let mut mat = super::linear::Matrix::default();
+    let mut lu = super::linear::Lu::default();
+    let mut rhs = vec![0.0; nu];
+    for _ in 0..FIT_PASSES {
+        mat.reset(nu);
+        rhs.fill(0.0);
+        for (j, side) in sides.iter().enumerate() {
+            let (phi, chord) = chords[j];
+            let [(ts, ks), (te, ke)] = *side;
+            let base = [wrap(ts - phi), ks, wrap(te - phi), ke];
+            let c = arc(chord, base[0], base[2]);
+            let e0 = quintic_ends(c, base);
+            // the equations (jump of kappa', kappa'': left span's end minus right span's
+            // start) at its start pin (as the right span) and its end pin (as the left one)
+            let (pa, pb) = (j, (j + 1) % np);
+            for (pin, first, sign) in [(pa, 0, -1.0), (pb, 2, 1.0)] {
+                if slot[pin] == usize::MAX {
+                    continue;
+                }
+                for r in 0..2 {
+                    let row = slot[pin] + r;
+                    rhs[row] -= sign * e0[first + r];
+                    for (q, end) in [(0, pa), (2, pb)] {
+                        if slot[end] == usize::MAX {
+                            continue;
+                        }
+                        for u in 0..2 {
+                            let mut e = [0.0; 4];
+                            e[q + u] = 1.0;
+                            mat.segment(row, slot[end] + u, 1)[0] +=
+                                sign * quintic_ends(c, e)[first + r];
+                        }
+                    }
+                }
+            }
+        }
+        if !lu.refactor(&mat) {
+            return;
+        }
+        lu.solve(&mut rhs);
+        for (j, side) in sides.iter_mut().enumerate() {
+            for (s, pin) in side.iter_mut().zip([j, (j + 1) % np]) {
+                if slot[pin] != usize::MAX {
+                    // the fit is linear in the changes
+                    *s = (s.0 + rhs[slot[pin]], s.1 + rhs[slot[pin] + 1]);
+                }
+            }
+        }
+    }
+}
+
 /// Sweeps of the Gauss-Seidel solve for the slopes in [`smooth_curvature`] (the system is
 /// diagonally dominant: between cubics each sweep at least halves the error; the start needs
 /// no more than a few digits).
@@ -287,6 +408,9 @@ pub(crate) fn start(
         let phi = (b[1] - a[1]).atan2(b[0] - a[0]);
         *side = [(phi, 0.0), (phi, 0.0)];
     }
+    if dims.d == 4 {
+        global_sides(pins, closed, kinds, &mut sides);
+    }
     let mut z = vec![0.0; m * p];
     let mut lam_s = 0.0;
     let mut lam_ends = Vec::with_capacity(m);
@@ -304,11 +428,7 @@ pub(crate) fn start(
             lam_s += wrap(ts - sides[j - 1][1].0);
         }
         let delta = ale - als;
-        let l = if delta.abs() < 1e-8 {
-            chord
-        } else {
-            chord * (0.5 * delta) / (0.5 * delta).sin()
-        };
+        let l = arc(chord, als, ale);
         let o = j * p;
         z[o] = lam_s;
         if d > 1 {
