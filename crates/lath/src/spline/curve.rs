@@ -42,7 +42,8 @@ impl Piece {
         let (cw, rest) = coeffs[..3 * n].split_at_mut(n);
         let (cc, csn) = rest.split_at_mut(n);
         grid.coeffs(w, cw);
-        coeffs2(&grid.to_coeffs, [cs, sn], [cc, csn]);
+        grid.coeffs(cs, cc);
+        grid.coeffs(sn, csn);
         let mut at = 0;
         for j in 1..=d {
             let (done, rest) = series.split_at_mut(at);
@@ -139,23 +140,6 @@ impl Piece {
         }
         // integral over sigma in [0, 1] is half the one over t
         0.25 * cheb::square_integral(series) * l
-    }
-}
-
-/// `out[c] = M v[c]` for two vectors at once (`M` row-major, `out[c].len()` rows of
-/// `v[c].len()` columns), as [`Grid::coeffs`] does each: every row read once, each sum formed
-/// in order from `-0.0` as `Iterator::sum` does, so the values are the same bits.
-fn coeffs2(m: &[f64], v: [&[f64]; 2], out: [&mut [f64]; 2]) {
-    let n = v[0].len();
-    let [o0, o1] = out;
-    for (i, row) in m.chunks_exact(n).take(o0.len()).enumerate() {
-        let (mut a, mut b) = (-0.0, -0.0);
-        for ((&x, &p), &q) in row.iter().zip(v[0]).zip(v[1]) {
-            a += x * p;
-            b += x * q;
-        }
-        o0[i] = a;
-        o1[i] = b;
     }
 }
 
