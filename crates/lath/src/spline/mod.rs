@@ -37,17 +37,17 @@
 //! first grid whose estimate is within [`Params::tolerance`], polished to the full residual
 //! target; the report's `error_estimate` is that estimate and `nodes` the grid.
 //!
-//! The start: the circle through each pin and its neighbours gives the tangents and
-//! curvatures (DES: at the smooth pins corrected by the linearised spline, a quintic a span
-//! in its chord's frame with `kappa', kappa''` continuous), the arcs the lengths (a span between two free sides without tension starts
-//! straight); the curvature a spline in arc length through those curvatures (`kappa''`
-//! continuous at smooth pins, `kappa' = kappa'' = 0` at free sides), the force with `H = 0`
-//! and, for DES, `F.N = kappa'''` at the span start, and the collocation values that spline's
-//! `kappa'''` (other orders: one Picard step `w = G(lambda)`). The smooth glyph takes 5
-//! Newton steps from there, 6 with the circles' tangents and curvatures. When
+//! The start: the circle through each pin and its neighbours gives the tangents and curvatures
+//! (DES: at the smooth pins corrected by the linearised spline, a quintic a span in its chord's
+//! frame with `kappa', kappa''` continuous), the arcs the lengths (a span between two free
+//! sides without tension starts straight); the curvature a spline in arc length through those
+//! curvatures (`kappa''` continuous at smooth pins, `kappa' = kappa'' = 0` at free sides), the
+//! force with `H = 0` and, for DES, `F.N = kappa'''` at the span start, and the collocation
+//! values that spline's `kappa'''` (other orders: one Picard step `w = G(lambda)`). The smooth
+//! glyph takes 5 Newton steps from there, 6 with the circles' tangents and curvatures. When
 //! Newton fails from there, the pins are moved in steps from the line (open) or the circle
-//! (closed) through their spacing, where the start is exact, to their places (a note says
-//! so). A given length is reached by continuation from the free-length spline.
+//! (closed) through their spacing, where the start is exact, to their places (a note says so).
+//! A given length is reached by continuation from the free-length spline.
 //!
 //! A Newton run that does not halve its residual norm in 10 steps is abandoned (the homotopy
 //! and the finer grids then try). The solve refuses (no curve) when Newton fails or a span
