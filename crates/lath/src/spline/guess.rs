@@ -124,8 +124,18 @@ fn arc(chord: f64, als: f64, ale: f64) -> f64 {
     }
 }
 
-/// Passes of [`global_sides`], each over the arc lengths of the last one's tangents.
-const FIT_PASSES: usize = 2;
+/// The matrix and factors of [`global_sides`], kept between solves (a batch of splines with
+/// the same pins' pattern replays the factorisation's program, [`super::linear::Lu`]).
+#[derive(Default)]
+pub(crate) struct Fit {
+    mat: super::linear::Matrix,
+    lu: super::linear::Lu,
+}
+
+/// Passes of [`global_sides`], each over the arc lengths of the last one's tangents (one:
+/// two gave the same Newton steps on the glyph and 3 fewer in 1167 on the random set of
+/// `bench/spline_random.py`, for more than they save).
+const FIT_PASSES: usize = 1;
 
 /// DES: the tangents and curvatures at the smooth pins (no corner, end, prescribed angle or
 /// curvature; the others keep those of `sides`) from the linearised spline: each span the
@@ -133,7 +143,13 @@ const FIT_PASSES: usize = 2;
 /// `kappa'` and `kappa''` continuous at the smooth pins (two linear equations a pin, banded,
 /// cyclic when closed). On the glyph the circles through three pins miss the solution's
 /// tangents by up to 0.6 rad, this fit by 0.06.
-fn global_sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind], sides: &mut [[(f64, f64); 2]]) {
+fn global_sides(
+    pins: &[[f64; 2]],
+    closed: bool,
+    kinds: &[PinKind],
+    sides: &mut [[(f64, f64); 2]],
+    fit: &mut Fit,
+) {
     let np = pins.len();
     let m = sides.len();
     let smooth = |i: usize| {
@@ -161,8 +177,7 @@ fn global_sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind], sides: &mut 
             )
         })
         .collect();
-    let mut mat = super::linear::Matrix::default();
-    let mut lu = super::linear::Lu::default();
+    let Fit { mat, lu } = fit;
     let mut rhs = vec![0.0; nu];
     for _ in 0..FIT_PASSES {
         mat.reset(nu);
@@ -173,6 +188,12 @@ fn global_sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind], sides: &mut 
             let base = [wrap(ts - phi), ks, wrap(te - phi), ke];
             let c = arc(chord, base[0], base[2]);
             let e0 = quintic_ends(c, base);
+            // the map is linear: its columns, the end values of the unit changes
+            let unit: [[f64; 4]; 4] = std::array::from_fn(|q| {
+                let mut e = [0.0; 4];
+                e[q] = 1.0;
+                quintic_ends(c, e)
+            });
             // the equations (jump of kappa', kappa'': left span's end minus right span's
             // start) at its start pin (as the right span) and its end pin (as the left one)
             let (pa, pb) = (j, (j + 1) % np);
@@ -187,17 +208,14 @@ fn global_sides(pins: &[[f64; 2]], closed: bool, kinds: &[PinKind], sides: &mut 
                         if slot[end] == usize::MAX {
                             continue;
                         }
-                        for u in 0..2 {
-                            let mut e = [0.0; 4];
-                            e[q + u] = 1.0;
-                            mat.segment(row, slot[end] + u, 1)[0] +=
-                                sign * quintic_ends(c, e)[first + r];
+                        for (u, v) in mat.segment(row, slot[end], 2).iter_mut().enumerate() {
+                            *v += sign * unit[q + u][first + r];
                         }
                     }
                 }
             }
         }
-        if !lu.refactor(&mat) {
+        if !lu.refactor(mat) {
             return;
         }
         lu.solve(&mut rhs);
@@ -397,6 +415,7 @@ pub(crate) fn start(
     kinds: &[PinKind],
     straight: &[bool],
     dims: Dims,
+    fit: &mut Fit,
 ) -> Start {
     let np = pins.len();
     let m = super::problem::span_count(np, closed);
@@ -409,7 +428,7 @@ pub(crate) fn start(
         *side = [(phi, 0.0), (phi, 0.0)];
     }
     if dims.d == 4 {
-        global_sides(pins, closed, kinds, &mut sides);
+        global_sides(pins, closed, kinds, &mut sides, fit);
     }
     let mut z = vec![0.0; m * p];
     let mut lam_s = 0.0;

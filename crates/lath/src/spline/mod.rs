@@ -246,6 +246,8 @@ struct Workspace {
     trial: Option<Iterate>,
     /// The iterate of the last solve, for its span buffers.
     spare: Option<Iterate>,
+    /// The start's fit.
+    fit: guess::Fit,
 }
 
 /// How a [`Driver::newton`] run ends: the residual to reach and the iterations it must at least take.
@@ -309,7 +311,15 @@ impl Driver<'_> {
             s
         };
         let first = at(0.0);
-        let z = guess::start(&first.pins, sys.closed, kinds, &sys.straight, sys.dims).z;
+        let z = guess::start(
+            &first.pins,
+            sys.closed,
+            kinds,
+            &sys.straight,
+            sys.dims,
+            &mut self.ws.fit,
+        )
+        .z;
         let mut x = Iterate::new(&first, grid, z, vec![0.0; sys.spans() * grid.n]);
         self.newton(&first, grid, &mut x, stop)?;
         let (mut t, mut step) = (0.0f64, 0.25f64);
@@ -590,6 +600,12 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
             .collect()
     };
     let straight = straight_for(h);
+    let mut driver = Driver {
+        params,
+        ws: WORK.with(|w| std::mem::take(&mut *w.borrow_mut())),
+        iterations: 0,
+        last: f64::INFINITY,
+    };
     // initial guess
     let p = dims.params();
     let guess::Start {
@@ -598,7 +614,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         lam_starts,
         lam_ends,
         winding,
-    } = guess::start(&pins, closed, &kinds, &straight, dims);
+    } = guess::start(&pins, closed, &kinds, &straight, dims, &mut driver.ws.fit);
     // conditions per pin; prescribed angles to the branch of the guess
     let tau = 2.0 * std::f64::consts::PI;
     let near = |a: f64, r: f64| a + tau * ((r - a) / tau).round();
@@ -641,12 +657,6 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
     };
     let mut grid = Grid::get(params.min_nodes, d);
     let zeros = |grid: &Grid| vec![0.0; m * grid.n];
-    let mut driver = Driver {
-        params,
-        ws: WORK.with(|w| std::mem::take(&mut *w.borrow_mut())),
-        iterations: 0,
-        last: f64::INFINITY,
-    };
     // the final residual, and the looser one of a coarse grid (its error is far larger),
     // reached after at least one step on the grid
     let exact = Stop {
