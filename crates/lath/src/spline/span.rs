@@ -443,11 +443,19 @@ fn linearise_nd<const D: usize, const NC: usize, const N: usize, const B: usize>
     let sg = dims.sign();
     // A = I - diag(G') L^d S_d and the right-hand sides [R | B]
     const { assert!(NC == D + 4 && 4 * B >= N + NC) };
-    work.a.resize(N * 4 * B, 0.0);
-    work.x.resize(N * NC, 0.0);
-    work.pow.resize(N * D, 0.0);
-    work.dl.resize(N, 0.0);
-    work.ew.resize((D + 2) * N, 0.0);
+    // the buffers at least as long (every entry read is written first; a span's buffers keep
+    // the size of its finest grid instead of being zeroed again at each grid change)
+    for (v, len) in [
+        (&mut work.a, N * 4 * B),
+        (&mut work.x, N * NC),
+        (&mut work.pow, N * D),
+        (&mut work.dl, N),
+        (&mut work.ew, (D + 2) * N),
+    ] {
+        if v.len() < len {
+            v.resize(len, 0.0);
+        }
+    }
     let t: &mut [[[f64; 4]; B]; N] = work
         .a
         .as_chunks_mut()
