@@ -24,6 +24,9 @@ pub(crate) struct Grid {
     pub ints: Vec<Vec<f64>>,
     /// Values at the points to Chebyshev coefficients (row-major, coefficient `k` in row `k`).
     pub to_coeffs: Vec<f64>,
+    /// `to_coeffs` and `S_1` as [`Panels`] (for products with vectors).
+    coeffs_panels: Panels,
+    pub s1_panels: Panels,
 }
 
 impl Grid {
@@ -46,6 +49,8 @@ impl Grid {
             n,
             sigma,
             weights,
+            coeffs_panels: Panels::new(&to_coeffs, n),
+            s1_panels: Panels::new(&ints[0], n),
             ints,
             to_coeffs,
         }
@@ -82,14 +87,17 @@ impl Grid {
                     integral[i * nf + col] = cheb::eval(&ia, 2.0 * s - 1.0);
                 }
             }
-            Transfer { interp, integral }
+            Transfer {
+                interp: Panels::new(&interp, nf),
+                integral: Panels::new(&integral, nf),
+            }
         })
     }
 
-    /// The Chebyshev coefficients (in `t = 2 sigma - 1`) of the values `v` at the points,
-    /// into `out`.
-    pub fn coeffs(&self, v: &[f64], out: &mut [f64]) {
-        mat_vec(&self.to_coeffs, v, out);
+    /// The Chebyshev coefficients (in `t = 2 sigma - 1`) of the values `v[k]` at the points,
+    /// into `out[k]`.
+    pub fn coeffs<const K: usize>(&self, v: [&[f64]; K], out: [&mut [f64]; K]) {
+        self.coeffs_panels.mul(v, out);
     }
 }
 
@@ -112,34 +120,60 @@ fn cached<K: PartialEq + Copy + 'static, V: 'static>(
     })
 }
 
-/// From one grid to another ([`Grid::transfer`]): row-major `N_to x N_from` matrices taking
+/// From one grid to another ([`Grid::transfer`]): `N_to x N_from` matrices taking
 /// values at the first grid's points to the values at the second's of their interpolant
 /// (`interp`) and of its integral from `sigma = 0` (`integral`).
 #[derive(Debug)]
 pub(crate) struct Transfer {
-    pub interp: Vec<f64>,
-    pub integral: Vec<f64>,
+    pub interp: Panels,
+    pub integral: Panels,
 }
 
-/// `m v` for a row-major matrix `m` with `v.len()` columns, into `out`: four rows at a time,
-/// each row's sum in column order (the four sums are independent, so they run side by side
-/// instead of waiting on one chain of additions).
-pub(crate) fn mat_vec(m: &[f64], v: &[f64], out: &mut [f64]) {
-    let n = v.len();
-    let (quads, rest) = out.as_chunks_mut::<4>();
-    for (q, o) in quads.iter_mut().enumerate() {
-        let rows: [&[f64]; 4] = std::array::from_fn(|r| &m[(4 * q + r) * n..(4 * q + r + 1) * n]);
-        let mut acc = [0.0f64; 4];
-        for (c, x) in v.iter().enumerate() {
-            for r in 0..4 {
-                acc[r] += rows[r][c] * x;
+/// A matrix stored for products with vectors: panels of 4 rows (the last one padded with zero
+/// rows), each column by column (`data[4 (q cols + c) + r] = m[4 q + r][c]`), so that the four
+/// entries of a column in a panel are adjacent.
+#[derive(Debug)]
+pub(crate) struct Panels {
+    rows: usize,
+    cols: usize,
+    data: Vec<f64>,
+}
+
+impl Panels {
+    /// The panels of the row-major `m` with `cols` columns.
+    fn new(m: &[f64], cols: usize) -> Panels {
+        let rows = m.len() / cols;
+        let mut data = vec![0.0; rows.div_ceil(4) * 4 * cols];
+        for (i, row) in m.chunks_exact(cols).enumerate() {
+            for (c, v) in row.iter().enumerate() {
+                data[4 * ((i / 4) * cols + c) + i % 4] = *v;
             }
         }
-        *o = acc;
+        Panels { rows, cols, data }
     }
-    let done = 4 * quads.len();
-    for (o, row) in rest.iter_mut().zip(m[done * n..].chunks_exact(n)) {
-        *o = row.iter().zip(v).map(|(a, b)| a * b).sum();
+
+    /// `out[k] = M v[k]` for `K` vectors at once (each panel column loaded once for all): each
+    /// row's sum from zero in column order, four rows side by side.
+    pub fn mul<const K: usize>(&self, v: [&[f64]; K], out: [&mut [f64]; K]) {
+        let (rows, cols) = (self.rows, self.cols);
+        let mut out = out.map(|o| &mut o[..rows]);
+        for (q, panel) in self.data.chunks_exact(4 * cols).enumerate() {
+            let m = &panel.as_chunks::<4>().0[..cols];
+            let x = v.map(|x| &x[..cols]);
+            let mut acc = [[0.0f64; 4]; K];
+            for c in 0..cols {
+                for (a, x) in acc.iter_mut().zip(&x) {
+                    for (ar, mr) in a.iter_mut().zip(&m[c]) {
+                        *ar += mr * x[c];
+                    }
+                }
+            }
+            for (o, a) in out.iter_mut().zip(&acc) {
+                for (ov, av) in o[4 * q..].iter_mut().zip(a) {
+                    *ov = *av;
+                }
+            }
+        }
     }
 }
 
@@ -159,6 +193,22 @@ mod tests {
                 let v: f64 = (0..g.n).map(|c| s[i * g.n + c] * w[c]).sum();
                 let exact = 6.0 * g.sigma[i].powi(3 + j as i32) / fact(3 + j as i32);
                 assert!((v - exact).abs() < 1e-15, "j {j} i {i}: {v} vs {exact}");
+            }
+        }
+        // the panels' products against the plain sums (odd sizes: the padded last panel)
+        for (rows, cols) in [(9, 9), (7, 5), (4, 3)] {
+            let m: Vec<f64> = (0..rows * cols).map(|i| (0.37 * i as f64).sin()).collect();
+            let v: Vec<f64> = (0..cols).map(|c| 1.0 + c as f64).collect();
+            let u: Vec<f64> = v.iter().map(|x| -0.5 * x).collect();
+            let (mut ov, mut ou) = (vec![0.0; rows], vec![0.0; rows]);
+            Panels::new(&m, cols).mul([&v, &u], [&mut ov, &mut ou]);
+            for (i, row) in m.chunks_exact(cols).enumerate() {
+                let mut e = [0.0, 0.0];
+                for (a, (x, y)) in row.iter().zip(v.iter().zip(&u)) {
+                    e[0] += a * x;
+                    e[1] += a * y;
+                }
+                assert_eq!([ov[i], ou[i]], e, "{rows} x {cols}, row {i}");
             }
         }
         let area: f64 = g.weights.iter().zip(&w).map(|(a, b)| a * b).sum();

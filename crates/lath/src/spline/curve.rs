@@ -41,9 +41,7 @@ impl Piece {
         let mut series = vec![0.0; total];
         let (cw, rest) = coeffs[..3 * n].split_at_mut(n);
         let (cc, csn) = rest.split_at_mut(n);
-        grid.coeffs(w, cw);
-        grid.coeffs(cs, cc);
-        grid.coeffs(sn, csn);
+        grid.coeffs([w, cs, sn], [cw, cc, csn]);
         let mut at = 0;
         for j in 1..=d {
             let (done, rest) = series.split_at_mut(at);

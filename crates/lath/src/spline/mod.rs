@@ -503,17 +503,21 @@ impl Level {
     /// there against this level's integrated tangent interpolants at the same `sigma`.
     fn distance(&self, sys: &System, grid: &Grid, x: &Iterate) -> f64 {
         let (n, nc) = (grid.n, self.grid.n);
-        let s1 = grid.int(1);
+        let s1 = &grid.s1_panels;
         let integral = &self.grid.transfer(grid).integral;
         let mut worst = 0.0f64;
         let mut q = [vec![0.0; n], vec![0.0; n]];
         let mut c = [vec![0.0; n], vec![0.0; n]];
         for (j, ev) in x.evals.iter().enumerate() {
             let (l, lq) = (sys.span(&x.z, j).l, self.lengths[j]);
-            colloc::mat_vec(integral, &self.cs[j * nc..(j + 1) * nc], &mut q[0]);
-            colloc::mat_vec(integral, &self.sn[j * nc..(j + 1) * nc], &mut q[1]);
-            colloc::mat_vec(s1, &ev.cs, &mut c[0]);
-            colloc::mat_vec(s1, &ev.sn, &mut c[1]);
+            let [q0, q1] = &mut q;
+            let (cs, sn) = (
+                &self.cs[j * nc..(j + 1) * nc],
+                &self.sn[j * nc..(j + 1) * nc],
+            );
+            integral.mul([cs, sn], [q0, q1]);
+            let [c0, c1] = &mut c;
+            s1.mul([&ev.cs, &ev.sn], [c0, c1]);
             for i in 0..n {
                 let (dx, dy) = (l * c[0][i] - lq * q[0][i], l * c[1][i] - lq * q[1][i]);
                 worst = worst.max(dx * dx + dy * dy);
@@ -529,7 +533,7 @@ fn regrid(from: &Grid, to: &Grid, w: &[f64]) -> Vec<f64> {
     let interp = &from.transfer(to).interp;
     let mut out = vec![0.0; m * to.n];
     for (o, v) in out.chunks_exact_mut(to.n).zip(w.chunks_exact(from.n)) {
-        colloc::mat_vec(interp, v, o);
+        interp.mul([v], [o]);
     }
     out
 }

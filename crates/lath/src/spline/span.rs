@@ -28,6 +28,7 @@
 
 use super::colloc::Grid;
 use super::dense::{dense_solve, solve_blocks};
+use wide::f64x4;
 
 /// Largest state: `2 + (2 MAX_ORDER + 2) + 1`.
 pub(crate) const MAX_STATE: usize = 2 + 2 * crate::MAX_ORDER + 2 + 1;
@@ -471,8 +472,13 @@ fn linearise_nd<const D: usize, const NC: usize, const N: usize, const B: usize>
         let gp = p.g(dims, sn[i], cs[i]).1;
         let c = -gp * ld;
         // the augmented row [A_i | R_i B_i | 0...]
+        // (the products in blocks of 4: `t[i]` and `s[i]` side by side)
+        let (sq, st) = s[i].as_chunks::<4>();
+        for (blk, sb) in t[i].iter_mut().zip(sq) {
+            *blk = (f64x4::new([c; 4]) * f64x4::new(*sb)).to_array();
+        }
         let (a, rest) = t[i].as_flattened_mut().split_at_mut(N);
-        for (v, sv) in a.iter_mut().zip(&s[i]) {
+        for (v, sv) in a[N / 4 * 4..].iter_mut().zip(st) {
             *v = c * sv;
         }
         a[i] += 1.0;
@@ -504,18 +510,14 @@ fn linearise_nd<const D: usize, const NC: usize, const N: usize, const B: usize>
     // positions: x(1) = x0 + L sum W_i cos(lambda_i), dlambda_i/dw_j = L^d S_d[i, j]
     // (the sums of out[ns q], out[ns q + 1] in registers, in the same order)
     let (mut sx, mut sy) = (0.0, 0.0);
-    let (mut ewx, mut ewy) = ([0.0; N], [0.0; N]);
+    let (mut ax, mut ay) = ([0.0; N], [0.0; N]);
     let (mut ox, mut oy) = ([0.0; D], [0.0; D]);
     let (mut olx, mut oly) = (0.0, 0.0);
     for i in 0..N {
         let (wsn, wcs) = (weights[i] * sn[i], weights[i] * cs[i]);
         sx += wcs;
         sy += wsn;
-        let (ax, ay) = (l * ld * wsn, l * ld * wcs);
-        for ((ex, ey), sv) in ewx.iter_mut().zip(ewy.iter_mut()).zip(&s[i]) {
-            *ex -= ax * sv;
-            *ey += ay * sv;
-        }
+        (ax[i], ay[i]) = (l * ld * wsn, l * ld * wcs);
         for ((x, y), t) in ox.iter_mut().zip(oy.iter_mut()).zip(&pow[i]) {
             *x -= l * wsn * t;
             *y += l * wcs * t;
@@ -529,8 +531,15 @@ fn linearise_nd<const D: usize, const NC: usize, const N: usize, const B: usize>
     }
     out[ns * (1 + D + 2)] = olx;
     out[ns * (1 + D + 2) + 1] = oly;
-    ew[0] = ewx;
-    ew[1] = ewy;
+    // E_w's position rows `-(a_x^T S)`, `a_y^T S` (each entry's sum over `i` in order), a
+    // block of columns at a time in registers
+    let [ewx, ewy] = ew.first_chunk_mut().expect("d + 2 rows");
+    let (xq, xt) = ewx.as_chunks_mut::<4>();
+    let (yq, yt) = ewy.as_chunks_mut::<4>();
+    for (b, (xb, yb)) in xq.iter_mut().zip(yq).enumerate() {
+        position_cols(s, &ax, &ay, 4 * b, xb, yb);
+    }
+    position_cols(s, &ax, &ay, N / 4 * 4, xt, yt);
     out[ns * (1 + D + 2)] += sx;
     out[ns * (1 + D + 2) + 1] += sy;
     for k in 0..D {
@@ -559,6 +568,30 @@ fn linearise_nd<const D: usize, const NC: usize, const N: usize, const B: usize>
         }
     }
     true
+}
+
+/// Columns `j0..j0 + w` (`w = ex.len() <= 4`) of E_w's position rows `ex_j = -sum_i ax_i S_ij`,
+/// `ey_j = sum_i ay_i S_ij`, each sum over `i` in order from zero (the order of
+/// [`linearise_d`]).
+#[inline(always)]
+fn position_cols<const N: usize>(
+    s: &[[f64; N]; N],
+    ax: &[f64; N],
+    ay: &[f64; N],
+    j0: usize,
+    ex: &mut [f64],
+    ey: &mut [f64],
+) {
+    let w = ex.len();
+    let (mut bx, mut by) = ([0.0; 4], [0.0; 4]);
+    for ((row, a), b) in s.iter().zip(ax).zip(ay) {
+        for ((u, v), sv) in bx.iter_mut().zip(by.iter_mut()).zip(&row[j0..j0 + w]) {
+            *u -= a * sv;
+            *v += b * sv;
+        }
+    }
+    ex.copy_from_slice(&bx[..w]);
+    ey.copy_from_slice(&by[..w]);
 }
 
 /// [`linearise`] for `d = D`, `NC = D + 4` (loops of known length).
