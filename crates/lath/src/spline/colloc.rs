@@ -155,16 +155,33 @@ impl Panels {
     /// `out[k] = M v[k]` for `K` vectors at once (each panel column loaded once for all): each
     /// row's sum from zero in column order, four rows side by side.
     pub fn mul<const K: usize>(&self, v: [&[f64]; K], out: [&mut [f64]; K]) {
-        let (rows, cols) = (self.rows, self.cols);
-        let mut out = out.map(|o| &mut o[..rows]);
-        for (q, panel) in self.data.chunks_exact(4 * cols).enumerate() {
-            let m = &panel.as_chunks::<4>().0[..cols];
-            let x = v.map(|x| &x[..cols]);
+        let cols = self.cols;
+        // the vectors column by column (up to 64 columns on the stack)
+        let mut xt = [[0.0; K]; 64];
+        if cols <= xt.len() {
+            for (c, x) in xt[..cols].iter_mut().enumerate() {
+                *x = v.map(|v| v[c]);
+            }
+            self.mul_cols(|| xt[..cols].iter().copied(), out);
+        } else {
+            self.mul_cols(|| (0..cols).map(|c| v.map(|v| v[c])), out);
+        }
+    }
+
+    /// [`Panels::mul`] with the vectors' entries by column from `xs()`.
+    #[inline(always)]
+    fn mul_cols<const K: usize, I: Iterator<Item = [f64; K]>>(
+        &self,
+        xs: impl Fn() -> I,
+        out: [&mut [f64]; K],
+    ) {
+        let mut out = out.map(|o| &mut o[..self.rows]);
+        for (q, panel) in self.data.chunks_exact(4 * self.cols).enumerate() {
             let mut acc = [[0.0f64; 4]; K];
-            for c in 0..cols {
-                for (a, x) in acc.iter_mut().zip(&x) {
-                    for (ar, mr) in a.iter_mut().zip(&m[c]) {
-                        *ar += mr * x[c];
+            for (m, x) in panel.as_chunks::<4>().0.iter().zip(xs()) {
+                for (a, xk) in acc.iter_mut().zip(x) {
+                    for (ar, mr) in a.iter_mut().zip(m) {
+                        *ar += mr * xk;
                     }
                 }
             }
@@ -195,8 +212,9 @@ mod tests {
                 assert!((v - exact).abs() < 1e-15, "j {j} i {i}: {v} vs {exact}");
             }
         }
-        // the panels' products against the plain sums (odd sizes: the padded last panel)
-        for (rows, cols) in [(9, 9), (7, 5), (4, 3)] {
+        // the panels' products against the plain sums (odd sizes: the padded last panel; more
+        // than 64 columns: the vectors not staged on the stack)
+        for (rows, cols) in [(9, 9), (7, 5), (4, 3), (5, 70)] {
             let m: Vec<f64> = (0..rows * cols).map(|i| (0.37 * i as f64).sin()).collect();
             let v: Vec<f64> = (0..cols).map(|c| 1.0 + c as f64).collect();
             let u: Vec<f64> = v.iter().map(|x| -0.5 * x).collect();
