@@ -156,8 +156,11 @@ impl Panels {
     /// row's sum from zero in column order, four rows side by side.
     pub fn mul<const K: usize>(&self, v: [&[f64]; K], out: [&mut [f64]; K]) {
         let cols = self.cols;
-        // the vectors column by column (up to 64 columns on the stack)
-        let mut xt = [[0.0; K]; 64];
+        if K == 1 {
+            return self.mul_cols(|| v[0][..cols].iter().map(|&x| [x; K]), out);
+        }
+        // the vectors column by column (up to 32 columns on the stack)
+        let mut xt = [[0.0; K]; 32];
         if cols <= xt.len() {
             for (c, x) in xt[..cols].iter_mut().enumerate() {
                 *x = v.map(|v| v[c]);
@@ -186,8 +189,13 @@ impl Panels {
                 }
             }
             for (o, a) in out.iter_mut().zip(&acc) {
-                for (ov, av) in o[4 * q..].iter_mut().zip(a) {
-                    *ov = *av;
+                match o[4 * q..].first_chunk_mut::<4>() {
+                    Some(o4) => *o4 = *a,
+                    None => {
+                        for (ov, av) in o[4 * q..].iter_mut().zip(a) {
+                            *ov = *av;
+                        }
+                    }
                 }
             }
         }
@@ -213,13 +221,18 @@ mod tests {
             }
         }
         // the panels' products against the plain sums (odd sizes: the padded last panel; more
-        // than 64 columns: the vectors not staged on the stack)
-        for (rows, cols) in [(9, 9), (7, 5), (4, 3), (5, 70)] {
+        // than 32 columns: the vectors not staged on the stack)
+        for (rows, cols) in [(9, 9), (7, 5), (4, 3), (5, 40)] {
             let m: Vec<f64> = (0..rows * cols).map(|i| (0.37 * i as f64).sin()).collect();
             let v: Vec<f64> = (0..cols).map(|c| 1.0 + c as f64).collect();
             let u: Vec<f64> = v.iter().map(|x| -0.5 * x).collect();
             let (mut ov, mut ou) = (vec![0.0; rows], vec![0.0; rows]);
-            Panels::new(&m, cols).mul([&v, &u], [&mut ov, &mut ou]);
+            let panels = Panels::new(&m, cols);
+            panels.mul([&v, &u], [&mut ov, &mut ou]);
+            // one vector alone (not staged)
+            let mut o1 = vec![0.0; rows];
+            panels.mul([&v], [&mut o1]);
+            assert_eq!(o1, ov);
             for (i, row) in m.chunks_exact(cols).enumerate() {
                 let mut e = [0.0, 0.0];
                 for (a, (x, y)) in row.iter().zip(v.iter().zip(&u)) {
