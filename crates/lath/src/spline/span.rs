@@ -240,7 +240,7 @@ fn mat_mut<const R: usize, const M: usize>(v: &mut [f64]) -> &mut [[f64; M]; R] 
 }
 
 /// [`eval_d`] for `N` points: the same operations in the same order on fixed-size arrays;
-/// `S_d w` column by column (each row's sum in the same order, several rows at once).
+/// `S_d w` column by column from `S_d^T` (each row's sum in the same order, several rows at once).
 fn eval_nd<const D: usize, const N: usize>(
     dims: Dims,
     grid: &Grid,
@@ -250,7 +250,8 @@ fn eval_nd<const D: usize, const N: usize>(
     ev: &mut Eval,
 ) {
     debug_assert_eq!(grid.n, N);
-    let s: &[[f64; N]; N] = mat(grid.int(D));
+    // S_d column by column
+    let st: &[[f64; N]; N] = mat(grid.int_t(D));
     let w: &[f64; N] = arr(w);
     let (sigma, weights): (&[f64; N], &[f64; N]) = (arr(&grid.sigma), arr(&grid.weights));
     let ld = p.l.powi(D as i32);
@@ -259,9 +260,9 @@ fn eval_nd<const D: usize, const N: usize>(
     }
     // -0.0: the start of `Iterator::sum` for f64
     let mut sw = [-0.0f64; N];
-    for (j, wj) in w.iter().enumerate() {
-        for (a, row) in sw.iter_mut().zip(s) {
-            *a += row[j] * wj;
+    for (col, wj) in st.iter().zip(w) {
+        for (a, sv) in sw.iter_mut().zip(col) {
+            *a += sv * wj;
         }
     }
     {
