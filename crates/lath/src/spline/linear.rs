@@ -117,6 +117,10 @@ pub struct Lu {
     pivots: Vec<usize>,
     /// `1 / U_kk`.
     inv: Vec<f64>,
+    /// The solve's plan (see [`Lu::plan`]).
+    plan: Vec<[u32; 4]>,
+    /// The ranges of the buffer [`Lu::clear_fill`] zeros (see [`Lu::plan`]).
+    fill: Vec<(usize, usize)>,
     // scratch
     order: Vec<usize>,
     count: Vec<usize>,
@@ -148,8 +152,9 @@ struct Program {
     /// Per step `k`, in one buffer: the pivot row, the kernel (a [`width_code`]; plus `8`: band
     /// and border apart, the border in `PAD` columns, plus `16` in 8, plus `32` in 4), the
     /// pivot row's last column, the count `nu` of the rows it updates, the pivot row's last
-    /// column before the border, then the rows it updates (the other candidates of column
-    /// `k`).
+    /// column before the border, the count `nj` of the rows that join at `k` (first column
+    /// `k`), then the rows it updates (the other candidates of column `k`) and those that
+    /// join.
     code: Vec<u32>,
 }
 
@@ -165,7 +170,7 @@ enum Replay {
 }
 
 /// The words of a step's header in [`Program::code`].
-const HEAD: usize = 5;
+const HEAD: usize = 6;
 
 /// The threshold of the full factorisation's pivot choice: `0.3` (a replay accepts `0.1`).
 /// Measured on the Jacobians of the glyph's Newton steps (`examples/bench_lu`, a solve's
@@ -198,14 +203,16 @@ fn width_code(len: usize) -> u32 {
 
 /// A replayed step `k` (see [`Lu`]): row `r` of `rows` gets its multiplier `w[r][k] / pivot`
 /// and loses its multiple of pivot row `p` over the `W` columns after `k` (and, `BW > 0`, the
-/// `BW` columns from `nb`), the pivot row's pieces copied once.
+/// `BW` columns from `nb`), the pivot row's pieces copied once. Returns the largest updated
+/// `|w[r][k + 1]|` (`0` if none or `W = 0`; NaN skipped), for the next step's pivot test.
 #[inline(always)]
 fn apply<const W: usize, const BW: usize>(
     (w, s, k, inv): (&mut [f64], usize, usize, f64),
     p: usize,
     rows: &[u32],
     nb: usize,
-) {
+) -> f64 {
+    let mut big = 0.0f64;
     let mut seg = [0.0f64; W];
     seg.copy_from_slice(&w[p * s + k + 1..p * s + k + 1 + W]);
     let mut bseg = [0.0f64; BW];
@@ -219,6 +226,10 @@ fn apply<const W: usize, const BW: usize>(
         for i in 0..W {
             x[i] -= l * seg[i];
         }
+        if W > 0 {
+            let v = x[0].abs();
+            big = if v > big { v } else { big };
+        }
         if BW > 0 {
             let x: &mut [f64; BW] = (&mut w[r * s + nb..r * s + nb + BW]).try_into().unwrap();
             for i in 0..BW {
@@ -226,10 +237,17 @@ fn apply<const W: usize, const BW: usize>(
             }
         }
     }
+    big
 }
 
 /// [`apply`] for a pivot row ending at `lp`, more than 16 columns past `k`.
-fn apply_long((w, s, k, inv): (&mut [f64], usize, usize, f64), p: usize, lp: usize, rows: &[u32]) {
+fn apply_long(
+    (w, s, k, inv): (&mut [f64], usize, usize, f64),
+    p: usize,
+    lp: usize,
+    rows: &[u32],
+) -> f64 {
+    let mut big = 0.0f64;
     for &r in rows {
         let (prow, row) = two_rows(w, s, p, r as usize);
         let l = row[k] * inv;
@@ -237,7 +255,10 @@ fn apply_long((w, s, k, inv): (&mut [f64], usize, usize, f64), p: usize, lp: usi
         for (x, pv) in row[k + 1..=lp].iter_mut().zip(&prow[k + 1..=lp]) {
             *x -= l * pv;
         }
+        let v = row[k + 1].abs();
+        big = if v > big { v } else { big };
     }
+    big
 }
 
 /// Row `p` (read) and row `r` (written) of the row-major buffer `w` with rows of length `s`.
@@ -332,7 +353,7 @@ fn dot_w<const W: usize>(a: &[f64], b: &[f64]) -> f64 {
 
 /// `a[..len] . b[..len]`, over the next fixed width (the slices hold at least `PAD` entries,
 /// those of `a` past `len` zero), in four partial sums.
-#[inline]
+#[inline(always)]
 fn dot(a: &[f64], b: &[f64], len: usize) -> f64 {
     match len {
         0 => 0.0,
@@ -361,20 +382,30 @@ fn dot_exact(a: &[f64], b: &[f64]) -> f64 {
     (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
-/// Copies `row` to `dst` (as long), raising the four running maxima `big4` of `|entry|`;
-/// whether an entry is not finite.
-#[inline]
-fn copy_row(dst: &mut [f64], row: &[f64], big4: &mut [f64; 4]) -> bool {
-    dst.copy_from_slice(row);
+/// Copies columns `f..=l` of a matrix row `row` (all `n` columns, zero outside `f..=l`) to
+/// `dst` (a row of the buffer), raising the four running maxima `big4` of `|entry|`; whether
+/// an entry is not finite. In fours from the multiple of 4 at or before `f` where the row
+/// holds them (the zeros around the band copied too: the buffer holds zeros there).
+#[inline(always)]
+fn copy_row(dst: &mut [f64], row: &[f64], (f, l): (usize, usize), big4: &mut [f64; 4]) -> bool {
+    let (f4, e4) = (f / 4 * 4, (l + 4) / 4 * 4);
+    let (src, dst) = if e4 <= row.len() {
+        (&row[f4..e4], &mut dst[f4..e4])
+    } else {
+        (&row[f..=l], &mut dst[f..=l])
+    };
     // `x * 0` is NaN for an infinite or NaN `x`, else zero
     let mut z = [0.0f64; 4];
-    let c4 = row.chunks_exact(4);
-    for v in c4.remainder() {
+    let (c4, d4) = (src.chunks_exact(4), dst.chunks_exact_mut(4));
+    for (v, d) in c4.remainder().iter().zip(d4.into_remainder()) {
+        *d = *v;
         let x = v.abs();
         z[0] += v * 0.0;
         big4[0] = if x > big4[0] { x } else { big4[0] };
     }
-    for v in c4 {
+    for (v, d) in c4.zip(dst.chunks_exact_mut(4)) {
+        let v: &[f64; 4] = v.try_into().unwrap();
+        d.copy_from_slice(v);
         for i in 0..4 {
             let x = v[i].abs();
             z[i] += v[i] * 0.0;
@@ -393,7 +424,7 @@ impl Lu {
         // rows of a multiple of 4 entries, at least PAD past the last column
         let s = n.div_ceil(4) * 4 + PAD;
         if self.prog.matches(a) && self.n == n {
-            self.clear_fill(s);
+            self.clear_fill();
             match self.replay(a, s) {
                 Replay::Verdict(ok) => {
                     self.replays += 1;
@@ -427,19 +458,10 @@ impl Lu {
             self.w.clear();
             self.w.resize(n * s, 0.0);
         } else {
-            // back to zero: the previous bands (and what the fixed widths may have written),
-            // from a multiple of 4 on in fours
-            let nb = self.nb;
-            for (r, &f) in self.first.iter().enumerate() {
-                let l = self.last[r];
-                let lb = if l >= nb { self.lastb[r] } else { l };
-                let row = &mut self.w[r * s..(r + 1) * s];
-                let end = (lb.max(f) + PAD).div_ceil(4).min(s / 4) * 4;
-                for q in row[f / 4 * 4..end].chunks_exact_mut(4) {
-                    q.copy_from_slice(&[0.0; 4]);
-                }
-                if l >= nb {
-                    for q in row[nb / 4 * 4..].chunks_exact_mut(4) {
+            // back to zero: the previous bands (and what the fixed widths may have written)
+            for r in 0..self.first.len() {
+                for (a, b) in self.written(r, s, self.first[r] / 4 * 4) {
+                    for q in self.w[a..b].chunks_exact_mut(4) {
                         q.copy_from_slice(&[0.0; 4]);
                     }
                 }
@@ -448,24 +470,29 @@ impl Lu {
         self.n = n;
     }
 
+    /// Where in row `r` of the buffer (rows of `s`), from column `from` (a multiple of 4) on,
+    /// the factorisation of the present `last` and `lastb` may have written: its band (up to
+    /// `last`, or reaching the border `lastb`) and what the fixed widths write past it, and
+    /// the border; as two ranges of the buffer in fours (empty or not).
+    fn written(&self, r: usize, s: usize, from: usize) -> [(usize, usize); 2] {
+        let (f, l, nb) = (self.first[r], self.last[r], self.nb);
+        let lb = if l >= nb { self.lastb[r] } else { l };
+        let end = (lb.max(f) + PAD).div_ceil(4).min(s / 4) * 4;
+        let band = (r * s + from, r * s + end.max(from));
+        if l >= nb {
+            let b0 = (nb / 4 * 4).max(from).max(end);
+            [band, (r * s + b0, (r + 1) * s)]
+        } else {
+            [band, (0, 0)]
+        }
+    }
+
     /// [`Lu::clear`] before a replay: only the columns after each row's band in the matrix
     /// (the replay copies the matrix's rows over the rest).
-    fn clear_fill(&mut self, s: usize) {
-        let nb = self.nb;
-        for (r, &f) in self.first.iter().enumerate() {
-            let l = self.last[r];
-            let to = if l >= nb {
-                s
-            } else {
-                (l.max(f) + PAD).div_ceil(4).min(s / 4) * 4
-            };
-            // from the multiple of 4 at or before (the copy rewrites the entries up to
-            // `from`), in fours
-            let from = (self.prog.last[r] + 1) / 4 * 4;
-            if from < to {
-                for q in self.w[r * s + from..r * s + to].chunks_exact_mut(4) {
-                    q.copy_from_slice(&[0.0; 4]);
-                }
+    fn clear_fill(&mut self) {
+        for &(a, b) in &self.fill {
+            for q in self.w[a..b].chunks_exact_mut(4) {
+                q.copy_from_slice(&[0.0; 4]);
             }
         }
     }
@@ -490,9 +517,11 @@ impl Lu {
                 bad = true;
                 continue;
             }
+            let l = f + row.len() - 1;
             bad |= copy_row(
-                &mut self.w[r * s + f..r * s + f + row.len()],
-                row,
+                &mut self.w[r * s..(r + 1) * s],
+                &a.data[r * n..(r + 1) * n],
+                (f, l),
                 &mut big4,
             );
             self.first.push(f);
@@ -543,10 +572,15 @@ impl Lu {
     fn eliminate_from(&mut self, k0: usize, mut next: usize, s: usize, scale: f64) -> bool {
         let (n, nb) = (self.n, self.nb);
         let (w, first, last, lastb) = (&mut self.w, &self.first, &mut self.last, &mut self.lastb);
+        // the rows that join at `k`: `order[join..next]`
+        let mut join = self.order.partition_point(|&r| first[r] < k0);
         for k in k0..n {
             while next < n && first[self.order[next]] <= k {
                 self.active.push(self.order[next]);
                 next += 1;
+            }
+            while join < next && first[self.order[join]] < k {
+                join += 1;
             }
             // an active row ends at `k - 1` at the earliest (it starts at or before `k` and
             // its band reaches each pivot column): extend it by the zero it holds there
@@ -596,12 +630,14 @@ impl Lu {
                 width_code(lp - k)
             };
             let nu = self.active.len() as u32 - 1;
-            code.extend_from_slice(&[p as u32, kind, lp as u32, nu, lbp as u32]);
+            let nj = (next - join) as u32;
+            code.extend_from_slice(&[p as u32, kind, lp as u32, nu, lbp as u32, nj]);
             for (i, &r) in self.active.iter().enumerate() {
                 if i != pick {
                     code.push(r as u32);
                 }
             }
+            code.extend(self.order[join..next].iter().map(|&r| r as u32));
             self.active.swap_remove(pick);
             let inv = 1.0 / w[p * s + k];
             self.pivots.push(p);
@@ -638,6 +674,7 @@ impl Lu {
             }
         }
         self.prog.valid = true;
+        self.plan(s);
         true
     }
 
@@ -648,14 +685,10 @@ impl Lu {
         let n = self.n;
         let mut big4 = [0.0f64; 4];
         let mut bad = false;
-        for r in 0..n {
-            // not empty: the recorded pattern had no empty row
-            let (f, row) = a.row(r);
-            bad |= copy_row(
-                &mut self.w[r * s + f..r * s + f + row.len()],
-                row,
-                &mut big4,
-            );
+        // (no empty row: the recorded pattern had none)
+        let rows = self.w.chunks_exact_mut(s).zip(a.data.chunks_exact(n));
+        for ((dst, row), fl) in rows.zip(a.first.iter().zip(&a.last)) {
+            bad |= copy_row(dst, row, (*fl.0, *fl.1), &mut big4);
         }
         if bad {
             return Replay::Verdict(false);
@@ -674,17 +707,29 @@ impl Lu {
         let scale = big4.iter().fold(0.0f64, |m, &v| if v > m { v } else { m });
         let (w, code, nb) = (&mut self.w[..], &self.prog.code[..], self.nb);
         let mut at = 0;
+        // the largest |entry| in column `k` of the rows the last step updated there (`None`: it
+        // did not)
+        let mut carried = None;
         for k in 0..n {
             let head = &code[at..at + HEAD];
             let (p, kind, lp) = (head[0] as usize, head[1], head[2] as usize);
-            let nu = head[3] as usize;
+            let (nu, nj) = (head[3] as usize, head[5] as usize);
             let rows = &code[at + HEAD..at + HEAD + nu];
-            // the column's largest entry among the candidates
+            // the column's largest entry among the candidates: those the last step updated
+            // (all but the ones that join here, and the pivot) and those that join
             let piv = w[p * s + k];
             let mut big = piv.abs();
-            for &r in rows {
-                let x = w[r as usize * s + k].abs();
-                big = if x > big { x } else { big };
+            if let Some(mut m) = carried {
+                for &r in &code[at + HEAD + nu..at + HEAD + nu + nj] {
+                    let x = w[r as usize * s + k].abs();
+                    m = if x > m { x } else { m };
+                }
+                big = if m > big { m } else { big };
+            } else {
+                for &r in rows {
+                    let x = w[r as usize * s + k].abs();
+                    big = if x > big { x } else { big };
+                }
             }
             if big <= 1e-300 || big <= scale * 1e-15 {
                 return Replay::Verdict(false);
@@ -694,11 +739,12 @@ impl Lu {
             if !within {
                 return Replay::Resume { k, at, scale };
             }
-            at += HEAD + nu;
+            at += HEAD + nu + nj;
             let inv = 1.0 / piv;
             self.inv[k] = inv;
             let step = (&mut w[..], s, k, inv);
-            match kind {
+            carried = (kind & 7 != 0).then_some(0.0);
+            let m = match kind {
                 0 => apply::<0, 0>(step, p, rows, nb),
                 1 => apply::<4, 0>(step, p, rows, nb),
                 6 => apply::<6, 0>(step, p, rows, nb),
@@ -729,7 +775,8 @@ impl Lu {
                 45 => apply::<12, 4>(step, p, rows, nb),
                 43 => apply::<16, 4>(step, p, rows, nb),
                 _ => return Replay::Restart,
-            }
+            };
+            carried = carried.map(|_| m);
         }
         Replay::Verdict(true)
     }
@@ -754,7 +801,7 @@ impl Lu {
                 head[4] as usize,
             );
             let rows = &code[i + HEAD..i + HEAD + nu];
-            i += HEAD + nu;
+            i += HEAD + nu + head[5] as usize;
             // as in the steps of `eliminate_from`
             for r in rows.iter().map(|&r| r as usize).chain([p]) {
                 last[r] = last[r].max(j);
@@ -828,53 +875,80 @@ impl Lu {
     pub fn solve(&mut self, b: &mut [f64]) {
         let n = self.n;
         let s = n.div_ceil(4) * 4 + PAD;
-        let w = &self.w;
+        let (w, nb, plan) = (&self.w[..], self.nb, &self.plan[..n]);
         // L y = P b, row by row: y_k = b[pivots[k]] - (multipliers of row k) . y, the term of
         // y_(k-1) last (the chain from one row to the next is then one product and one
         // difference), the others over a fixed width ending at k - 1 where it fits (the
         // entries before the row's first are zero)
         self.y.clear();
         self.y.resize(n + PAD, 0.0);
-        for k in 0..n {
-            let p = self.pivots[k];
-            let f = self.first[p];
+        let y = &mut self.y[..];
+        for (k, &[p, f, _, _]) in plan.iter().enumerate() {
+            let (p, f) = (p as usize, f as usize);
             if f == k {
-                self.y[k] = b[p];
+                y[k] = b[p];
                 continue;
             }
-            let rest = k - 1 - f;
-            let width = match rest {
-                0 => 0,
-                1..=4 => 4,
-                5..=8 => 8,
-                9..=16 => 16,
-                _ => rest,
+            let row = &w[p * s..p * s + k];
+            let t = match k - 1 - f {
+                0 => 0.0,
+                1..=4 if k > 4 => dot_w::<4>(&row[k - 5..], &y[k - 5..]),
+                5..=8 if k > 8 => dot_w::<8>(&row[k - 9..], &y[k - 9..]),
+                9..=16 if k > 16 => dot_w::<16>(&row[k - 17..], &y[k - 17..]),
+                _ => dot_exact(&row[f..k - 1], &y[f..k - 1]),
             };
-            let t = if width < k {
-                dot(&w[p * s + k - 1 - width..], &self.y[k - 1 - width..], width)
-            } else {
-                dot_exact(&w[p * s + f..p * s + k - 1], &self.y[f..k - 1])
-            };
-            self.y[k] = (b[p] - t) - w[p * s + k - 1] * self.y[k - 1];
+            y[k] = (b[p] - t) - row[k - 1] * y[k - 1];
         }
         // U x = y, in place in y, the term of x_(k+1) last
-        for k in (0..n).rev() {
-            let p = self.pivots[k];
-            let (l, lb, nb) = (self.last[p], self.lastb[p], self.nb);
+        for (k, (&[p, _, l, lb], &inv)) in plan.iter().zip(&self.inv).enumerate().rev() {
+            let (p, l) = (p as usize, l as usize);
             if l == k {
-                self.y[k] *= self.inv[k];
+                y[k] *= inv;
                 continue;
             }
-            let (y, x) = self.y.split_at_mut(k + 1);
-            let t = if split(k, nb, l, lb) {
-                dot(&w[p * s + k + 2..], &x[1..], lb.max(k + 1) - k - 1)
-                    + dot(&w[p * s + nb..], &x[nb - k - 1..], l + 1 - nb)
+            let row = &w[p * s..(p + 1) * s];
+            let (y, x) = y.split_at_mut(k + 1);
+            let t = if lb != u32::MAX {
+                dot(&row[k + 2..], &x[1..], lb as usize - k - 1)
+                    + dot(&row[nb..], &x[nb - k - 1..], l + 1 - nb)
             } else {
-                dot(&w[p * s + k + 2..], &x[1..], l - k - 1)
+                dot(&row[k + 2..], &x[1..], l - k - 1)
             };
-            y[k] = ((y[k] - t) - w[p * s + k + 1] * x[0]) * self.inv[k];
+            y[k] = ((y[k] - t) - row[k + 1] * x[0]) * inv;
         }
-        b.copy_from_slice(&self.y[..n]);
+        b.copy_from_slice(&y[..n]);
+    }
+
+    /// What the factors' pattern fixes: the [`Lu::solve`] plan, per pivot `k` its row, the
+    /// row's first and last column and, if it is eliminated in two pieces (see [`split`]), its
+    /// band's end (at least `k + 1`; else `u32::MAX`); and the ranges of the buffer (rows of
+    /// `s`) a replay writes past the matrix's rows (see [`Lu::written`]; adjacent ones
+    /// merged).
+    fn plan(&mut self, s: usize) {
+        self.fill.clear();
+        for r in 0..self.n {
+            // from the multiple of 4 at or before the band's end (the copy rewrites the
+            // entries before)
+            for (a, b) in self.written(r, s, (self.prog.last[r] + 1) / 4 * 4) {
+                match self.fill.last_mut() {
+                    _ if a >= b => {}
+                    Some(last) if last.1 == a => last.1 = b,
+                    _ => self.fill.push((a, b)),
+                }
+            }
+        }
+        let nb = self.nb;
+        self.plan.clear();
+        for (k, &p) in self.pivots.iter().enumerate() {
+            let (l, lb) = (self.last[p], self.lastb[p]);
+            let lb = if split(k, nb, l, lb) {
+                lb.max(k + 1) as u32
+            } else {
+                u32::MAX
+            };
+            self.plan
+                .push([p as u32, self.first[p] as u32, l as u32, lb]);
+        }
     }
 }
 
