@@ -144,14 +144,13 @@ const FIT_PASSES: usize = 1;
 /// cyclic when closed). On the glyph the circles through three pins miss the solution's
 /// tangents by up to 0.6 rad, this fit by 0.06.
 fn global_sides(
-    pins: &[[f64; 2]],
+    chords: &[(f64, f64)],
     closed: bool,
     kinds: &[PinKind],
     sides: &mut [[(f64, f64); 2]],
     fit: &mut Fit,
 ) {
-    let np = pins.len();
-    let m = sides.len();
+    let np = kinds.len();
     let smooth = |i: usize| {
         let k = &kinds[i];
         !k.corner && k.angle.is_none() && k.curvature.is_none() && (closed || (i > 0 && i + 1 < np))
@@ -168,15 +167,6 @@ fn global_sides(
     if nu == 0 {
         return;
     }
-    let chords: Vec<(f64, f64)> = (0..m)
-        .map(|j| {
-            let (a, b) = (pins[j], pins[(j + 1) % np]);
-            (
-                (b[1] - a[1]).atan2(b[0] - a[0]),
-                (b[0] - a[0]).hypot(b[1] - a[1]),
-            )
-        })
-        .collect();
     let Fit { mat, lu } = fit;
     let mut rhs = vec![0.0; nu];
     for _ in 0..FIT_PASSES {
@@ -251,8 +241,8 @@ struct Profile {
 /// The inverse of the end-condition matrix of a [`Profile`] (rows: value, slope and, at a
 /// free side, second derivative at `x = 0`, then the same at `x = 1`; columns: the
 /// coefficients), for `free = [x = 0 free, x = 1 free]`: `inverse[i][r]` is coefficient
-/// `i`'s factor on condition `r` (zero past the conditions of the case). It depends on the free sides only (the span's
-/// length scales the right-hand sides), so the four are built once.
+/// `i`'s factor on condition `r` (zero past the conditions of the case). It depends on the
+/// free sides only (the span's length scales the right-hand sides), so the four are built once.
 fn inverse(free: [bool; 2]) -> &'static [[f64; 6]; 6] {
     static INVERSES: std::sync::OnceLock<[[[f64; 6]; 6]; 4]> = std::sync::OnceLock::new();
     let all = INVERSES.get_or_init(|| {
@@ -420,24 +410,31 @@ pub(crate) fn start(
     let np = pins.len();
     let m = super::problem::span_count(np, closed);
     let (d, p) = (dims.d, dims.params());
+    // each span's chord: its angle and length
+    let chords: Vec<(f64, f64)> = (0..m)
+        .map(|j| {
+            let (a, b) = (pins[j], pins[(j + 1) % np]);
+            (
+                (b[1] - a[1]).atan2(b[0] - a[0]),
+                (b[0] - a[0]).hypot(b[1] - a[1]),
+            )
+        })
+        .collect();
     let mut sides = sides(pins, closed, kinds);
     // a span that is straight at the solution starts straight
     for (j, side) in sides.iter_mut().enumerate().filter(|(j, _)| straight[*j]) {
-        let (a, b) = (pins[j], pins[(j + 1) % np]);
-        let phi = (b[1] - a[1]).atan2(b[0] - a[0]);
+        let phi = chords[j].0;
         *side = [(phi, 0.0), (phi, 0.0)];
     }
     if dims.d == 4 {
-        global_sides(pins, closed, kinds, &mut sides, fit);
+        global_sides(&chords, closed, kinds, &mut sides, fit);
     }
     let mut z = vec![0.0; m * p];
     let mut lam_s = 0.0;
     let mut lam_ends = Vec::with_capacity(m);
     let mut lam_starts = Vec::with_capacity(m);
     for j in 0..m {
-        let (a, b) = (pins[j], pins[(j + 1) % np]);
-        let phi = (b[1] - a[1]).atan2(b[0] - a[0]);
-        let chord = (b[0] - a[0]).hypot(b[1] - a[1]);
+        let (phi, chord) = chords[j];
         let [(ts, ks), (te, ke)] = sides[j];
         let als = wrap(ts - phi);
         let ale = wrap(te - phi);

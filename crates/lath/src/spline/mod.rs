@@ -22,14 +22,15 @@
 //! Nested grids: Newton runs on `N = 6` points a span ([`Params::min_nodes`]), then on half
 //! more each time but at least 12 (`N = 12, 18, 27, ...`), each grid started from the last
 //! one's solution (usually one or two steps). The first grid only has to bring Newton near the
-//! solution (the glyph takes 4 steps there, as on 8 points, each cheaper); its curve is the
-//! first of the differences below, which on the estimate test's problems then gave estimates 2
-//! to 4.3 times the true error, as with 8 points. A coarse grid stops at residual `1e-4` (its
-//! collocation rows are in units of `lambda^(2n+2)`, whose effect on positions is about
-//! `L^(2n+3) / (2n+3)!` of it; on the problems of the estimate test the estimates are the same to three digits as with `1e-5`,
-//! which took one more coarse step on the glyph with corners). The distance `D_k` between the
-//! curves on grids `k - 1` and `k` (at grid `k`'s points, scaled by the mean chord) is the
-//! error of grid `k - 1`. With convergence geometric in `N`, the error of grid `k` is about
+//! solution (the glyph takes as many steps there as on 8 points, each cheaper); its curve is
+//! the first of the differences below, which on the estimate test's problems then gave
+//! estimates 2 to 4.3 times the true error, as with 8 points. A coarse grid stops at residual
+//! `1e-4` (its collocation rows are in units of `lambda^(2n+2)`, whose effect on positions is
+//! about `L^(2n+3) / (2n+3)!` of it; on the problems of the estimate test the estimates are the
+//! same to three digits as with `1e-5`, which took one more coarse step on the glyph with
+//! corners). The distance `D_k` between the curves on grids `k - 1` and `k` (at grid `k`'s
+//! points, scaled by the mean chord) is the error of grid `k - 1`. With convergence geometric
+//! in `N`, the error of grid `k` is about
 //! `D_k (D_k / D_(k-1))^((N_k - N_(k-1)) / (N_(k-1) - N_(k-2)))`; the estimate is three times
 //! that (taken only when `D_k <= D_(k-1) / 10`, else `D_k` itself), and at least the round-off
 //! of positions, `1e-15` per mean chord of length. The tests check it against the distance to a

@@ -20,9 +20,9 @@
 //! exactly the Newton step of the full system.
 //!
 //! Kernels: [`eval`] and [`linearise`] dispatch on `d` and, for the grids the solver visits
-//! (`min_nodes = 6`, then twice that, then growing by half: `N = 6, 12, 18, 27`; `eval` up to
-//! 18), on `N`, to code on fixed-size arrays
-//! (known loop lengths, no bounds checks, the row updates of the elimination in SSE2 blocks);
+//! (`min_nodes = 6`, then half more each time but at least 12: `N = 6, 12, 18, 27`; `eval`
+//! up to 18), on `N`, to code on fixed-size arrays (known loop lengths, no bounds checks, the
+//! row updates of the elimination in SSE2 blocks);
 //! other `N` take the generic kernels (`eval_generic`, `linearise_generic`). Both do the same
 //! floating-point operations in the same order, so they agree bit for bit (tested).
 
