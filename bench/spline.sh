@@ -20,7 +20,8 @@
 # path of another `lath` binary, e.g. one built from an older commit with `--target-dir`,
 # run alternately with this one on the same files, so that both medians and their ratio come
 # from one run under the same load). Output: bench/out/spline/summary.txt (also printed),
-# with the machine (lscpu), load (uptime) and commit.
+# with the machine (lscpu), load (uptime), commit and build flags (the repository's
+# .cargo/config.toml builds for this machine's CPU; `RUSTFLAGS=""` gives the generic target).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -57,6 +58,11 @@ summary="$out/summary.txt"
     echo "cpu: $(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores"
     echo "load before: $(uptime | sed 's/.*load average/load average/')"
     echo "lath --version: $("$lath" --version)"
+    if [[ -v RUSTFLAGS ]]; then
+        echo "rustflags: RUSTFLAGS=\"$RUSTFLAGS\""
+    else
+        echo "rustflags: $(sed -n 's/^rustflags *= *//p' "$root/.cargo/config.toml" 2>/dev/null) (.cargo/config.toml)"
+    fi
     echo "K = $k copies per file, $runs runs each, RAYON_NUM_THREADS=$threads, samples 5"
 } | tee "$summary"
 
