@@ -66,22 +66,28 @@ pub fn integrate_into(a: &[f64], scale: f64, b: &mut [f64]) {
     let n = a.len();
     debug_assert_eq!(b.len(), n + 1);
     let b = &mut b[..n + 1];
-    // the alternating sum in order from -0.0, as `Iterator::sum` adds
-    let mut sum = -0.0;
-    let mut put = |k: usize, prev: f64, next: f64| {
-        let v = scale * (prev - next) / (2.0 * k as f64);
-        b[k] = v;
-        sum += if k.is_multiple_of(2) { v } else { -v };
-    };
     if n > 0 {
-        put(1, 2.0 * a[0], if n > 2 { a[2] } else { 0.0 });
+        b[1] = scale * (2.0 * a[0] - if n > 2 { a[2] } else { 0.0 }) / 2.0;
     }
-    // 2 <= k <= n - 2: both neighbours inside
-    for (i, w) in a.windows(3).enumerate().skip(1) {
-        put(i + 1, w[0], w[2]);
+    // 2 <= k <= n - 2: both neighbours inside (a loop without branches, vectorised)
+    if n > 3 {
+        let inner = b[2..n - 1].iter_mut().zip(&a[1..n - 2]).zip(&a[3..]);
+        for (i, ((bk, prev), next)) in inner.enumerate() {
+            *bk = scale * (prev - next) / (2.0 * (i + 2) as f64);
+        }
     }
     for k in (n.saturating_sub(1)).max(2)..=n {
-        put(k, a[k - 1], 0.0);
+        b[k] = scale * (a[k - 1] - 0.0) / (2.0 * k as f64);
+    }
+    // the alternating sum in order from -0.0, as `Iterator::sum` adds (odd k negative)
+    let mut sum = -0.0;
+    let (pairs, rest) = b[1..].as_chunks::<2>();
+    for [odd, even] in pairs {
+        sum += -odd;
+        sum += even;
+    }
+    if let [odd] = rest {
+        sum += -odd;
     }
     b[0] = -sum;
 }
@@ -103,39 +109,67 @@ pub fn differentiate(a: &[f64]) -> Vec<f64> {
 
 /// `f(t)` by Clenshaw's recurrence.
 pub fn eval(a: &[f64], t: f64) -> f64 {
+    let (a0, rest) = a
+        .split_first()
+        .map_or((0.0, &[][..]), |(a0, rest)| (*a0, rest));
+    // b_k = a_k + 2 t b_(k+1) - b_(k+2) from the top, two steps at a time (the roles of
+    // `b1` and `b2` swapped in between instead of moved)
     let (mut b1, mut b2) = (0.0, 0.0);
-    for &ak in a.iter().skip(1).rev() {
+    let (low, pairs) = rest.as_rchunks::<2>();
+    for &[lo, hi] in pairs.iter().rev() {
+        b2 = hi + 2.0 * t * b1 - b2;
+        b1 = lo + 2.0 * t * b2 - b1;
+    }
+    if let [ak] = low {
         let b0 = ak + 2.0 * t * b1 - b2;
         b2 = b1;
         b1 = b0;
     }
-    a.first().copied().unwrap_or(0.0) + t * b1 - b2
+    a0 + t * b1 - b2
 }
 
 /// `integral_{-1}^1 f(t)^2 dt` from the coefficients, exactly:
 /// `T_j T_k = (T_(j+k) + T_|j-k|) / 2` and `integral T_m = 2 / (1 - m^2)` for even `m`, `0` for
 /// odd `m`.
 pub fn square_integral(a: &[f64]) -> f64 {
-    // integral T_m for m < 2 len
-    let m = 2 * a.len().max(1);
+    use wide::f64x2;
+    let len = a.len();
+    // e[i] = integral T_(2i) for i < len (the odd m integrate to zero)
     let long: Vec<f64>;
-    let int: &[f64] = if m <= INT_T.len() {
-        &INT_T[..m]
+    let e: &[f64] = if len <= INT_EVEN.len() {
+        &INT_EVEN[..len]
     } else {
-        long = (0..m).map(int_t).collect();
+        long = (0..len).map(|i| int_t(2 * i)).collect();
         &long
     };
     let mut total = 0.0;
-    for (j, aj) in a.iter().enumerate() {
-        // the diagonal once, the pairs k < j twice; those with j - k odd (int = 0) are left
-        // out: each adds a zero, which changes a sum only in the sign of a zero, and `total`
-        // (from +0.0) is never -0.0, so the value is the same bits as with them (for finite
-        // coefficients; a non-finite one makes the total non-finite either way)
-        let mut row = 0.5 * aj * (int[2 * j] + int[0]);
-        for k in (j % 2..j).step_by(2) {
-            row += a[k] * (int[j + k] + int[j - k]);
+    // The diagonal once, the pairs k < j twice; those with j - k odd (int = 0) are left out:
+    // each adds a zero, which changes a sum only in the sign of a zero, and `total` (from
+    // +0.0) is never -0.0, so the value is the same bits as with them (for finite
+    // coefficients; a non-finite one makes the total non-finite either way). With j = 2p + r
+    // and k = 2q + r (q < p): int T_(j+k) + int T_(j-k) = e[p+q+r] + e[p-q]; the rows
+    // j = 2p, 2p + 1 side by side in two lanes (each row's sum in order of k; the lane of a
+    // row past the end is dropped).
+    for p in 0..len.div_ceil(2) {
+        let j = 2 * p;
+        let diag = |j: usize| {
+            if j < len {
+                0.5 * a[j] * (e[j] + e[0])
+            } else {
+                0.0
+            }
+        };
+        let mut row = f64x2::new([diag(j), diag(j + 1)]);
+        let (pairs, up, down) = (&a[..j].as_chunks::<2>().0[..p], &e[p..=j], &e[..=p]);
+        for (q, ak) in pairs.iter().enumerate() {
+            let int = f64x2::new([up[q], up[q + 1]]) + f64x2::splat(down[p - q]);
+            row += f64x2::new(*ak) * int;
         }
-        total += aj * row;
+        let row = row.to_array();
+        total += a[j] * row[0];
+        if j + 1 < len {
+            total += a[j + 1] * row[1];
+        }
     }
     total
 }
@@ -149,13 +183,13 @@ const fn int_t(m: usize) -> f64 {
     }
 }
 
-/// [`int_t`] for `m < 256`, computed once.
-const INT_T: [f64; 256] = {
-    let mut t = [0.0; 256];
-    let mut m = 0;
-    while m < t.len() {
-        t[m] = int_t(m);
-        m += 1;
+/// [`int_t`] of the even `m = 2i < 256` (at `i`), computed once.
+const INT_EVEN: [f64; 128] = {
+    let mut t = [0.0; 128];
+    let mut i = 0;
+    while i < t.len() {
+        t[i] = int_t(2 * i);
+        i += 1;
     }
     t
 };
@@ -231,9 +265,20 @@ pub fn tail(a: &[f64], k: usize) -> f64 {
 mod tests {
     use super::*;
 
-    /// The straightforward forms of [`integrate_into`], [`square_integral`] and
-    /// [`from_monomials_in_sigma`] (as first written): the faster ones must give the same bits.
+    /// The straightforward forms of [`integrate_into`], [`square_integral`],
+    /// [`from_monomials_in_sigma`] and [`eval`] (as first written): the faster ones must give
+    /// the same bits.
     mod reference {
+        pub fn eval(a: &[f64], t: f64) -> f64 {
+            let (mut b1, mut b2) = (0.0, 0.0);
+            for &ak in a.iter().skip(1).rev() {
+                let b0 = ak + 2.0 * t * b1 - b2;
+                b2 = b1;
+                b1 = b0;
+            }
+            a.first().copied().unwrap_or(0.0) + t * b1 - b2
+        }
+
         pub fn integrate_into(a: &[f64], scale: f64, b: &mut [f64]) {
             let n = a.len();
             let get = |k: usize| if k < n { a[k] } else { 0.0 };
@@ -298,6 +343,7 @@ mod tests {
             a in proptest::collection::vec(-1e3f64..1e3, 0..140),
             zeros in proptest::collection::vec(0usize..3, 140),
             scale in -2.0f64..2.0,
+            t in -1.0f64..1.0,
         ) {
             // with signed zeros among the values (their signs must come out the same too)
             let a: Vec<f64> = a
@@ -315,6 +361,9 @@ mod tests {
                 square_integral(&a).to_bits(),
                 reference::square_integral(&a).to_bits()
             );
+            for t in [t, -1.0, 1.0, -0.0] {
+                proptest::prop_assert_eq!(eval(&a, t).to_bits(), reference::eval(&a, t).to_bits());
+            }
             let c = &a[..a.len().min(40)];
             proptest::prop_assert_eq!(
                 bits(&from_monomials_in_sigma(c)),

@@ -110,13 +110,14 @@ pub(crate) struct Resolved {
     pub notes: Vec<String>,
 }
 
-/// `v` is finite, else an input error for `key`.
-pub(crate) fn check_finite(key: &str, v: f64) -> Result<(), Error> {
+/// `v` is finite, else an input error for `key` (written out only then: a `format_args!` key
+/// costs nothing for a finite value).
+pub(crate) fn check_finite(key: impl std::fmt::Display, v: f64) -> Result<(), Error> {
     if v.is_finite() {
         Ok(())
     } else {
         Err(Error::input(
-            key,
+            key.to_string(),
             format!("must be a finite number, got {v}"),
         ))
     }
@@ -158,12 +159,12 @@ impl End {
     fn check(&self, name: &str, n: usize) -> Result<(), Error> {
         if let Some(p) = self.point {
             for (c, v) in ["x", "y"].iter().zip(p) {
-                check_finite(&format!("{name}.point.{c}"), v)?;
+                check_finite(format_args!("{name}.point.{c}"), v)?;
             }
         }
         if let Some(f) = self.force {
             for (c, v) in ["x", "y"].iter().zip(f) {
-                check_finite(&format!("{name}.force.{c}"), v)?;
+                check_finite(format_args!("{name}.force.{c}"), v)?;
             }
         }
         if self.point.is_some() && self.force.is_some() {
@@ -173,10 +174,10 @@ impl End {
             ));
         }
         if let Some(a) = self.angle {
-            check_finite(&format!("{name}.angle"), a)?;
+            check_finite(format_args!("{name}.angle"), a)?;
         }
         if let Some(m) = self.moment {
-            check_finite(&format!("{name}.moment"), m)?;
+            check_finite(format_args!("{name}.moment"), m)?;
         }
         if self.angle.is_some() && self.moment.is_some() {
             return Err(Error::input(
@@ -434,7 +435,7 @@ impl MarchProblem {
         check_finite("start.point.y", self.point[1])?;
         check_finite("start.angle", self.angle)?;
         for j in 0..(2 * n).min(N_DERIV) {
-            check_finite(&curvature_key("start", j), self.curvature[j])?;
+            check_finite(curvature_key("start", j), self.curvature[j])?;
         }
         check_finite("load.force.x", self.force[0])?;
         check_finite("load.force.y", self.force[1])?;

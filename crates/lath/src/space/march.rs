@@ -119,7 +119,7 @@ impl Default for SpaceMarchProblem {
 
 fn check_vector(key: &str, v: DVec3) -> Result<(), Error> {
     for (c, x) in ["x", "y", "z"].iter().zip(v.to_array()) {
-        check_finite(&format!("{key}.{c}"), x)?;
+        check_finite(format_args!("{key}.{c}"), x)?;
     }
     Ok(())
 }

@@ -173,8 +173,8 @@ impl SplineProblem {
     /// Checks the input and resolves what holds each pin.
     pub(crate) fn check(&self) -> Result<Vec<PinKind>, Error> {
         for (i, p) in self.pins.iter().enumerate() {
-            check_finite(&format!("pins[{i}].x"), p[0])?;
-            check_finite(&format!("pins[{i}].y"), p[1])?;
+            check_finite(format_args!("pins[{i}].x"), p[0])?;
+            check_finite(format_args!("pins[{i}].y"), p[1])?;
         }
         let np = self.pins.len();
         let chord = |j: usize| {
@@ -204,7 +204,7 @@ impl SplineProblem {
             .collect();
         for &(i, a) in &self.tangents {
             check_index("tangents", i, np)?;
-            check_finite(&format!("tangents[{i}]"), a)?;
+            check_finite(format_args!("tangents[{i}]"), a)?;
             if kinds[i].corner {
                 return Err(Error::input(
                     "tangents",
@@ -215,7 +215,7 @@ impl SplineProblem {
         }
         for &(i, k) in &self.curvatures {
             check_index("curvatures", i, np)?;
-            check_finite(&format!("curvatures[{i}]"), k)?;
+            check_finite(format_args!("curvatures[{i}]"), k)?;
             if n == 0 {
                 return Err(Error::input(
                     "curvatures",
