@@ -202,34 +202,29 @@ pub fn from_monomials_in_sigma(c: &[f64]) -> Vec<f64> {
     s
 }
 
-/// [`from_monomials_in_sigma`] into `s` (`s.len() == c.len().max(1)`), without allocating
-/// for up to 32 monomials.
+/// [`from_monomials_in_sigma`] into `s` (`s.len() == c.len().max(1)`), in place.
 pub fn from_monomials_in_sigma_into(c: &[f64], s: &mut [f64]) {
     debug_assert_eq!(s.len(), c.len().max(1));
     s.fill(0.0);
-    let mut stack = [0.0; 33];
-    let mut heap = Vec::new();
-    let ts_all: &mut [f64] = if c.len() < stack.len() {
-        &mut stack[..]
-    } else {
-        heap.resize(c.len() + 1, 0.0);
-        &mut heap[..]
-    };
     for (deg, &cm) in c.iter().enumerate().rev() {
-        // s <- s (1 + t) / 2 + cm, s of degree c.len() - 1 - deg
+        // s <- s (1 + t) / 2 + cm, s of degree c.len() - 1 - deg: with t T_k from
+        // T_(k-1) (all of T_0, half of the others) and from T_(k+1) (half), added to 0.0 in
+        // that order, s_k <- (s_k + t_k) / 2 (the previous s_(k-1) kept, as s_k is replaced)
         let len = c.len() - 1 - deg;
-        let ts = &mut ts_all[..len + 1];
-        ts.fill(0.0);
-        for (k, &v) in s[..len].iter().enumerate() {
-            if k == 0 {
-                ts[1] += v;
-            } else {
-                ts[k + 1] += 0.5 * v;
-                ts[k - 1] += 0.5 * v;
+        let mut below = 0.0;
+        for k in 0..=len {
+            let here = if k < len { s[k] } else { 0.0 };
+            let mut t = 0.0;
+            if k == 1 {
+                t += below;
+            } else if k > 1 {
+                t += 0.5 * below;
             }
-        }
-        for (k, t) in ts.iter().enumerate() {
-            s[k] = 0.5 * (if k < len { s[k] } else { 0.0 } + t);
+            if k + 1 < len {
+                t += 0.5 * s[k + 1];
+            }
+            s[k] = 0.5 * (here + t);
+            below = here;
         }
         s[0] += cm;
     }

@@ -5,9 +5,22 @@ use super::colloc::Grid;
 use super::span::{Dims, SpanParams};
 use crate::{cheb, Energy, PlaneCurve, PlaneState, N_DERIV};
 
-/// One span in dimensional form: start `s`, its parameters and start point (scaled), and the
-/// Chebyshev series (in `t = 2 sigma - 1`) of `J^j w` (`j = 1..=d`, lengths `N + j`) and of
-/// `integral_0^sigma (cos, sin) lambda` (lengths `N + 1`), one after the other in `series`.
+/// Powers `0..=d` of a length (`d <= 2 MAX_ORDER + 2`).
+type Powers = [f64; 2 * crate::MAX_ORDER + 3];
+
+/// `x.powi(i)` for `i <= d`, computed once for all the evaluations that take them.
+fn powers(x: f64, d: usize) -> Powers {
+    let mut p = [0.0; 2 * crate::MAX_ORDER + 3];
+    for (i, v) in p.iter_mut().enumerate().take(d + 1) {
+        *v = x.powi(i as i32);
+    }
+    p
+}
+
+/// One span in dimensional form: start `s`, its parameters and start point (scaled), and where
+/// its Chebyshev series (in `t = 2 sigma - 1`) start in the curve's `series`: those of `J^j w`
+/// (`j = 1..=d`, lengths `N + j`) and of `integral_0^sigma (cos, sin) lambda` (lengths `N + 1`),
+/// one after the other.
 #[derive(Clone, Debug)]
 pub(crate) struct Piece {
     pub s0: f64,
@@ -16,12 +29,22 @@ pub(crate) struct Piece {
     pub r0: [f64; 2],
     /// Collocation points `N`.
     n: usize,
-    series: Vec<f64>,
+    /// The first of its series in the curve's.
+    at: usize,
+    /// `L^i`.
+    l_pow: Powers,
+}
+
+/// The length of a piece's series for `N` points and `d` angle derivatives: `d` series of
+/// lengths `N + 1 ..= N + d`, then two of length `N + 1`.
+fn series_len(n: usize, d: usize) -> usize {
+    d * n + d * (d + 1) / 2 + 2 * (n + 1)
 }
 
 impl Piece {
     /// The piece of a span from its parameters, collocation values `w` and the tangent
-    /// `(cos, sin) lambda` at the grid's points; `coeffs` is scratch of `3 N` values.
+    /// `(cos, sin) lambda` at the grid's points, its series appended to `all`; `coeffs` is
+    /// scratch of `3 N` values.
     #[allow(clippy::too_many_arguments)]
     fn new(
         dims: Dims,
@@ -33,12 +56,13 @@ impl Piece {
         r0: [f64; 2],
         s0: f64,
         coeffs: &mut [f64],
+        all: &mut Vec<f64>,
     ) -> Piece {
         let n = grid.n;
         let d = dims.d;
-        // d series of lengths n + 1 ..= n + d, then two of length n + 1
-        let total = d * n + d * (d + 1) / 2 + 2 * (n + 1);
-        let mut series = vec![0.0; total];
+        let start = all.len();
+        all.resize(start + series_len(n, d), 0.0);
+        let series = &mut all[start..];
         let (cw, rest) = coeffs[..3 * n].split_at_mut(n);
         let (cc, csn) = rest.split_at_mut(n);
         grid.coeffs([w, cs, sn], [cw, cc, csn]);
@@ -62,57 +86,59 @@ impl Piece {
             params,
             r0,
             n,
-            series,
+            at: start,
+            l_pow: powers(params.l, d),
         }
     }
 
-    /// The series of `J^j w` (`1 <= j <= d`).
-    fn int(&self, j: usize) -> &[f64] {
-        let at = (j - 1) * self.n + (j - 1) * j / 2;
-        &self.series[at..at + self.n + j]
+    /// The series of `J^j w` (`1 <= j <= d`), from the curve's `all`.
+    fn int<'a>(&self, all: &'a [f64], j: usize) -> &'a [f64] {
+        let at = self.at + (j - 1) * self.n + (j - 1) * j / 2;
+        &all[at..at + self.n + j]
     }
 
-    /// The series of `integral_0^sigma cos lambda` (`c = 0`) or `sin lambda` (`c = 1`).
-    fn pos(&self, c: usize) -> &[f64] {
+    /// The series of `integral_0^sigma cos lambda` (`c = 0`) or `sin lambda` (`c = 1`), from
+    /// the curve's `all`, for `d` angle derivatives.
+    fn pos<'a>(&self, all: &'a [f64], d: usize, c: usize) -> &'a [f64] {
         let len = self.n + 1;
-        let at = self.series.len() - (2 - c) * len;
-        &self.series[at..at + len]
+        let at = self.at + series_len(self.n, d) - (2 - c) * len;
+        &all[at..at + len]
     }
 
     /// `lambda^(k)(sigma)` for `k < d` (scaled).
-    fn lam(&self, dims: Dims, k: usize, sigma: f64) -> f64 {
+    fn lam(&self, all: &[f64], dims: Dims, k: usize, sigma: f64) -> f64 {
         let d = dims.d;
         self.params.taylor(d, k, sigma).0
-            + self.params.l.powi((d - k) as i32) * cheb::eval(self.int(d - k), 2.0 * sigma - 1.0)
+            + self.l_pow[d - k] * cheb::eval(self.int(all, d - k), 2.0 * sigma - 1.0)
     }
 
     /// `lambda^(k)(sigma)` for all `k < d` (scaled).
-    fn derivs(&self, dims: Dims, sigma: f64) -> [f64; 2 * crate::MAX_ORDER + 2] {
+    fn derivs(&self, all: &[f64], dims: Dims, sigma: f64) -> [f64; 2 * crate::MAX_ORDER + 2] {
         let mut out = [0.0; 2 * crate::MAX_ORDER + 2];
         for (k, v) in out.iter_mut().enumerate().take(dims.d) {
-            *v = self.lam(dims, k, sigma);
+            *v = self.lam(all, dims, k, sigma);
         }
         out
     }
 
     /// The scaled position at `sigma`.
-    fn point(&self, sigma: f64) -> [f64; 2] {
+    fn point(&self, all: &[f64], d: usize, sigma: f64) -> [f64; 2] {
         let t = 2.0 * sigma - 1.0;
         let l = self.params.l;
         [
-            self.r0[0] + l * cheb::eval(self.pos(0), t),
-            self.r0[1] + l * cheb::eval(self.pos(1), t),
+            self.r0[0] + l * cheb::eval(self.pos(all, d, 0), t),
+            self.r0[1] + l * cheb::eval(self.pos(all, d, 1), t),
         ]
     }
 
     /// `integral (lambda^(n+1))^2 ds / 2` over the span (scaled), exact for the polynomial:
     /// `lambda^(n+1)` as one Chebyshev series (its Taylor part converted) squared and
     /// integrated ([`cheb::square_integral`]).
-    pub fn energy(&self, dims: Dims) -> f64 {
+    fn energy(&self, all: &[f64], dims: Dims) -> f64 {
         let (d, k) = (dims.d, dims.n + 1);
         let l = self.params.l;
-        let scale = l.powi((d - k) as i32);
-        let int = self.int(d - k);
+        let scale = self.l_pow[d - k];
+        let int = self.int(all, d - k);
         let mut stack = [0.0; 96];
         let mut heap = Vec::new();
         let series: &mut [f64] = if int.len() <= stack.len() {
@@ -128,7 +154,7 @@ impl Piece {
         let mut monomials = [0.0; 2 * crate::MAX_ORDER + 2];
         let monomials = &mut monomials[..d - k];
         for (m, c) in monomials.iter_mut().enumerate() {
-            *c = self.params.lam[k + m] * l.powi(m as i32) * super::span::inv_fact(m);
+            *c = self.params.lam[k + m] * self.l_pow[m] * super::span::inv_fact(m);
         }
         let mut taylor = [0.0; 2 * crate::MAX_ORDER + 2];
         let taylor = &mut taylor[..monomials.len().max(1)];
@@ -150,8 +176,12 @@ impl Piece {
 pub struct SplineCurve {
     pub(crate) dims: Dims,
     pub(crate) pieces: Vec<Piece>,
+    /// The series of all pieces (each piece's from its `at`).
+    series: Vec<f64>,
     /// Length scale and origin of the scaled problem; stiffness.
     pub(crate) scale: f64,
+    /// `scale^i`.
+    scale_pow: Powers,
     pub(crate) origin: [f64; 2],
     pub(crate) stiffness: f64,
     pub(crate) energy: Energy,
@@ -178,6 +208,7 @@ impl SplineCurve {
         let n = grid.n;
         let mut s0 = 0.0;
         let mut coeffs = vec![0.0; 3 * n];
+        let mut series = Vec::with_capacity(spans.len() * series_len(n, dims.d));
         let pieces = spans
             .iter()
             .zip(starts)
@@ -185,7 +216,8 @@ impl SplineCurve {
             .enumerate()
             .map(|(j, ((p, r0), (cs, sn)))| {
                 let w = &w[j * n..(j + 1) * n];
-                let piece = Piece::new(dims, grid, *p, w, cs, sn, *r0, s0, &mut coeffs);
+                let piece =
+                    Piece::new(dims, grid, *p, w, cs, sn, *r0, s0, &mut coeffs, &mut series);
                 s0 += p.l * scale;
                 piece
             })
@@ -193,7 +225,9 @@ impl SplineCurve {
         SplineCurve {
             dims,
             pieces,
+            series,
             scale,
+            scale_pow: powers(scale, dims.d),
             origin,
             stiffness,
             energy,
@@ -204,6 +238,15 @@ impl SplineCurve {
     /// The arc length where each span starts (the pins' `s`, without the end of an open curve).
     pub fn span_starts(&self) -> Vec<f64> {
         self.pieces.iter().map(|p| p.s0).collect()
+    }
+
+    /// The strain energy `integral (lambda^(n+1))^2 ds / 2` of each piece (scaled), summed
+    /// in order.
+    pub(crate) fn scaled_energy(&self) -> f64 {
+        self.pieces
+            .iter()
+            .map(|piece| piece.energy(&self.series, self.dims))
+            .sum()
     }
 }
 
@@ -218,11 +261,11 @@ impl PlaneCurve for SplineCurve {
         let piece = &self.pieces[j];
         let l = piece.params.l * self.scale;
         let sigma = ((s - piece.s0) / l).clamp(0.0, 1.0);
-        let y = piece.derivs(self.dims, sigma);
+        let y = piece.derivs(&self.series, self.dims, sigma);
         let d = self.dims.d;
         let mut der = [0.0; 2 * crate::MAX_ORDER + 2];
         for (q, v) in der.iter_mut().enumerate().take(d) {
-            *v = y[q] / self.scale.powi(q as i32);
+            *v = y[q] / self.scale_pow[q];
         }
         let mut curvature = [0.0; N_DERIV];
         let top = (d - 1).min(N_DERIV);
@@ -230,9 +273,9 @@ impl PlaneCurve for SplineCurve {
         // lambda^(2n+2) from the equilibrium (the first derivative that jumps at a pin)
         if d - 1 < N_DERIV {
             let (sn, cs) = y[0].sin_cos();
-            curvature[d - 1] = piece.params.g(self.dims, sn, cs).0 / self.scale.powi(d as i32);
+            curvature[d - 1] = piece.params.g(self.dims, sn, cs).0 / self.scale_pow[d];
         }
-        let p = piece.point(sigma);
+        let p = piece.point(&self.series, d, sigma);
         PlaneState {
             s,
             point: [

@@ -867,13 +867,7 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
         problem.energy,
     );
     driver.ws.spare = Some(x);
-    let energy: f64 = curve
-        .pieces
-        .iter()
-        .map(|piece| piece.energy(dims))
-        .sum::<f64>()
-        * beta
-        / ell.powi(2 * n as i32 + 1);
+    let energy: f64 = curve.scaled_energy() * beta / ell.powi(2 * n as i32 + 1);
     let mut pin_s = curve.span_starts();
     let total = crate::PlaneCurve::length(&curve);
     if !closed {
