@@ -22,8 +22,8 @@ pub(crate) struct Grid {
     pub weights: Vec<f64>,
     /// `ints[j - 1]` is `S_j` (row-major `N x N`), `j = 1..=d`.
     pub ints: Vec<Vec<f64>>,
-    /// `S_j^T` (`S_j` column by column) in `ints_t[j - 1]`.
-    ints_t: Vec<Vec<f64>>,
+    /// `S_d^T` (the last of `ints` column by column), for [`Grid::int_d_t`].
+    int_d_t: Vec<f64>,
     /// Values at the points to Chebyshev coefficients (row-major, coefficient `k` in row `k`).
     pub to_coeffs: Vec<f64>,
     /// `to_coeffs` and `S_1` as [`Panels`] (for products with vectors).
@@ -51,10 +51,9 @@ impl Grid {
             n,
             sigma,
             weights,
-            ints_t: ints
-                .iter()
-                .map(|s| (0..n * n).map(|k| s[(k % n) * n + k / n]).collect())
-                .collect(),
+            int_d_t: ints.last().map_or(Vec::new(), |s| {
+                (0..n * n).map(|k| s[(k % n) * n + k / n]).collect()
+            }),
             coeffs_panels: Panels::new(&to_coeffs, n),
             s1_panels: Panels::new(&ints[0], n),
             ints,
@@ -75,9 +74,9 @@ impl Grid {
         &self.ints[j - 1]
     }
 
-    /// `S_j^T` (`j >= 1`, row-major: column `c` of `S_j` in row `c`).
-    pub fn int_t(&self, j: usize) -> &[f64] {
-        &self.ints_t[j - 1]
+    /// `S_d^T` for the grid's `d` (row-major: column `c` of `S_d` in row `c`).
+    pub fn int_d_t(&self) -> &[f64] {
+        &self.int_d_t
     }
 
     /// The values at the points of `to` of the interpolant of values at this grid's points

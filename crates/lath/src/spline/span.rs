@@ -249,9 +249,9 @@ fn eval_nd<const D: usize, const N: usize>(
     r0: [f64; 2],
     ev: &mut Eval,
 ) {
-    debug_assert_eq!(grid.n, N);
+    debug_assert_eq!((grid.n, grid.ints.len()), (N, D));
     // S_d column by column
-    let st: &[[f64; N]; N] = mat(grid.int_t(D));
+    let st: &[[f64; N]; N] = mat(grid.int_d_t());
     let w: &[f64; N] = arr(w);
     let (sigma, weights): (&[f64; N], &[f64; N]) = (arr(&grid.sigma), arr(&grid.weights));
     let ld = p.l.powi(D as i32);
