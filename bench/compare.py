@@ -7,7 +7,7 @@ Called by bench/compare.sh, which builds lath and the virtual environment.
 2. Times `lath batch OUT/problems.jsonl` as a whole process (wall clock, median of
    --batch-repeat runs), with the default thread pool and with RAYON_NUM_THREADS=1, and keeps
    its output (the two outputs must be identical).
-3. Times `lath::solve` in-process with the bench_batch example (per problem the median of its
+3. Times `lath::plane::bvp::solve` in-process with the bench_batch example (per problem the median of its
    repeats; the median over the problems).
 4. Solves every problem with solve_bvp (analytic Jacobians, a cubic Hermite angle as the
    initial guess, no use of lath's answer) at each --scipy-tol, timing each call in-process,
@@ -513,7 +513,7 @@ def main():
       f"{fmt_t(batch_per)} | | | | | {lath_nodes:g} |")
     w(f"| `lath batch`, RAYON_NUM_THREADS=1 (whole process / {n}) | {rows['lath']['solved']} "
       f"| {fmt_t(batch1_per)} | | | | | |")
-    w(f"| `lath::solve` in-process (median of per-problem medians) | {inproc['solved']} | "
+    w(f"| `lath::plane::bvp::solve` in-process (median of per-problem medians) | {inproc['solved']} | "
       f"{fmt_t(lath_inproc)} | {fmt_t(inproc['mean_us'] * 1e-6)} (p90 "
       f"{fmt_t(inproc['p90_us'] * 1e-6)}, max {fmt_t(inproc['max_us'] * 1e-6)}) | | | | "
       f"(median {lath_iters:g} Newton iterations) |")

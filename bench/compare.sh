@@ -11,7 +11,7 @@
 # compression beyond the first buckling loads). Results go to bench/out/<family>/ (report.md,
 # summary.json, problems.jsonl, lath_batch.jsonl). See bench/RESULTS.md for the last run.
 #
-# --space: the 3D comparison instead (bench/compare3d.py: lath::fem in-process through the
+# --space: the 3D comparison instead (bench/compare3d.py: lath::space::fem in-process through the
 # bench_space example and `lath batch`, against solve_bvp on the natural-frame equilibrium
 # ODE); results in bench/out/space/. N3 (default 40) random problems plus R5 and R6.
 #

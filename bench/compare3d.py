@@ -4,9 +4,9 @@ Called by `bench/compare.sh --space`, which builds lath and the virtual environm
 
 1. Generates N seeded random clamped 3D DES problems (L = beta = 1, no torque; see generate())
    plus NUMERICS.md R5 (helix) and R6 (torque), as lath JSON lines, into OUT/problems.jsonl.
-2. Times lath in-process with the bench_space example: finite elements (`lath::fem::solve`) at
+2. Times lath in-process with the bench_space example: finite elements (`lath::space::fem::solve`) at
    each --fem configuration (DEGREE:ELEMENTS), the bare solve and with the error estimate, and
-   the spectral solver (`lath::space::solve`) at each --spectral tolerance.
+   the spectral solver (`lath::space::bvp`) at each --spectral tolerance.
 3. Times `lath batch` (whole process) on the same problems for each --batch configuration
    (the spectral solver, the default, and `solver = fem`).
 4. Solves every problem with solve_bvp on the natural-frame equilibrium ODE (see scipy_solve())
@@ -43,7 +43,7 @@ BRANCH = 1e-3  # position difference (relative to L) above which two solutions d
 
 
 def gauge(t):
-    """M1(0): z x T normalised (x x T when T is nearly along z), as lath::fem's curve."""
+    """M1(0): z x T normalised (x x T when T is nearly along z), as lath::space::fem's curve."""
     a = np.array([0.0, 0.0, 1.0]) if abs(t[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
     m = np.cross(a, t)
     return m / np.linalg.norm(m)
@@ -355,7 +355,7 @@ def main():
     ap.add_argument("--fem", default="3:64,5:8,5:16,5:24,5:32,5:64",
                     help="finite element configurations DEGREE:ELEMENTS for bench_space")
     ap.add_argument("--spectral", default="1e-10,1e-12",
-                    help="tolerances of the spectral solver lath::space::solve for bench_space")
+                    help="tolerances of the spectral solver lath::space::bvp for bench_space")
     ap.add_argument("--reference", default="spectral:1e-12",
                     help="the lath configuration used as the reference curve (the tightest "
                          "solve_bvp run is the second reference)")
@@ -499,9 +499,9 @@ def main():
         est_ratio = [res[i]["error_estimate"] / d for i, d in e
                      if res[i]["error_estimate"] is not None and d > 0]
         if key.startswith("fem"):
-            label = f"lath::fem degree {key.split(':')[1]}, {key.split(':')[2]} spans"
+            label = f"lath::space::fem degree {key.split(':')[1]}, {key.split(':')[2]} spans"
         else:
-            label = f"lath::space::solve tol {float(key.split(':')[1]):g}"
+            label = f"lath::space::bvp tol {float(key.split(':')[1]):g}"
         if key == ref_key:
             label += " (reference)"
         rows.append({

@@ -24,15 +24,15 @@
 //! line number, `--format` default `json`).
 //!
 //! A problem with `pins` (`lath solve`, `lath batch`, `lath plot`) is a spline through them
-//! (`lath::spline`; `lath_io::pins`): its outputs pass through the pins (samples at every
+//! (`lath::plane::spline`; `lath_io::pins`): its outputs pass through the pins (samples at every
 //! `pin_s`, a CSV `pin` column, the SVG fitted span by span with the pins drawn).
 //!
 //! `lath march` takes plane (2-vector) or spatial (3-vector) problems; a spatial curve's SVG
-//! is its plan view. `lath solve` takes plane problems (the spectral solver, `lath::solve`)
+//! is its plan view. `lath solve` takes plane problems (the spectral solver, `lath::plane::bvp::solve`)
 //! and spatial ones (3-vectors; the torque as `[load] torque`): by default the spatial spectral
-//! solver (`lath::space::solve`, `tolerance` as in the plane), whose result is the 3D march's
+//! solver (`lath::space::bvp`, `tolerance` as in the plane), whose result is the 3D march's
 //! output with `method = "solve"`; with `[solver] method = "fem"` B-spline finite elements
-//! (`lath::fem`; `degree` 3, 4 or 5, default 3; `elements`, default 32), whose result has
+//! (`lath::space::fem`; `degree` 3, 4 or 5, default 3; `elements`, default 32), whose result has
 //! `method = "fem"`, `max_stretch_error`, and as `error_estimate` the solver's Richardson
 //! estimate of the position error (a second solve on half the spans). Both say in the notes how
 //! they found the curve (plane start, continuation in the torque or the end data) and which
@@ -61,7 +61,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use lath::fem::FemSolution;
+use lath::space::fem::FemSolution;
 use lath_io::{
     AnyMarch, AnyPins, AnySolve, Method, Output, OutputFormat, ProblemInput, Sampling, SpaceMethod,
     SpaceOutput, SpaceSolveInput,
@@ -390,7 +390,7 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
                         )
                     }
                     AnyPins::Plane(input) => {
-                        let sol = lath::spline::solve(&input.problem, &input.params())
+                        let sol = lath::plane::spline::solve(&input.problem, &input.params())
                             .map_err(|e| core_error(file, Method::Solve, e))?;
                         lath_io::pins::render(&sol, &sampling(input.samples), format, args.comb)
                     }
@@ -401,13 +401,13 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
             }
             match lath_io::parse_any_solve(&text, format_in).map_err(|e| read_error(file, e))? {
                 AnySolve::Plane(input) => {
-                    let sol = lath::solve(&input.problem, &input.params())
+                    let sol = lath::plane::bvp::solve(&input.problem, &input.params())
                         .map_err(|e| core_error(file, Method::Solve, e))?;
                     let sampling = sampling(input.samples);
                     lath_io::render_sampled(&sol, Method::Solve, &sampling, format, args.comb)
                 }
                 AnySolve::Space(input) if input.method == SpaceMethod::Spectral => {
-                    let sol = lath::space::solve(&input.problem, &input.spectral_params())
+                    let sol = lath::space::bvp::solve(&input.problem, &input.spectral_params())
                         .map_err(|e| core_error(file, Method::Solve, e))?;
                     let sampling = sampling(input.samples);
                     lath_io::render_space_sampled(&sol, Method::Solve, &sampling, format, args.comb)
@@ -421,12 +421,12 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
         }
         Method::March => match lath_io::read_any_march(file).map_err(|e| read_error(file, e))? {
             AnyMarch::Plane(input) => {
-                let sol = lath::march(&input.problem, &input.params())
+                let sol = lath::plane::march::march(&input.problem, &input.params())
                     .map_err(|e| core_error(file, method, e))?;
                 lath_io::render_sampled(&sol, method, &sampling(input.samples), format, args.comb)
             }
             AnyMarch::Space(input) => {
-                let sol = lath::space::march(&input.problem, &input.params())
+                let sol = lath::space::march::march(&input.problem, &input.params())
                     .map_err(|e| core_error(file, method, e))?;
                 let sampling = sampling(input.samples);
                 lath_io::render_space_sampled(&sol, method, &sampling, format, args.comb)
@@ -438,9 +438,9 @@ fn run(args: &RunArgs, method: Method) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// Solves a spatial boundary value problem by finite elements (`lath::fem`).
+/// Solves a spatial boundary value problem by finite elements (`lath::space::fem`).
 fn solve_space(input: &SpaceSolveInput) -> Result<FemSolution, lath::Error> {
-    lath::fem::solve(&input.problem, &input.params())
+    lath::space::fem::solve(&input.problem, &input.params())
 }
 
 /// Writes to `out` atomically, or to standard output (no `out`, or `-`).
@@ -500,7 +500,7 @@ fn batch_line(line: &str, export: Option<&Export>, buf: Vec<u8>) -> LineResult {
                     )
                 }
                 AnyPins::Plane(input) => {
-                    let sol = lath::spline::solve(&input.problem, &input.params())
+                    let sol = lath::plane::spline::solve(&input.problem, &input.params())
                         .map_err(|e| failed(Method::Solve, e))?;
                     let output = lath_io::pins::output(&sol, None, input.samples);
                     let file = sampling(input.samples).map(|(x, sampling)| {
@@ -518,7 +518,7 @@ fn batch_line(line: &str, export: Option<&Export>, buf: Vec<u8>) -> LineResult {
                 lath_io::parse_any(line, lath_io::InputFormat::Json).map_err(|e| e.to_string())?;
             match input {
                 ProblemInput::Solve(i) => {
-                    let sol = lath::solve(&i.problem, &i.params())
+                    let sol = lath::plane::bvp::solve(&i.problem, &i.params())
                         .map_err(|e| failed(Method::Solve, e))?;
                     let output = Output::new(&sol, Method::Solve, i.samples);
                     let file = sampling(i.samples).map(|(x, sampling)| {
@@ -531,7 +531,7 @@ fn batch_line(line: &str, export: Option<&Export>, buf: Vec<u8>) -> LineResult {
                     )
                 }
                 ProblemInput::March(i) => {
-                    let sol = lath::march(&i.problem, &i.params())
+                    let sol = lath::plane::march::march(&i.problem, &i.params())
                         .map_err(|e| failed(Method::March, e))?;
                     let output = Output::new(&sol, Method::March, i.samples);
                     let file = sampling(i.samples).map(|(x, sampling)| {
@@ -545,7 +545,7 @@ fn batch_line(line: &str, export: Option<&Export>, buf: Vec<u8>) -> LineResult {
                 }
                 ProblemInput::SpaceSolve(i) => {
                     if i.method == SpaceMethod::Spectral {
-                        let sol = lath::space::solve(&i.problem, &i.spectral_params())
+                        let sol = lath::space::bvp::solve(&i.problem, &i.spectral_params())
                             .map_err(|e| failed(Method::Solve, e))?;
                         let output = SpaceOutput::new(&sol, Method::Solve, i.samples);
                         let file = sampling(i.samples).map(|(x, sampling)| {
@@ -578,7 +578,7 @@ fn batch_line(line: &str, export: Option<&Export>, buf: Vec<u8>) -> LineResult {
                     }
                 }
                 ProblemInput::SpaceMarch(i) => {
-                    let sol = lath::space::march(&i.problem, &i.params())
+                    let sol = lath::space::march::march(&i.problem, &i.params())
                         .map_err(|e| failed(Method::March, e))?;
                     let output = SpaceOutput::new(&sol, Method::March, i.samples);
                     let file = sampling(i.samples).map(|(x, sampling)| {
@@ -885,7 +885,7 @@ fn plot(args: &PlotArgs) -> anyhow::Result<ExitCode> {
             (output, true)
         } else if let Some(input) = lath_io::parse_pins(&text, input_format) {
             let input = input.map_err(|e| read_error(file, e))?;
-            let sol = lath::spline::solve(&input.problem, &input.params())
+            let sol = lath::plane::spline::solve(&input.problem, &input.params())
                 .map_err(|e| core_error(file, Method::Solve, e))?;
             let output = lath_io::pins::output(&sol, None, input.samples);
             if !output.is_finite() {
@@ -923,12 +923,12 @@ fn compute(file: &Path, input: ProblemInput) -> anyhow::Result<lath_io::AnyOutpu
     use lath_io::AnyOutput;
     let output = match input {
         ProblemInput::Solve(i) => {
-            let sol = lath::solve(&i.problem, &i.params())
+            let sol = lath::plane::bvp::solve(&i.problem, &i.params())
                 .map_err(|e| core_error(file, Method::Solve, e))?;
             AnyOutput::Plane(Output::new(&sol, Method::Solve, i.samples))
         }
         ProblemInput::March(i) => {
-            let sol = lath::march(&i.problem, &i.params())
+            let sol = lath::plane::march::march(&i.problem, &i.params())
                 .map_err(|e| core_error(file, Method::March, e))?;
             AnyOutput::Plane(Output::new(&sol, Method::March, i.samples))
         }
@@ -937,7 +937,7 @@ fn compute(file: &Path, input: ProblemInput) -> anyhow::Result<lath_io::AnyOutpu
             AnyOutput::Space(SpaceOutput::from_fem(&sol, &i.problem, i.samples))
         }
         ProblemInput::SpaceMarch(i) => {
-            let sol = lath::space::march(&i.problem, &i.params())
+            let sol = lath::space::march::march(&i.problem, &i.params())
                 .map_err(|e| core_error(file, Method::March, e))?;
             AnyOutput::Space(SpaceOutput::new(&sol, Method::March, i.samples))
         }

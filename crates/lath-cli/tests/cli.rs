@@ -905,7 +905,7 @@ fn numerical_failure_exits_1_and_prints_no_curve() {
 // 3D march (needs lath::space::march).
 
 // ---------------------------------------------------------------------------------------------
-// Splines through pins (needs lath::spline).
+// Splines through pins (needs lath::plane::spline).
 
 /// 1e-9 relative to the glyph's size.
 const GLYPH_TOL: f64 = 1e-9 * 467.0;
@@ -1419,7 +1419,7 @@ fn batch_takes_3d_march_lines() {
     );
 }
 
-/// Needs lath::space::solve.
+/// Needs lath::space::bvp.
 #[test]
 fn solving_a_3d_problem_without_a_method_is_spectral() {
     let dir = tempfile::tempdir().unwrap();
@@ -1474,7 +1474,7 @@ fn helix_example_is_the_r5_helix() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Spatial boundary value problems by finite elements (needs lath::fem).
+// Spatial boundary value problems by finite elements (needs lath::space::fem).
 
 /// The R1 Euler spiral (`lambda = 0.1 + 0.5 s + 1.5 s^2`, `kappa = 0.5 + 3 s`) written in 3D
 /// (z = 0): the clamped ends of `examples/euler-spiral.toml` as points, tangents and
@@ -1508,7 +1508,7 @@ fn solve_file(dir: &Path, name: &str, text: &str, extra: &[&str]) -> Run {
     run(args)
 }
 
-/// Needs lath::solve and lath::fem.
+/// Needs lath::solve and lath::space::fem.
 #[test]
 fn r1_in_3d_by_fem_matches_the_plane_solve() {
     let dir = tempfile::tempdir().unwrap();
@@ -1572,7 +1572,7 @@ fn r1_in_3d_by_fem_matches_the_plane_solve() {
     }
 }
 
-/// Needs lath::fem.
+/// Needs lath::space::fem.
 #[test]
 fn fem_writes_csv_and_a_plan_view_svg() {
     let dir = tempfile::tempdir().unwrap();
@@ -1591,7 +1591,7 @@ fn fem_writes_csv_and_a_plan_view_svg() {
     assert!(r.stdout.contains("<path"));
 }
 
-/// Needs lath::fem.
+/// Needs lath::space::fem.
 #[test]
 fn a_3d_solve_names_its_solver_keys() {
     let dir = tempfile::tempdir().unwrap();
@@ -1615,7 +1615,7 @@ fn a_3d_solve_names_its_solver_keys() {
     assert_eq!(json(&r.stdout)["method"], "solve");
 }
 
-/// Needs lath::fem.
+/// Needs lath::space::fem.
 #[test]
 fn fig7_example_solves_and_is_symmetric_in_plan() {
     let r = run([OsStr::new("solve"), example("space-fig7.toml").as_os_str()]);
@@ -1659,7 +1659,7 @@ fn fig7_example_solves_and_is_symmetric_in_plan() {
     assert!(f(&v["max_stretch_error"]) < 1e-5);
 }
 
-/// Needs lath::fem and lath::space::solve.
+/// Needs lath::space::fem and lath::space::bvp.
 #[test]
 fn batch_takes_3d_solve_lines() {
     let fem = r#"{"length": 2, "samples": 3, "solver": {"method": "fem", "degree": 4, "elements": 16}, "start": {"point": [-0.6, 0, 0], "curvature": [0, 0, 0], "curvature_rate": [0, 0, 0]}, "end": {"point": [0.6, 0, 0], "curvature": [0, 0, 0], "curvature_rate": [0, 0, 0]}, "load": {"torque": 5}}"#;
@@ -2238,7 +2238,7 @@ fn with_samples(dir: &Path, name: &str, samples: usize) -> PathBuf {
     path
 }
 
-/// Needs lath::solve, lath::march and lath::fem.
+/// Needs lath::solve, lath::march and lath::space::fem.
 #[test]
 fn every_export_reads_back_to_the_solved_curve() {
     let dir = tempfile::tempdir().unwrap();
@@ -2324,7 +2324,7 @@ fn every_export_reads_back_to_the_solved_curve() {
     }
 }
 
-/// Needs lath::solve, lath::march and lath::fem.
+/// Needs lath::solve, lath::march and lath::space::fem.
 #[test]
 fn batch_writes_every_format_to_its_out_dir() {
     let dir = tempfile::tempdir().unwrap();

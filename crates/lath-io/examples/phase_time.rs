@@ -1,5 +1,5 @@
 //! Per-line phase times of `lath batch` for plane spline problems, in-process: parse
-//! (`parse_any_pins`), solve (`lath::spline::solve`), output (`pins::output`) and JSON
+//! (`parse_any_pins`), solve (`lath::plane::spline::solve`), output (`pins::output`) and JSON
 //! (`Output::write_json_line` into a buffer of the last line, as `lath batch` does), in microseconds a line, and the mean JSON line length.
 //!
 //!     cargo run --release -p lath-io --example phase_time FILE.jsonl
@@ -25,7 +25,7 @@ fn main() {
             panic!()
         };
         let t1 = Instant::now();
-        let sol = lath::spline::solve(&input.problem, &input.params()).unwrap();
+        let sol = lath::plane::spline::solve(&input.problem, &input.params()).unwrap();
         let t2 = Instant::now();
         let out = lath_io::pins::output(&sol, None, input.samples);
         assert!(out.is_finite());

@@ -17,7 +17,7 @@
 use std::collections::HashMap;
 use std::process::ExitCode;
 
-use lath::spline::SplineSolution;
+use lath::plane::spline::SplineSolution;
 use lath::PlaneCurve;
 use lath_io::{parse_output, parse_pins, AnyOutput, InputFormat, PinsInput};
 
@@ -176,7 +176,7 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            match lath::spline::solve(&input.problem, &input.params()) {
+            match lath::plane::spline::solve(&input.problem, &input.params()) {
                 Ok(sol) => solved.insert(problem, (input, sol)),
                 Err(e) => {
                     eprintln!("spline_check: problem {n}: the solve here failed: {e}");

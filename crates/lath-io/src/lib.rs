@@ -10,7 +10,7 @@
 //! - [`output`]: a solution as data ([`Output`], 3D [`SpaceOutput`], also of the finite
 //!   element solver: [`SpaceOutput::from_fem`]), written as JSON (the contract for other
 //!   tools) or CSV.
-//! - [`pins`]: spline problems through pins ([`parse_pins`], `lath::spline`);
+//! - [`pins`]: spline problems through pins ([`parse_pins`], `lath::plane::spline`);
 //!   [`pins_output`]: their outputs, every format through the pins (samples at each `pin_s`,
 //!   a CSV `pin` column, SVG fitted span by span with the pins drawn).
 //! - [`result_file`]: a JSON result read back ([`parse_output`], [`AnyOutput`]).

@@ -8,7 +8,7 @@
 //! per-sample keys (and `point` has 2 or 3 components), so a reader can tell them apart by
 //! the presence of `torque`.
 
-use lath::fem::{FemCurve, FemSolution};
+use lath::space::fem::{FemCurve, FemSolution};
 use lath::space::{SpaceCurve, SpaceProblem, SpaceSolution, SpaceState};
 use lath::{PlaneCurve, PlaneState, Solution};
 use serde::{Deserialize, Serialize};
@@ -17,12 +17,12 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Method {
-    /// The spectral boundary value solver, `lath::solve` (plane) or `lath::space::solve`
+    /// The spectral boundary value solver, `lath::plane::bvp::solve` (plane) or `lath::space::bvp`
     /// (space).
     Solve,
-    /// The marching integrator, `lath::march`.
+    /// The marching integrator, `lath::plane::march::march`.
     March,
-    /// The finite element boundary value solver, `lath::fem::solve` (spatial problems).
+    /// The finite element boundary value solver, `lath::space::fem::solve` (spatial problems).
     Fem,
 }
 

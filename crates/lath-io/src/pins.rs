@@ -1,4 +1,4 @@
-//! Spline problems through pins (`lath::spline`), read from TOML or JSON:
+//! Spline problems through pins (`lath::plane::spline`), read from TOML or JSON:
 //!
 //! ```toml
 //! pins = [[0, 0], [1, 0.5], [2, 0.7]]   # at least two; [x, y] ([x, y, z]: crate::space_pins)
@@ -22,7 +22,7 @@ use crate::problem::{
     energy_by_name, InputFormat, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES,
 };
 use crate::Error;
-use lath::spline::{Params, SplineProblem};
+use lath::plane::spline::{Params, SplineProblem};
 use serde_json::Value;
 
 /// A spline problem read from a file.
@@ -73,7 +73,7 @@ pub fn parse_pins(text: &str, format: InputFormat) -> Option<Result<PinsInput, E
 /// A spline problem through pins, plane or spatial.
 #[derive(Clone, Debug, PartialEq)]
 pub enum AnyPins {
-    /// Pins `[x, y]`: [`lath::spline`].
+    /// Pins `[x, y]`: [`lath::plane::spline`].
     Plane(PinsInput),
     /// Pins `[x, y, z]`: [`lath::space::spline`].
     Space(crate::SpacePinsInput),
@@ -349,7 +349,7 @@ mod tests {
     fn output_carries_pin_s_and_span_forces() {
         let t = "pins = [[0, 0], [1, 0.5], [2, 0.7], [3, 0.6]]\nsamples = 5\n";
         let p = parse_pins(t, InputFormat::Toml).unwrap().unwrap();
-        let sol = lath::spline::solve(&p.problem, &p.params()).unwrap();
+        let sol = lath::plane::spline::solve(&p.problem, &p.params()).unwrap();
         let out = output(&sol, None, p.samples);
         assert_eq!(out.pin_s.as_ref().map(|v| v.len()), Some(4));
         assert_eq!(out.span_forces.as_ref().map(|v| v.len()), Some(3));

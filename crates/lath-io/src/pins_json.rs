@@ -9,7 +9,7 @@ use serde::{Deserialize, Deserializer};
 
 use crate::pins::PinsInput;
 use crate::problem::{energy_by_name, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES};
-use lath::spline::SplineProblem;
+use lath::plane::spline::SplineProblem;
 
 /// The keys of [`crate::pins`]' format, each with the JSON type it must have; `null` is
 /// refused (the general reader refuses it too, by name).

@@ -1,4 +1,4 @@
-//! The outputs of a spline through pins (`lath::spline`), built so that every format passes
+//! The outputs of a spline through pins (`lath::plane::spline`), built so that every format passes
 //! through the pins:
 //!
 //! - the samples (JSON, CSV, OBJ, DXF) are the uniform (or adaptive) ones with every pin's
@@ -11,7 +11,7 @@
 //!   so the path passes exactly through the curve's point at each pin, and draws the pins as
 //!   small circles.
 
-use lath::spline::SplineSolution;
+use lath::plane::spline::SplineSolution;
 use lath::PlaneCurve;
 
 use crate::cad::{to_dxf, to_obj};
@@ -184,7 +184,7 @@ mod tests {
     use crate::problem::InputFormat;
     use crate::result_file::{parse_output, AnyOutput};
     use crate::tests::{cubics_deviation, read_dxf, read_obj, svg_cubics, svg_path};
-    use lath::spline::SplineProblem;
+    use lath::plane::spline::SplineProblem;
 
     const GLYPH: &str = include_str!("../../../examples/glyph.toml");
 
@@ -194,7 +194,7 @@ mod tests {
             .unwrap();
         let mut problem = input.problem.clone();
         problem.corners = corners.to_vec();
-        let sol = lath::spline::solve(&problem, &input.params()).unwrap();
+        let sol = lath::plane::spline::solve(&problem, &input.params()).unwrap();
         (problem, sol)
     }
 
@@ -207,7 +207,8 @@ mod tests {
             tension: 0.5,
             ..SplineProblem::default()
         };
-        let sol = lath::spline::solve(&problem, &lath::spline::Params::default()).unwrap();
+        let sol =
+            lath::plane::spline::solve(&problem, &lath::plane::spline::Params::default()).unwrap();
         (problem, sol)
     }
 

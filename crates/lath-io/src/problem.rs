@@ -52,8 +52,8 @@
 //! # 3D boundary value problems
 //!
 //! A spatial problem with `[start]` and `[end]` is solved by the spatial spectral solver
-//! (`lath::space::solve`, the default, taking `tolerance` like the plane) or, with
-//! `[solver] method = "fem"`, by the finite element method (`lath::fem`); read it with
+//! (`lath::space::bvp`, the default, taking `tolerance` like the plane) or, with
+//! `[solver] method = "fem"`, by the finite element method (`lath::space::fem`); read it with
 //! [`parse_any_solve`]:
 //!
 //! ```toml
@@ -94,7 +94,7 @@
 //!
 //! Unknown keys are rejected at every level. Every error names the dotted key at fault
 //! (`start.point`, `start.curvature_derivatives[1]`, `samples`); malformed files give the
-//! parser's line and column. What `lath::solve` and `lath::march` check themselves (positive
+//! parser's line and column. What `lath::plane::bvp::solve` and `lath::plane::march::march` check themselves (positive
 //! length and stiffness, consistent end conditions) is left to them: they report
 //! `lath::Error::Input` with the same kind of key.
 //!
@@ -159,7 +159,7 @@ impl InputFormat {
     }
 }
 
-/// A boundary value problem read from a file, for `lath::solve`.
+/// A boundary value problem read from a file, for `lath::plane::bvp::solve`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SolveInput {
     /// The problem.
@@ -172,15 +172,15 @@ pub struct SolveInput {
 
 impl SolveInput {
     /// The solver parameters: the file's tolerance, the solver's defaults otherwise.
-    pub fn params(&self) -> lath::solve::Params {
-        lath::solve::Params {
+    pub fn params(&self) -> lath::plane::bvp::Params {
+        lath::plane::bvp::Params {
             tolerance: self.tolerance,
-            ..lath::solve::Params::default()
+            ..lath::plane::bvp::Params::default()
         }
     }
 }
 
-/// A marching problem read from a file, for `lath::march`.
+/// A marching problem read from a file, for `lath::plane::march::march`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MarchInput {
     /// The start data and loads.
@@ -193,12 +193,12 @@ pub struct MarchInput {
 
 impl MarchInput {
     /// The integrator parameters: the file's tolerance, the integrator's defaults otherwise.
-    pub fn params(&self) -> lath::march::Params {
+    pub fn params(&self) -> lath::plane::march::Params {
         // The update keeps this compiling when the integrator gains parameters.
         #[allow(clippy::needless_update)]
-        lath::march::Params {
+        lath::plane::march::Params {
             tolerance: self.tolerance,
-            ..lath::march::Params::default()
+            ..lath::plane::march::Params::default()
         }
     }
 }
@@ -216,12 +216,12 @@ pub struct SpaceMarchInput {
 
 impl SpaceMarchInput {
     /// The integrator parameters: the file's tolerance, the integrator's defaults otherwise.
-    pub fn params(&self) -> lath::march::Params {
+    pub fn params(&self) -> lath::plane::march::Params {
         // The update keeps this compiling when the integrator gains parameters.
         #[allow(clippy::needless_update)]
-        lath::march::Params {
+        lath::plane::march::Params {
             tolerance: self.tolerance,
-            ..lath::march::Params::default()
+            ..lath::plane::march::Params::default()
         }
     }
 }
@@ -233,14 +233,14 @@ pub const MAX_ELEMENTS: usize = 1024;
 /// The method for a spatial boundary value problem (`solver.method`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SpaceMethod {
-    /// The spectral collocation solver, `lath::space::solve` (the default).
+    /// The spectral collocation solver, `lath::space::bvp` (the default).
     Spectral,
-    /// The finite element solver, `lath::fem::solve` (`method = "fem"`).
+    /// The finite element solver, `lath::space::fem::solve` (`method = "fem"`).
     Fem,
 }
 
-/// A spatial boundary value problem read from a file, for `lath::space::solve` (the default)
-/// or `lath::fem::solve` (the file says `[solver] method = "fem"`).
+/// A spatial boundary value problem read from a file, for `lath::space::bvp` (the default)
+/// or `lath::space::fem::solve` (the file says `[solver] method = "fem"`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpaceSolveInput {
     /// The method (`solver.method`: `"spectral"`, the default, or `"fem"`).
@@ -260,20 +260,20 @@ pub struct SpaceSolveInput {
 
 impl SpaceSolveInput {
     /// The spectral solver's parameters: the file's tolerance, the solver's defaults otherwise.
-    pub fn spectral_params(&self) -> lath::space::solve::Params {
-        lath::space::solve::Params {
+    pub fn spectral_params(&self) -> lath::space::bvp::Params {
+        lath::space::bvp::Params {
             tolerance: self.tolerance,
-            ..lath::space::solve::Params::default()
+            ..lath::space::bvp::Params::default()
         }
     }
 
     /// The finite element parameters: the file's degree and elements, the solver's defaults
     /// otherwise (Newton tolerance `1e-12` on the row-scaled residual).
-    pub fn params(&self) -> lath::fem::Params {
-        lath::fem::Params {
+    pub fn params(&self) -> lath::space::fem::Params {
+        lath::space::fem::Params {
             degree: self.degree,
             elements: self.elements,
-            ..lath::fem::Params::default()
+            ..lath::space::fem::Params::default()
         }
     }
 }
@@ -283,9 +283,9 @@ impl SpaceSolveInput {
 // A problem is parsed, solved and dropped: boxing would buy nothing.
 #[allow(clippy::large_enum_variant)]
 pub enum AnySolve {
-    /// A plane problem, for `lath::solve`.
+    /// A plane problem, for `lath::plane::bvp::solve`.
     Plane(SolveInput),
-    /// A spatial problem, for `lath::fem::solve`.
+    /// A spatial problem, for `lath::space::fem::solve`.
     Space(SpaceSolveInput),
 }
 
@@ -1136,9 +1136,9 @@ fn to_solve(raw: RawProblem) -> Result<SolveInput, Error> {
 /// The solver method of a boundary value problem.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum SolverMethod {
-    /// The spectral collocation solver, `lath::solve` (the plane; the default).
+    /// The spectral collocation solver, `lath::plane::bvp::solve` (the plane; the default).
     Spectral,
-    /// The finite element solver, `lath::fem::solve` (space).
+    /// The finite element solver, `lath::space::fem::solve` (space).
     Fem,
 }
 
@@ -1303,7 +1303,7 @@ fn to_space_solve(raw: RawProblem) -> Result<SpaceSolveInput, Error> {
             }
         }
     }
-    let defaults = lath::fem::Params::default();
+    let defaults = lath::space::fem::Params::default();
     let degree = solver_integer(
         "solver.degree",
         solver.and_then(|s| s.degree),

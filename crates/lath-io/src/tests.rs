@@ -1128,7 +1128,7 @@ fn a_3d_boundary_value_problem_is_not_supported_yet() {
 
 fn march_space(text: &str) -> lath::space::SpaceSolution<lath::space::SpaceMarchCurve> {
     let i = space(text);
-    lath::space::march(&i.problem, &i.params()).unwrap()
+    lath::space::march::march(&i.problem, &i.params()).unwrap()
 }
 
 const SPACE_KEYS: [&str; 23] = [
@@ -1334,7 +1334,7 @@ fn a_3d_solve_maps_to_the_space_problem() {
     assert_eq!((i.degree, i.elements), (4, 10));
     let p = i.params();
     assert_eq!((p.degree, p.elements), (4, 10));
-    assert_eq!(p.tolerance, lath::fem::Params::default().tolerance);
+    assert_eq!(p.tolerance, lath::space::fem::Params::default().tolerance);
     let pr = i.problem;
     assert_eq!((pr.length, pr.stiffness, pr.torque), (2.0, 1.0, 0.5));
     assert_eq!(pr.energy, Energy::DesAlt);
@@ -1376,8 +1376,8 @@ fn a_3d_solve_is_spectral_by_default() {
         panic!("a 3D solve")
     };
     assert_eq!(i.method, SpaceMethod::Spectral);
-    // and it solves (the spectral solver, lath::space::solve)
-    let sol = lath::space::solve(&i.problem, &i.spectral_params()).unwrap();
+    // and it solves (the spectral solver, lath::space::bvp)
+    let sol = lath::space::bvp::solve(&i.problem, &i.spectral_params()).unwrap();
     let out = SpaceOutput::new(&sol, Method::Solve, 5);
     assert_eq!(out.method, Method::Solve);
     assert!((out.point[4][0] - 1.0).abs() < 1e-8);
@@ -1498,10 +1498,10 @@ fn fem_output_has_the_space_keys_and_the_stretch() {
     let Ok(AnySolve::Space(i)) = any_solve(text) else {
         panic!("a 3D solve")
     };
-    let sol = lath::fem::solve(&i.problem, &i.params()).unwrap();
+    let sol = lath::space::fem::solve(&i.problem, &i.params()).unwrap();
     let out = SpaceOutput::from_fem(&sol, &i.problem, i.samples);
     assert_eq!(out.method, Method::Fem);
-    // the Richardson estimate of lath::fem
+    // the Richardson estimate of lath::space::fem
     assert_eq!(out.error_estimate, sol.report.error_estimate);
     assert!(out.error_estimate > 0.0 && out.error_estimate < 1e-2);
     assert_eq!(out.max_stretch_error, Some(sol.max_stretch_error));
@@ -1515,7 +1515,7 @@ fn fem_output_has_the_space_keys_and_the_stretch() {
     assert_eq!(back.max_stretch_error, out.max_stretch_error);
     // a march's output has no `max_stretch_error` key
     let m = parse_space_march("length = 1\n", InputFormat::Toml).unwrap();
-    let msol = lath::space::march(&m.problem, &m.params()).unwrap();
+    let msol = lath::space::march::march(&m.problem, &m.params()).unwrap();
     let json = render_space(&msol, Method::March, 3, OutputFormat::Json, false).unwrap();
     assert!(!json.contains("max_stretch_error"));
     assert!(render_fem(&sol, &i.problem, 5, OutputFormat::Svg, false)
@@ -1643,7 +1643,7 @@ fn adaptive_sampling_meets_the_chord_tolerance_in_the_plane() {
     )
     .unwrap();
     let input = parse_solve(&text, InputFormat::Toml).unwrap();
-    let sol = lath::solve(&input.problem, &input.params()).unwrap();
+    let sol = lath::plane::bvp::solve(&input.problem, &input.params()).unwrap();
     let length = sol.curve.length();
     let tol = 1e-5;
     let sampling = Sampling::adaptive(input.samples, tol);

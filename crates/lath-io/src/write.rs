@@ -4,7 +4,7 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
-use lath::fem::FemSolution;
+use lath::space::fem::FemSolution;
 use lath::space::{SpaceCurve, SpaceProblem, SpaceSolution};
 use lath::{PlaneCurve, Solution};
 

@@ -1,7 +1,7 @@
 //! Tests of the figure computations (`lath_io::figures`): the data, against analytic facts,
 //! SPEC invariants and the paper's statements.
 
-use lath::march::MarchCurve;
+use lath::plane::march::MarchCurve;
 use lath::space::SpaceCurve;
 use lath::PlaneCurve;
 use lath_io::figures::*;

@@ -1,4 +1,4 @@
-//! Criterion benchmarks of `lath::fem::solve`, the B-spline finite elements in 3D.
+//! Criterion benchmarks of `lath::space::fem::solve`, the B-spline finite elements in 3D.
 //!
 //! `cargo bench -p lath --bench fem` (about a minute after the build); one case:
 //! `cargo bench -p lath --bench fem -- fem/fig7`. Each case is solved once before timing and
@@ -20,7 +20,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
-use lath::fem::{self, Params};
+use lath::space::fem::{self, Params};
 use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
 use lath::Energy;
 

@@ -1,4 +1,4 @@
-//! Criterion benchmarks of `lath::solve` and `lath::march`.
+//! Criterion benchmarks of `lath::plane::bvp::solve` and `lath::plane::march::march`.
 //!
 //! `cargo bench -p lath` (about two minutes including the build); one case:
 //! `cargo bench -p lath -- solve/r1`. Each case is solved once before timing and must succeed.
@@ -22,8 +22,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
-use lath::march;
-use lath::{solve, End, Energy, MarchProblem, PlaneProblem, N_DERIV};
+use lath::plane::bvp::solve;
+use lath::plane::march;
+use lath::{End, Energy, MarchProblem, PlaneProblem, N_DERIV};
 
 const R1_END: [f64; 2] = [0.5639404407930605, 0.6183675279793057];
 
@@ -110,7 +111,7 @@ fn cases() -> Vec<(&'static str, PlaneProblem)> {
 }
 
 fn bench_solve(c: &mut Criterion) {
-    let params = solve::Params::default();
+    let params = lath::plane::bvp::Params::default();
     let mut g = c.benchmark_group("solve");
     // Some cases take tens of milliseconds: the same iteration count in every sample.
     g.sampling_mode(SamplingMode::Flat);

@@ -1,4 +1,4 @@
-//! Criterion benchmarks of `lath::space::solve`, the spatial spectral solver (cold solves, no
+//! Criterion benchmarks of `lath::space::bvp`, the spatial spectral solver (cold solves, no
 //! initial guess: the search, continuation and grid refinement included).
 //!
 //! `cargo bench -p lath --bench space`; one case: `cargo bench -p lath --bench space -- helix`.
@@ -19,7 +19,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
-use lath::space::solve::Params;
+use lath::space::bvp::Params;
 use lath::space::{self, DVec3, SpaceCurve, SpaceEnd, SpaceMarchProblem, SpaceProblem};
 use lath::{Energy, N_DERIV};
 
@@ -44,7 +44,7 @@ fn clamp_to(c: &impl SpaceCurve, torque: f64) -> SpaceProblem {
 }
 
 fn marched(mp: SpaceMarchProblem) -> SpaceProblem {
-    let m = space::march(&mp, &lath::march::Params { tolerance: 1e-14 }).expect("march");
+    let m = space::march(&mp, &lath::plane::march::Params { tolerance: 1e-14 }).expect("march");
     clamp_to(&m.curve, m.torque)
 }
 
@@ -138,14 +138,16 @@ fn bench_space(c: &mut Criterion) {
     let mut g = c.benchmark_group("space");
     g.sampling_mode(SamplingMode::Flat);
     for (name, p) in cases() {
-        match space::solve(&p, &params) {
+        match space::bvp::solve(&p, &params) {
             Ok(s) => eprintln!(
                 "space/{name}: {} nodes, {} Newton iterations, error estimate {:.1e}",
                 s.report.nodes, s.report.iterations, s.report.error_estimate
             ),
             Err(e) => panic!("space/{name} fails, nothing to time: {e}"),
         }
-        g.bench_function(name, |b| b.iter(|| space::solve(black_box(&p), &params)));
+        g.bench_function(name, |b| {
+            b.iter(|| space::bvp::solve(black_box(&p), &params))
+        });
     }
     g.finish();
 }

@@ -2,7 +2,7 @@
 //! smooth and with corners at pins 0, 1, 7, 8.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use lath::spline::{solve, Params, SplineProblem};
+use lath::plane::spline::{solve, Params, SplineProblem};
 #[path = "../tests/glyph/mod.rs"]
 mod glyph;
 use glyph::GLYPH;

@@ -1,4 +1,4 @@
-//! Times `lath::solve` in-process over the problems of a JSON-lines file (one problem per line,
+//! Times `lath::plane::bvp::solve` in-process over the problems of a JSON-lines file (one problem per line,
 //! the `lath batch` schema), for `bench/compare.sh`.
 //!
 //! ```text
@@ -19,7 +19,8 @@
 
 use std::time::Instant;
 
-use lath::{solve, End, Energy, PlaneProblem};
+use lath::plane::bvp::solve;
+use lath::{End, Energy, PlaneProblem};
 
 #[path = "support/json.rs"]
 mod json;
@@ -66,7 +67,7 @@ fn problem(line: &str) -> Result<(PlaneProblem, f64), String> {
         return Err("expected an object".into());
     };
     let mut p = PlaneProblem::default();
-    let mut tol = lath::solve::Params::default().tolerance;
+    let mut tol = lath::plane::bvp::Params::default().tolerance;
     for (k, v) in &m {
         match k.as_str() {
             "length" => p.length = num(v, k)?,
@@ -130,7 +131,7 @@ fn main() {
             continue;
         }
         let (p, tol) = problem(line).unwrap_or_else(|e| panic!("{file}:{}: {e}", i + 1));
-        let params = lath::solve::Params {
+        let params = lath::plane::bvp::Params {
             tolerance: tol,
             ..Default::default()
         };

@@ -14,10 +14,10 @@
 //! difference of the two solutions. `LUPROF=count` (and `LUSEQ` for the matrices in turn):
 //! only the new one, `count` times, for a profiler.
 
+use lath::numerics::linear::{capture, Lu};
+use lath::plane::spline::{solve, Params, SplineProblem};
 use lath::space::spline::{solve as space_solve, Params as SpaceParams, SpaceSplineProblem};
 use lath::space::DVec3;
-use lath::spline::linear::{capture, Lu};
-use lath::spline::{solve, Params, SplineProblem};
 use lath::Energy;
 use std::f64::consts::TAU;
 use std::time::Instant;
@@ -28,7 +28,7 @@ use glyph::GLYPH;
 /// The factorisation before the recorded elimination (commit 44df77f, for comparison): the
 /// flat buffer with threshold pivoting and a border, every step of it each time.
 mod old {
-    use lath::spline::linear::Matrix;
+    use lath::numerics::linear::Matrix;
 
     /// Zero columns after each row of `OldLu`'s buffer: the updates and dot products run over
     /// fixed widths `4`, `8` or `16` (loops of constant length, unrolled and vectorised, instead

@@ -6,8 +6,8 @@
 //!     [--spectral 1e-10,1e-12] [--repeat R] [--samples N] [--out RESULTS.jsonl]
 //! ```
 //!
-//! `--fem DEGREE:ELEMENTS,...` lists the finite element configurations (`lath::fem::solve`),
-//! `--spectral TOL,...` the tolerances of the spectral solver (`lath::space::solve`). For each
+//! `--fem DEGREE:ELEMENTS,...` lists the finite element configurations (`lath::space::fem::solve`),
+//! `--spectral TOL,...` the tolerances of the spectral solver (`lath::space::bvp`). For each
 //! problem and configuration: one warm-up solve, then `R` timed solves (default 5); for the
 //! finite elements with the error estimate off (`fem::Params::error_estimate = false`: the bare
 //! solve) and `R` with it on (the default), for the spectral solver both times are the same
@@ -25,7 +25,7 @@
 
 use std::time::Instant;
 
-use lath::fem;
+use lath::space::fem;
 use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
 use lath::Energy;
 
@@ -160,11 +160,11 @@ fn run(m: Method, p: &SpaceProblem, estimate: bool, samples: usize) -> Result<Ou
             })
         }
         Method::Spectral { tolerance } => {
-            let params = lath::space::solve::Params {
+            let params = lath::space::bvp::Params {
                 tolerance,
                 ..Default::default()
             };
-            let s = lath::space::solve(p, &params).map_err(|e| e.to_string())?;
+            let s = lath::space::bvp::solve(p, &params).map_err(|e| e.to_string())?;
             Ok(Outcome {
                 iterations: s.report.iterations,
                 nodes: s.report.nodes,

@@ -5,7 +5,7 @@
 //! call over the rounds of each and the ratio generic / specialised, and checks that both give
 //! the same condensed linearisation.
 
-use lath::spline::SpanBench;
+use lath::plane::spline::SpanBench;
 use std::hint::black_box;
 use std::time::Instant;
 

@@ -2,7 +2,7 @@
 //! pins smooth and with corners at pins 0, 1, 7, 8: `cargo run --release -p lath --example
 //! bench_spline [count]`.
 
-use lath::spline::{solve, Params, SplineProblem};
+use lath::plane::spline::{solve, Params, SplineProblem};
 use lath::PlaneCurve;
 use std::time::Instant;
 #[path = "../tests/glyph/mod.rs"]

@@ -1,8 +1,8 @@
-//! Convergence of `lath::fem` on the R1 Euler spiral (NUMERICS.md): position, `kappa'` and
+//! Convergence of `lath::space::fem` on the R1 Euler spiral (NUMERICS.md): position, `kappa'` and
 //! energy errors against the element count for cubic and quintic elements, with observed
 //! orders. Run with `cargo run --release -p lath --example fem_convergence`.
 
-use lath::fem::{self, Params};
+use lath::space::fem::{self, Params};
 use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
 use lath::Energy;
 

@@ -16,50 +16,41 @@
 //! `s` exerts on the part before it; tension is positive; with no distributed load `F` is constant
 //! and `M(s) = M(0) - (r(s) - r(0)) x F`. For order `n`, `M = (-1)^n beta d^(2n) kappa/ds^(2n)`.
 //!
-//! Two ways to compute a plane curve:
-//! - [`solve`](fn@solve): the two-point boundary value problem ([`PlaneProblem`]) by Chebyshev spectral
-//!   collocation in integral form, the unknown force and moment found in the same Newton solve;
-//! - [`march`](fn@march): integration of the equilibrium equations from complete start data
-//!   ([`MarchProblem`]) with an explicit high-order Runge-Kutta method.
-//!
-//! Both return a [`Solution`] whose curve implements [`PlaneCurve`].
-//!
-//! Splines through points ([`spline`]): a plane curve through pins in order (open or closed,
-//! with corners, prescribed tangents and curvatures, tension or a given length), each span an
-//! equilibrium and the pins sliding, by multiple shooting.
-//!
-//! In space ([`space`]), curves are described in a natural (parallel transport) frame, which
-//! stays defined where `kappa = 0`:
-//! - [`space::solve`](mod@space::solve): the spatial boundary value problem by Chebyshev
-//!   collocation in integral form in the natural frame (the default 3D method);
+//! The solvers, by dimension and kind of problem:
+//! - [`plane::bvp`]: the plane two-point boundary value problem ([`PlaneProblem`]) by Chebyshev
+//!   spectral collocation in integral form, the unknown force and moment found in the same
+//!   Newton solve;
+//! - [`plane::march`]: integration of the equilibrium equations from complete start data
+//!   ([`MarchProblem`]) with an explicit high-order Runge-Kutta method;
+//! - [`plane::spline`]: a plane curve through pins in order (open or closed, with corners,
+//!   prescribed tangents and curvatures, tension or a given length), each span an equilibrium
+//!   and the pins sliding, by Chebyshev collocation on every span and one sparse Newton solve;
+//! - [`space::bvp`]: the spatial boundary value problem by Chebyshev collocation in integral
+//!   form in the natural (parallel transport) frame, which stays defined where `kappa = 0`
+//!   (the default 3D method);
 //! - [`space::march`](mod@space::march): the spatial equilibrium equations from complete start data, with the
 //!   constant torque `mu`;
-//! - [`space::spline`](mod@space::spline): splines through pins in space (the natural frame
-//!   version of [`spline`], by multiple shooting);
-//! - [`fem`]: the paper's finite element method, uniform B-splines of degree 3 to 5 on the
-//!   curve, inextensibility by Lagrange multipliers, Newton on the KKT system.
+//! - [`space::spline`]: splines through pins in space, the natural frame version of
+//!   [`plane::spline`];
+//! - [`space::fem`]: the paper's finite element method, uniform B-splines of degree 3 to 5 on
+//!   the curve, inextensibility by Lagrange multipliers, Newton on the KKT system.
+//!
+//! [`numerics`] holds what they share: Chebyshev series and grids, Runge-Kutta integrators,
+//! the banded and small dense linear solves.
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-pub mod cheb;
 mod curve;
 mod energy;
 mod error;
-pub mod fem;
-mod grid;
-pub mod march;
-mod norms;
+pub mod numerics;
+pub mod plane;
 mod problem;
-mod rk;
 mod solution;
-pub mod solve;
 pub mod space;
-pub mod spline;
 
 pub use curve::{PlaneCurve, PlaneState};
 pub use energy::Energy;
 pub use error::Error;
-pub use march::march;
 pub use problem::{End, MarchProblem, PlaneProblem, MAX_ORDER, N_DERIV};
 pub use solution::{Report, Solution};
-pub use solve::solve;

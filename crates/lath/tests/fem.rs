@@ -1,9 +1,9 @@
-//! Tests of `lath::fem`, the B-spline finite element method in 3D.
+//! Tests of `lath::space::fem`, the B-spline finite element method in 3D.
 
 mod common;
 
 use common::{clamped, fig7, r1};
-use lath::fem::{self, FemSolution, Params};
+use lath::space::fem::{self, FemSolution, Params};
 use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
 use lath::{Energy, Error, PlaneCurve, PlaneProblem};
 
@@ -47,7 +47,8 @@ fn position_error(sol: &FemSolution, reference: &impl PlaneCurve) -> f64 {
 #[test]
 fn r1_agrees_with_the_spectral_solver_and_converges() {
     let (plane, space) = r1();
-    let reference = lath::solve(&plane, &lath::solve::Params::default()).expect("plane solve");
+    let reference =
+        lath::plane::bvp::solve(&plane, &lath::plane::bvp::Params::default()).expect("plane solve");
     for (degree, es, min_order, max_err) in [
         (3, vec![8, 16, 32, 64], 1.9, 1e-5),
         (5, vec![4, 8, 16, 32], 5.5, 1e-10),
@@ -81,7 +82,8 @@ fn r1_agrees_with_the_spectral_solver_and_converges() {
 #[test]
 fn r3_buckled_arch_agrees_with_the_spectral_solver() {
     let (plane, space) = r3();
-    let reference = lath::solve(&plane, &lath::solve::Params::default()).expect("plane solve");
+    let reference =
+        lath::plane::bvp::solve(&plane, &lath::plane::bvp::Params::default()).expect("plane solve");
     let sol = fem(&space, 5, 16);
     let mid = sol.curve.eval(0.5);
     println!(
@@ -444,7 +446,8 @@ type Case<'a> = (
 #[test]
 fn error_estimate_brackets_the_true_error() {
     let (plane, r1) = r1();
-    let reference = lath::solve(&plane, &lath::solve::Params::default()).expect("plane solve");
+    let reference =
+        lath::plane::bvp::solve(&plane, &lath::plane::bvp::Params::default()).expect("plane solve");
     let r1_exact = |s: f64| {
         let p = reference.curve.eval(s).point;
         DVec3::new(p[0], p[1], 0.0)

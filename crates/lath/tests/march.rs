@@ -1,6 +1,6 @@
-//! Tests of `lath::march`: integrating the plane equilibrium equations from start data.
+//! Tests of `lath::plane::march::march`: integrating the plane equilibrium equations from start data.
 
-use lath::march::{march, MarchCurve, Params};
+use lath::plane::march::{march, MarchCurve, Params};
 use lath::{Energy, Error, MarchProblem, PlaneCurve, Solution, N_DERIV};
 use proptest::prelude::*;
 use std::f64::consts::PI;

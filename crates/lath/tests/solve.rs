@@ -1,11 +1,11 @@
-//! Tests of `lath::solve`, the plane boundary value solver, each against independent truth:
+//! Tests of `lath::plane::bvp::solve`, the plane boundary value solver, each against independent truth:
 //! closed forms (Euler spiral, constant moment, circle), the tabulated reference values of
 //! NUMERICS.md (R1-R4, R7), elliptic integrals by the AGM, Gauss-Legendre quadrature, the
 //! invariances of the problem (rigid motion, reversal, mirror, scaling), the first and second
 //! variation of the energy, and the independent `march` integrator.
 
-use lath::march::{self, MarchCurve};
-use lath::solve::{self, ChebCurve, Params};
+use lath::plane::bvp::{self, ChebCurve, Params};
+use lath::plane::march::{self, MarchCurve};
 use lath::{
     End, Energy, Error, MarchProblem, PlaneCurve, PlaneProblem, PlaneState, Solution, N_DERIV,
 };
@@ -25,7 +25,7 @@ fn params(tolerance: f64) -> Params {
 }
 
 fn run_with(p: &PlaneProblem, prm: &Params) -> Sol {
-    match solve::solve(p, prm) {
+    match bvp::solve(p, prm) {
         Ok(s) => {
             assert!(s.report.converged, "Ok but not converged: {:?}", s.report);
             s
@@ -1233,7 +1233,7 @@ fn orders_2_3_random_clamped() {
             p.start.curvature[1] = Some(0.0);
             p.end.curvature[1] = Some(0.0);
         }
-        match solve::solve(&p, &Params::default()) {
+        match bvp::solve(&p, &Params::default()) {
             Ok(sol) => {
                 if let Err(e) = check_conditions(&p, &sol, 1e-10) {
                     failures.push(format!("{p:?}: {e}"));
@@ -1851,7 +1851,7 @@ fn high_tension_hard_cases() {
         ([1e8, 1e4], 0.0),
     ] {
         let p = tension_force_controlled(f, a1);
-        match solve::solve(&p, &Params::default()) {
+        match bvp::solve(&p, &Params::default()) {
             Ok(sol) => {
                 let end = sol.curve.eval(1.0).point;
                 let pot = sol.energy - f[0] * end[0] - f[1] * end[1];
@@ -1869,14 +1869,14 @@ fn high_tension_hard_cases() {
     }
     for (a0, a1, gap) in [(0.3, 0.3, 7e-4), (0.1, 0.0, 3e-5)] {
         let p = tension_displacement_controlled(a0, a1, gap);
-        if let Err(e) = solve::solve(&p, &Params::default()) {
+        if let Err(e) = bvp::solve(&p, &Params::default()) {
             failures.push(format!("angles ({a0}, {a1}), d = 1 - {gap:e}: {e}"));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
     // Beyond the node limit (P L^4/beta near 1e12 here) the solver must say so, not guess.
     let p = tension_displacement_controlled(0.3, 0.3, 1e-4);
-    match solve::solve(&p, &Params::default()) {
+    match bvp::solve(&p, &Params::default()) {
         Err(lath::Error::Numerical { reason, .. }) => {
             assert!(reason.contains("nodes"), "unexpected failure: {reason}")
         }
@@ -1941,7 +1941,7 @@ fn random_mix(energy: Energy, start_kind: usize, end_kind: usize, u: &[f64; 12])
 }
 
 fn check_any_outcome(p: &PlaneProblem) -> Result<(), TestCaseError> {
-    match solve::solve(p, &Params::default()) {
+    match bvp::solve(p, &Params::default()) {
         Ok(sol) => {
             prop_assert!(sol.report.converged);
             if let Err(e) = check_conditions(p, &sol, 1e-9) {
@@ -2006,7 +2006,7 @@ proptest! {
 
 #[track_caller]
 fn input_key(p: &PlaneProblem) -> String {
-    match solve::solve(p, &Params::default()) {
+    match bvp::solve(p, &Params::default()) {
         Err(Error::Input { key, .. }) => key,
         other => panic!(
             "expected Error::Input, got {:?} on {p:?}",
@@ -2122,7 +2122,7 @@ fn bad_input_names_the_key() {
     assert_eq!(input_key(&p), "order");
     // the tolerance must lie in (0, 1)
     for tol in [0.0, -1e-8, 1.0, f64::NAN] {
-        match solve::solve(&base, &params(tol)) {
+        match bvp::solve(&base, &params(tol)) {
             Err(Error::Input { key, .. }) => assert_eq!(key, "tolerance"),
             other => panic!("tolerance {tol}: {:?}", other.map(|s| s.force)),
         }

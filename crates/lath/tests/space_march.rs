@@ -1,7 +1,7 @@
 //! Tests of `lath::space::march`: integrating the spatial equilibrium equations from start data.
 
 use glam::{DMat3, DQuat};
-use lath::march::Params;
+use lath::plane::march::Params;
 use lath::space::{
     invariants, march, DVec3, SpaceCurve, SpaceMarchCurve, SpaceMarchProblem, SpaceSolution,
     SpaceState,
@@ -280,7 +280,7 @@ fn plane_reduction() {
     ] {
         let n = energy.order();
         let (pp, sp) = plane_pair(energy, 1.3);
-        let plane = lath::march(&pp, &params(1e-13)).expect("plane march");
+        let plane = lath::plane::march::march(&pp, &params(1e-13)).expect("plane march");
         let space = run(&sp, 1e-13);
         let mut worst: f64 = 0.0;
         for i in 0..=40 {

@@ -1,14 +1,14 @@
-//! Tests of `lath::space::solve`, the spatial spectral boundary value solver.
+//! Tests of `lath::space::bvp`, the spatial spectral boundary value solver.
 
 mod common;
 
 use common::{clamped, fig7, r1};
-use lath::space::solve::{self as ssolve, Params};
+use lath::space::bvp::{self as ssolve, Params};
 use lath::space::{self, DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
 use lath::{Energy, PlaneCurve, N_DERIV};
 
 fn solve(p: &SpaceProblem) -> lath::space::SpaceSolution<ssolve::SpaceChebCurve> {
-    let sol = space::solve(p, &Params::default()).expect("space solve");
+    let sol = space::bvp::solve(p, &Params::default()).expect("space solve");
     assert!(sol.report.converged);
     sol
 }
@@ -16,7 +16,7 @@ fn solve(p: &SpaceProblem) -> lath::space::SpaceSolution<ssolve::SpaceChebCurve>
 #[test]
 fn r1_in_3d() {
     let (plane, space) = r1();
-    let reference = lath::solve(&plane, &lath::solve::Params::default()).unwrap();
+    let reference = lath::plane::bvp::solve(&plane, &lath::plane::bvp::Params::default()).unwrap();
     let sol = solve(&space);
     println!("{:?}", sol.report);
     let err = sol
@@ -57,7 +57,7 @@ fn jacobian() {
 
 /// The march from complete start data (a known equilibrium), for end data.
 fn marched(mp: &space::SpaceMarchProblem) -> lath::space::SpaceSolution<space::SpaceMarchCurve> {
-    let params = lath::march::Params { tolerance: 1e-14 };
+    let params = lath::plane::march::Params { tolerance: 1e-14 };
     space::march(mp, &params).expect("march")
 }
 
@@ -230,7 +230,8 @@ fn plane_problems_in_3d_reproduce_the_plane_solver() {
     let axis = DVec3::new(1.0, -2.0, 0.7).normalize();
     let o = DVec3::new(0.3, -1.0, 2.0);
     for (plane, space) in cases {
-        let reference = lath::solve(&plane, &lath::solve::Params::default()).unwrap();
+        let reference =
+            lath::plane::bvp::solve(&plane, &lath::plane::bvp::Params::default()).unwrap();
         for (angle, o) in [(0.0, DVec3::ZERO), (1.1, o)] {
             let p = moved(&space, axis, angle, o);
             let sol = solve(&p);
@@ -539,13 +540,13 @@ fn r6_reversed() {
     check_invariants(&rs);
 }
 
-fn fem(p: &SpaceProblem, elements: usize) -> lath::fem::FemSolution {
-    let params = lath::fem::Params {
+fn fem(p: &SpaceProblem, elements: usize) -> lath::space::fem::FemSolution {
+    let params = lath::space::fem::Params {
         degree: 5,
         elements,
         ..Default::default()
     };
-    lath::fem::solve(p, &params).expect("fem")
+    lath::space::fem::solve(p, &params).expect("fem")
 }
 
 /// The paper's Fig. 7: symmetric in plan, antisymmetric in elevation, `kappa = kappa' = 0` at
@@ -639,14 +640,16 @@ fn agrees_with_the_finite_elements() {
     for (p, tol) in [(r1().1, 1e-9), (r6, 1e-5), (random_clamped(), 1e-7)] {
         let sol = solve(&p);
         // the finite elements from their default guess, else from this curve
-        let params = lath::fem::Params {
+        let params = lath::space::fem::Params {
             degree: 5,
             elements: 32,
             ..Default::default()
         };
         let l = p.length;
-        let f = lath::fem::solve(&p, &params)
-            .or_else(|_| lath::fem::solve_with_guess(&p, &params, &|u| sol.curve.eval(u * l).point))
+        let f = lath::space::fem::solve(&p, &params)
+            .or_else(|_| {
+                lath::space::fem::solve_with_guess(&p, &params, &|u| sol.curve.eval(u * l).point)
+            })
             .expect("fem");
         let err = distance(&f.curve, &sol.curve, &|v| v);
         println!(
@@ -663,7 +666,7 @@ fn bad_input_is_refused() {
     let (_, p) = r1();
     let input = |p: &SpaceProblem| {
         matches!(
-            space::solve(p, &Params::default()),
+            space::bvp::solve(p, &Params::default()),
             Err(lath::Error::Input { .. })
         )
     };
@@ -710,7 +713,7 @@ fn bad_input_is_refused() {
         ..Params::default()
     };
     assert!(matches!(
-        space::solve(&p, &tol),
+        space::bvp::solve(&p, &tol),
         Err(lath::Error::Input { .. })
     ));
     let few = Params {
@@ -718,7 +721,7 @@ fn bad_input_is_refused() {
         ..Params::default()
     };
     assert!(matches!(
-        space::solve(&random_clamped(), &few),
+        space::bvp::solve(&random_clamped(), &few),
         Err(lath::Error::Numerical { .. })
     ));
 }
@@ -797,12 +800,13 @@ fn applied_loads_at_a_free_end() {
     );
     assert!(e.curvature_rate_vector().length() < 1e-9);
     check_invariants(&sol);
-    let params = lath::fem::Params {
+    let params = lath::space::fem::Params {
         degree: 5,
         elements: 16,
         ..Default::default()
     };
-    let f = lath::fem::solve_with_guess(&p, &params, &|u| sol.curve.eval(u).point).expect("fem");
+    let f =
+        lath::space::fem::solve_with_guess(&p, &params, &|u| sol.curve.eval(u).point).expect("fem");
     let err = distance(&f.curve, &sol.curve, &|v| v);
     println!(
         "cantilever: fem distance {err:.1e}, energy {} vs {}",

@@ -2,9 +2,9 @@
 //! non-planar pins (helix, saddle) with continuity orders and invariants at the pins, corners,
 //! invariance under rigid motions and reversal, tension, given length, bad input.
 
+use lath::plane::spline::{self, SplineProblem};
 use lath::space::spline::{solve, Params, SpaceSplineProblem, SpaceSplineSolution};
 use lath::space::{invariants, DVec3, SpaceCurve, SpaceState};
-use lath::spline::{self, SplineProblem};
 use lath::{Energy, Error, PlaneCurve};
 
 fn run(p: &SpaceSplineProblem) -> SpaceSplineSolution {

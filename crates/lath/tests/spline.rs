@@ -1,7 +1,7 @@
 //! Splines through pins: zero-energy shapes, continuity orders at pins, corners, tension,
 //! given length, the libspiro glyph, bad input.
 
-use lath::spline::{solve, Params, SplineProblem, SplineSolution};
+use lath::plane::spline::{solve, Params, SplineProblem, SplineSolution};
 use lath::{Energy, Error, PlaneCurve};
 mod glyph;
 use glyph::GLYPH;

@@ -28,7 +28,7 @@
 //! the angle changes `c_j` linear in `j` ([`Model::Linear`]); the diamonds are then placed with
 //! exact geometry. As the diamonds shrink the pins approach the continuous spiral at `O(h^2)`:
 //! the deviation is the largest distance of a pin `p_j` from the spiral's point at `s = j h`
-//! (the spiral marched by [`lath::march`](fn@lath::march) with no load, started at the first
+//! (the spiral marched by [`lath::plane::march::march`](fn@lath::plane::march::march) with no load, started at the first
 //! pin with the first diamond along the chord of its first `h`), relative to `L`.
 //!
 //! [`Model::Exact`] instead minimises the exact elastic energy `U = sum (l - l0)^2 / 2` over
@@ -45,7 +45,7 @@
 //! shrink. The caption states its size.
 
 use crate::plot::{Color, Figure, Panel};
-use lath::march::Params as MarchParams;
+use lath::plane::march::Params as MarchParams;
 use lath::{Energy, Error, MarchProblem, PlaneCurve, N_DERIV};
 
 use super::{figure, line, markers, numerical, segments, spread, view};
@@ -367,7 +367,7 @@ fn thomas(lower: &[f64], diag: &[f64], upper: &[f64], rhs: &[f64]) -> Option<Vec
 fn euler_spiral(
     length: f64,
     k: [f64; 2],
-) -> Result<lath::Solution<lath::march::MarchCurve>, Error> {
+) -> Result<lath::Solution<lath::plane::march::MarchCurve>, Error> {
     let mut curvature = [0.0; N_DERIV];
     curvature[0] = k[0];
     curvature[1] = (k[1] - k[0]) / length;
@@ -381,7 +381,7 @@ fn euler_spiral(
         force: [0.0, 0.0],
         moment: 0.0,
     };
-    lath::march(&problem, &MarchParams { tolerance: 1e-12 })
+    lath::plane::march::march(&problem, &MarchParams { tolerance: 1e-12 })
 }
 
 /// The truss with `n` diamonds bent towards the spiral with end curvatures `k` (by `model`),

@@ -5,9 +5,9 @@
 //! M0 s^2 / (2 beta)`. Every curve starts at the top `(0, R)` of a circle of radius `R` with the
 //! circle's curvature and `kappa' = 0`, heading left (`kappa0 = 1/R`) or right
 //! (`kappa0 = -1/R`), and all have the same length; they follow the circle, then peel away as
-//! the moment changes their curvature. Each is marched by [`lath::march`](fn@lath::march).
+//! the moment changes their curvature. Each is marched by [`lath::plane::march::march`](fn@lath::plane::march::march).
 
-use lath::march::MarchCurve;
+use lath::plane::march::MarchCurve;
 use lath::Error;
 
 use super::{circle, figure, line, march_des, markers, points, view, PALETTE};

@@ -4,9 +4,9 @@
 //! `M = Fx (y - y_line)` (SPEC §1 with `M0 = Fx (y0 - y_line)`), and the DES equilibrium is
 //! `beta kappa'' + Fx (y - y_line) = 0` (paper eq. 30). All curves start as in Fig. 3, at the top
 //! of the circle with its curvature and `kappa' = 0`, heading right, have the same length, and
-//! differ only in `Fx` (tension positive). Each is marched by [`lath::march`](fn@lath::march).
+//! differ only in `Fx` (tension positive). Each is marched by [`lath::plane::march::march`](fn@lath::plane::march::march).
 
-use lath::march::MarchCurve;
+use lath::plane::march::MarchCurve;
 use lath::Error;
 
 use super::{circle, figure, line, march_des, markers, points, view, PALETTE};

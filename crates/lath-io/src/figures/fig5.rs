@@ -4,7 +4,7 @@
 //! `h` above the line of action `y = 0` of the force `F = (Fx, 0)`, `Fx < 0`, where it has
 //! `kappa = kappa' = 0`; the curves differ in their direction `theta` there (all heading right,
 //! so that `F . T < 0`: compression) and are marched both ways from it by
-//! [`lath::march`](fn@lath::march), the backward half as the reversed curve (angle
+//! [`lath::plane::march::march`](fn@lath::plane::march::march), the backward half as the reversed curve (angle
 //! `theta + pi`, force `-F`, moment `-M`). The moment
 //! is `M = Fx y` (zero on the line), so `kappa'' = -Fx h / beta` at the point.
 

@@ -4,7 +4,7 @@
 //!
 //! A curve symmetric about a vertical line with a point `P1` where `kappa = kappa' = 0` has a
 //! mirror point `P2` with the same property. The part between them is posed as a plane boundary
-//! value problem ([`lath::solve`](fn@lath::solve)) with mirror-symmetric data: `P1 = (-c/2, 0)`,
+//! value problem ([`lath::plane::bvp::solve`](fn@lath::plane::bvp::solve)) with mirror-symmetric data: `P1 = (-c/2, 0)`,
 //! `P2 = (c/2, 0)`, length `L`, angles `theta` at `P1` and `2 pi k - theta` at `P2` (the mirror
 //! image, `k` full turns), `kappa = 0` at both; the force and moment are unknowns of the solve,
 //! and by the symmetry of the data the force comes out horizontal. The angle `theta` is then
@@ -17,16 +17,16 @@
 //!
 //! As in Fig. 5 ([`super::fig5`]), with the red curve's force (tension) and line of action: all
 //! curves pass through `P1` (small circle) with `kappa = kappa' = 0`, in directions
-//! `theta + delta`, marched both ways by [`lath::march`](fn@lath::march); `delta = 0` is the
+//! `theta + delta`, marched both ways by [`lath::plane::march::march`](fn@lath::plane::march::march); `delta = 0` is the
 //! red curve, whose march is compared with the solve. Beyond `P1` and `P2` the red curve continues by marching.
 
-use lath::solve::{ChebCurve, Params as SolveParams};
+use lath::plane::bvp::{ChebCurve, Params as SolveParams};
 use lath::{End, Energy, Error, PlaneCurve, PlaneProblem, Solution, N_DERIV};
 
 use super::fig5::Star;
 use super::{circle, figure, line, march_des, markers, numerical, points, view};
 use crate::plot::{Color, Figure};
-use lath::march::MarchCurve;
+use lath::plane::march::MarchCurve;
 
 /// Parameters of Fig. 6 (`beta = 1`).
 #[derive(Clone, Debug, PartialEq)]
@@ -148,7 +148,7 @@ pub fn red(p: &Params) -> Result<Red, Error> {
     };
     let l = p.length;
     let solve = |theta: f64| -> Result<(f64, Solution<ChebCurve>), Error> {
-        let sol = lath::solve(&problem(p, theta), &params)?;
+        let sol = lath::plane::bvp::solve(&problem(p, theta), &params)?;
         let g = sol.curve.eval(0.0).curvature[1] * l * l;
         Ok((g, sol))
     };

@@ -4,14 +4,14 @@
 //! tangents free, `kappa = 0` and `kappa' = 0` at both ends (the curvature vector `K` and
 //! `X = T'' - (T''.T) T` prescribed zero; the end moments that make `kappa' = 0` are
 //! reactions), and a constant torque `mu` about the tangent, modelled as the distributed load
-//! `mu T x T''` (paper eq. 28). Solved by [`lath::fem::solve`] (B-splines, Newton on the KKT
+//! `mu T x T''` (paper eq. 28). Solved by [`lath::space::fem::solve`] (B-splines, Newton on the KKT
 //! system, continuation in the torque where Newton does not converge directly). The torque
 //! lifts the plane arch out of its plane: the curve is symmetric in plan (`x -> -x`) and
 //! antisymmetric in elevation. The curvature vectors `K = T'` are drawn along the curve.
 
 use super::{figure, line, segments, view};
 use crate::plot::{Color, Figure, Panel};
-use lath::fem::{FemSolution, Params as FemParams};
+use lath::space::fem::{FemSolution, Params as FemParams};
 use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
 use lath::{Energy, Error};
 
@@ -73,7 +73,7 @@ pub fn solve(p: &Params, energy: Energy) -> Result<FemSolution, Error> {
         elements: p.elements,
         ..FemParams::default()
     };
-    lath::fem::solve(&problem(p, energy), &params)
+    lath::space::fem::solve(&problem(p, energy), &params)
 }
 
 /// The data of Fig. 7.
@@ -158,7 +158,7 @@ impl Fig7 {
         vec![
             format!(
                 "DES curve (beta = 1), L = {}, ends at x = -+{} fixed, tangents free, kappa = \
-                 kappa' = 0 at the ends, torque mu = {}; lath::fem, degree {} B-splines, {} \
+                 kappa' = 0 at the ends, torque mu = {}; lath::space::fem, degree {} B-splines, {} \
                  elements, {} Newton iterations, residual {:.1e}{how}.",
                 p.length,
                 p.half_chord,

@@ -1,12 +1,12 @@
 //! Fig. 8: curvature against arc length for DES and DES-alt, and the quartic.
 //!
 //! The curve of Fig. 7 ([`super::fig7`]) for the energy `X.X` (DES, black) and for `T''.T''`
-//! (DES-alt, red, SPEC §2), both by [`lath::fem::solve`], with `s` scaled to `[-1, 1]` over the
+//! (DES-alt, red, SPEC §2), both by [`lath::space::fem::solve`], with `s` scaled to `[-1, 1]` over the
 //! curve. The paper: the DES curvature is almost indistinguishable from the quartic
 //! `k_max (1 - s^2)^2`, `k_max` the largest curvature; DES-alt has a slightly lower peak spread
 //! further. The deviation stated is `max |kappa - k_max (1 - s^2)^2| / k_max` over 401 points.
 
-use lath::fem::FemSolution;
+use lath::space::fem::FemSolution;
 use lath::space::SpaceCurve;
 use lath::{Energy, Error};
 
@@ -102,7 +102,7 @@ impl Fig8 {
         let p = &self.params;
         vec![
             format!(
-                "Curvature of the Fig. 7 curve (L = {}, ends at x = -+{}, mu = {}; lath::fem, \
+                "Curvature of the Fig. 7 curve (L = {}, ends at x = -+{}, mu = {}; lath::space::fem, \
                  degree {}, {} elements) against s scaled to [-1, 1]: DES (black, k_max = {:.4}) \
                  and DES-alt (red, k_max = {:.4}); dashed: the quartic k_max (1 - s^2)^2 with \
                  the DES k_max.",

@@ -6,11 +6,11 @@
 //!
 //! - [`fig1`]: the truss analogy, a pin-jointed truss solved exactly beside the Euler spiral
 //!   it approximates;
-//! - [`fig3`] to [`fig6`]: families of curves marched by [`lath::march`](fn@lath::march)
+//! - [`fig3`] to [`fig6`]: families of curves marched by [`lath::plane::march::march`](fn@lath::plane::march::march)
 //!   (constant moment; forces along one line; compression; tension), Fig. 6's symmetric red
-//!   curve found by [`lath::solve`](fn@lath::solve);
+//!   curve found by [`lath::plane::bvp::solve`](fn@lath::plane::bvp::solve);
 //! - [`fig7`], [`fig8`]: the 3D curve under a torque by the paper's finite elements
-//!   ([`lath::fem`]), plan, elevation and curvature vectors; its curvature for DES and DES-alt
+//!   ([`lath::space::fem`]), plan, elevation and curvature vectors; its curvature for DES and DES-alt
 //!   against the quartic `k_max (1 - s^2)^2`.
 
 pub mod fig1;
@@ -22,7 +22,7 @@ pub mod fig7;
 pub mod fig8;
 
 use crate::plot::{Color, Figure, Line, Markers, Panel, PlotError, Segments};
-use lath::march::{MarchCurve, Params as MarchParams};
+use lath::plane::march::{MarchCurve, Params as MarchParams};
 use lath::{Energy, Error, MarchProblem, PlaneCurve, N_DERIV};
 
 /// A numerical failure of a figure computation.
@@ -80,7 +80,7 @@ pub(crate) fn march_des(
     let params = MarchParams {
         tolerance: MARCH_TOLERANCE,
     };
-    Ok(lath::march(&problem, &params)?.curve)
+    Ok(lath::plane::march::march(&problem, &params)?.curve)
 }
 
 /// `n` points of `curve`, uniform in arc length.

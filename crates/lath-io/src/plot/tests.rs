@@ -9,7 +9,7 @@ fn buckled() -> Output {
         crate::InputFormat::Toml,
     )
     .unwrap();
-    let sol = lath::solve(&input.problem, &input.params()).unwrap();
+    let sol = lath::plane::bvp::solve(&input.problem, &input.params()).unwrap();
     Output::new(&sol, Method::Solve, input.samples)
 }
 
@@ -19,7 +19,7 @@ fn helix() -> SpaceOutput {
         crate::InputFormat::Toml,
     )
     .unwrap();
-    let sol = lath::space::march(&input.problem, &input.params()).unwrap();
+    let sol = lath::space::march::march(&input.problem, &input.params()).unwrap();
     SpaceOutput::new(&sol, Method::March, input.samples)
 }
 

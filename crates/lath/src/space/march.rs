@@ -36,7 +36,7 @@
 //!
 //! # State and scaling
 //!
-//! Nondimensional as in the plane marcher ([`mod@crate::march`]): `s = L sigma`,
+//! Nondimensional as in the plane marcher ([`mod@crate::plane::march`]): `s = L sigma`,
 //! `r = r(0) + L X`, `Kappa_j = L^(j+1) k^(j)`, the moment `m = M L^(2n+1) / beta = m0 - X x f`
 //! with `f = F L^(2n+2) / beta`. The state is `X, T, M1, M2` (12 values), `Kappa_j` for
 //! `j < 2n` (`4n` values; `Kappa_2n` comes from `m`), and the energy accumulator
@@ -54,10 +54,10 @@
 
 use super::{DVec3, SpaceCurve, SpaceSolution, SpaceState};
 use crate::energy::sign;
-use crate::march::Params;
+use crate::numerics::rk;
+use crate::plane::march::Params;
 use crate::problem::{check_finite, check_positive};
 use crate::problem::{curvature_key, MAX_ORDER, N_DERIV};
-use crate::rk;
 use crate::{Energy, Error, Report};
 
 /// Storage size of the nondimensional state: `X, T, M1, M2`, `Kappa_0..Kappa_(2n-1)`, energy.
@@ -487,7 +487,7 @@ impl SpaceCurve for SpaceMarchCurve {
 /// Integrates the spatial equilibrium equations from complete start data.
 ///
 /// Integrates the natural-frame equations of the module documentation from `s = 0` to `s = L`
-/// with the adaptive Dormand-Prince 8(5,3) method of [`mod@crate::march`], together with the energy
+/// with the adaptive Dormand-Prince 8(5,3) method of [`mod@crate::plane::march`], together with the energy
 /// `beta/2 * integral(density) ds`. The result carries the torque `mu` (the conserved `C`).
 ///
 /// The report gives the number of accepted steps (`iterations` and `nodes`), as `residual` the

@@ -1,5 +1,6 @@
-//! Spatial curves: shared types for the 3D solvers ([`mod@solve`], the spectral boundary value
-//! solver; [`mod@march`]; the finite elements in [`crate::fem`]).
+//! Spatial curves: the boundary value problem by spectral collocation ([`mod@bvp`]) or by the
+//! paper's finite elements ([`mod@fem`]), the march from complete start data ([`mod@march`]) and
+//! splines through pins ([`mod@spline`]), with the types they share.
 //!
 //! Frames: the Frenet frame is singular where `kappa = 0`, so spatial curves are described in a
 //! natural (parallel transport, Bishop) frame `T, M1, M2` with `T' = k1 M1 + k2 M2`,
@@ -8,12 +9,12 @@
 
 pub use glam::DVec3;
 
+pub mod bvp;
+pub mod fem;
 pub mod march;
-pub mod solve;
 pub mod spline;
 
 pub use march::{invariants, march, SpaceMarchCurve, SpaceMarchProblem};
-pub use solve::solve;
 
 /// The state of a spatial curve at arc length `s`.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -27,7 +27,7 @@ fn circle(a: DVec3, b: DVec3, c: DVec3, which: usize) -> (DVec3, DVec3) {
 /// Tangent and curvature vector guessed on each side of each span (`[start, end]`).
 fn sides(pins: &[DVec3], closed: bool, kinds: &[PinKind]) -> Vec<[(DVec3, DVec3); 2]> {
     let np = pins.len();
-    let m = crate::spline::problem::span_count(np, closed);
+    let m = crate::plane::spline::problem::span_count(np, closed);
     let at = |i: isize| pins[i.rem_euclid(np as isize) as usize];
     let exists = |i: isize| closed || (i >= 0 && i < np as isize);
     let smooth = |i: usize| !kinds[i].corner && (closed || (i > 0 && i + 1 < np));

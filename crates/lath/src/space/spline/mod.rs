@@ -1,6 +1,6 @@
 //! Spatial splines through pins: curves in space that pass through given points in order and
 //! are stationary for the strain energy (plus `tension * length`) under those conditions; the
-//! spatial part of issue #5, the counterpart of the plane [`crate::spline`].
+//! spatial part of issue #5, the counterpart of the plane [`crate::plane::spline`].
 //!
 //! # Mathematics
 //!
@@ -42,7 +42,7 @@
 //! The start: for pins that are not coplanar first the circle through each pin and its
 //! neighbours (tangent and curvature vector; frames carried from span to span; `F = 0`),
 //! solved at the pins directly ([`Params::circle_start`]). When that fails, or for coplanar
-//! data, the plane spline ([`crate::spline::solve`]) of the problem projected on the
+//! data, the plane spline ([`crate::plane::spline::solve`]) of the problem projected on the
 //! pins' best-fit plane, lifted into space. Coplanar data (pins, tangents and curvature
 //! vectors in one plane to `1e-12` relative) need nothing more: by the mirror symmetry of the
 //! plane the plane spline is the spatial one. Otherwise a continuation moves the pins (and the
@@ -64,9 +64,10 @@ mod system;
 pub use curve::SpaceSplineCurve;
 pub use problem::SpaceSplineProblem;
 
-use crate::norms::max_abs;
+use crate::numerics::linear;
+use crate::numerics::norms::max_abs;
+use crate::plane::spline::{fail, span_shape, suggest, Stall};
 use crate::space::DVec3;
-use crate::spline::{fail, linear, span_shape, suggest, Stall};
 use crate::{Energy, Error, Report};
 use problem::PinKind;
 use span::{march, Dims, SpanParams, KS};
@@ -258,7 +259,7 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
         });
     let projected: Vec<DVec3> = problem.pins.iter().map(|p| plane.project(*p)).collect();
     let pkinds = start::projected_kinds(&plane, &kinds);
-    let base = crate::spline::SplineProblem {
+    let base = crate::plane::spline::SplineProblem {
         pins: Vec::new(),
         closed,
         corners: problem.corners.clone(),
@@ -270,11 +271,11 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
         length: problem.length,
     };
     let plane_prob = start::plane_problem(&plane, &base, &projected, &pkinds);
-    let plane_params = crate::spline::Params {
+    let plane_params = crate::plane::spline::Params {
         tolerance: params.tolerance,
         max_iterations: params.max_iterations,
         max_stretch: params.max_stretch,
-        ..crate::spline::Params::default()
+        ..crate::plane::spline::Params::default()
     };
     let h_scale = ell.powi(2 * n as i32 + 2) / beta;
     let h = problem
@@ -333,7 +334,7 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
         Ok(v)
     } else {
         'plane: {
-            let plane_sol = match crate::spline::solve(&plane_prob, &plane_params) {
+            let plane_sol = match crate::plane::spline::solve(&plane_prob, &plane_params) {
                 Ok(s) => s,
                 Err(Error::Numerical {
                     reason,

@@ -1,13 +1,13 @@
 //! The statement of a spatial spline through pins, and its checks.
 
+use crate::plane::spline::problem::{check_index, Common};
 use crate::problem::check_finite;
 use crate::space::DVec3;
-use crate::spline::problem::{check_index, Common};
 use crate::{Energy, Error};
 
 /// A spatial curve through `pins` in order, each pin a frictionless sliding ring: the curve
 /// passes through it, the solver chooses where along the curve (its `pin_s`). The spatial
-/// counterpart of [`crate::spline::SplineProblem`].
+/// counterpart of [`crate::plane::spline::SplineProblem`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct SpaceSplineProblem {
     /// The points the curve passes through, in order (at least two).
@@ -68,7 +68,7 @@ fn check_vector(key: &str, v: DVec3) -> Result<(), Error> {
 impl SpaceSplineProblem {
     /// Number of spans: `pins` for a closed curve, `pins - 1` for an open one.
     pub fn spans(&self) -> usize {
-        crate::spline::problem::span_count(self.pins.len(), self.closed)
+        crate::plane::spline::problem::span_count(self.pins.len(), self.closed)
     }
 
     /// The chord of span `j`.
@@ -78,7 +78,7 @@ impl SpaceSplineProblem {
     }
 
     /// Checks the input and resolves what holds each pin (the same rules as the plane's
-    /// [`crate::spline::SplineProblem`], written for vectors).
+    /// [`crate::plane::spline::SplineProblem`], written for vectors).
     pub(crate) fn check(&self) -> Result<Vec<PinKind>, Error> {
         for (i, p) in self.pins.iter().enumerate() {
             check_vector(&format!("pins[{i}]"), *p)?;

@@ -18,12 +18,12 @@
 //! Parameters `p = (omega, k^(0..2n)(0), F, L)`, `4n + 9` of them: `omega` rotates the span's
 //! reference start frame (`R(omega)`, Rodrigues); the derivatives are taken for a small
 //! rotation applied after `R(omega)` (exact at `omega = 0`, where the solver evaluates them).
-//! Fixed steps of the 8th order Dormand-Prince method ([`crate::rk`]); the derivatives by
+//! Fixed steps of the 8th order Dormand-Prince method ([`crate::numerics::rk`]); the derivatives by
 //! dual numbers carried through the same steps (forward sensitivities).
 
 use super::dual::{cross, dot, Scalar, D, V3};
 use crate::energy::sign;
-use crate::rk::{A, B, STAGES};
+use crate::numerics::rk::{A, B, STAGES};
 use crate::space::DVec3;
 use crate::MAX_ORDER;
 

@@ -1,11 +1,11 @@
 //! The start: the best-fit plane of the pins, the plane spline of the projected problem
-//! ([`crate::spline`]) lifted into space.
+//! ([`crate::plane::spline`]) lifted into space.
 
 use super::problem::PinKind;
 use super::span::{Dims, SpanParams};
 use super::system::Iterate;
+use crate::plane::spline::{SplineProblem, SplineSolution};
 use crate::space::DVec3;
-use crate::spline::{SplineProblem, SplineSolution};
 use crate::PlaneCurve;
 
 /// An orthonormal plane basis: centre `c`, in-plane `e1, e2`, normal `e3 = e1 x e2`.

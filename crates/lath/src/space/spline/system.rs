@@ -20,8 +20,8 @@
 use super::dual::{cross, dot, Scalar, D, V3};
 use super::problem::PinKind;
 use super::span::{march, march_sens, start, Dims, SpanParams, KS, MAX_NS, MAX_P};
+use crate::numerics::linear::Matrix;
 use crate::space::DVec3;
-use crate::spline::linear::Matrix;
 
 /// Local variables of one condition: two spans, `phi`, `H`.
 const CG: usize = 2 * MAX_P + 2;
@@ -125,7 +125,7 @@ impl Side {
 
 impl System {
     pub fn spans(&self) -> usize {
-        crate::spline::problem::span_count(self.pins.len(), self.closed)
+        crate::plane::spline::problem::span_count(self.pins.len(), self.closed)
     }
     /// Whether the holonomy angle is an unknown.
     pub fn holonomy(&self) -> bool {

@@ -75,7 +75,7 @@ fn jacobian_matches_finite_differences() {
             };
             let it = iterate(&sys);
             let nu = sys.unknowns();
-            let mut jac = crate::spline::linear::Matrix::default();
+            let mut jac = crate::numerics::linear::Matrix::default();
             let r = sys.eval(&it, Some(&mut jac));
             assert_eq!(r.len(), nu);
             for c in 0..nu {
@@ -134,7 +134,7 @@ fn span_agrees_with_the_spatial_marcher() {
         moment: m0,
         ..Default::default()
     };
-    let params = crate::march::Params { tolerance: 1e-13 };
+    let params = crate::plane::march::Params { tolerance: 1e-13 };
     let sol = crate::space::march(&mp, &params).unwrap();
     let end = crate::space::SpaceCurve::eval(&sol.curve, 1.3);
     let x = DVec3::new(y[0], y[1], y[2]);

@@ -2,7 +2,7 @@
 //! the Jacobian.
 
 use crate::energy::sign;
-use crate::grid::{taylor, Grid};
+use crate::numerics::grid::{taylor, Grid};
 use crate::problem::{Condition, Resolved};
 use crate::{Energy, PlaneProblem};
 

@@ -92,7 +92,7 @@ const PAD: usize = 16;
 /// fills to a far column, with no allocation once the buffers have their size.
 ///
 /// Symbolic work once, numeric work per Newton step: a full factorisation records its
-/// elimination as a [`Program`] (per pivot, its row, the rows it updates and the kernel), and
+/// elimination as a `Program` (per pivot, its row, the rows it updates and the kernel), and
 /// the next [`Lu::refactor`] of a matrix with the same rows (size, each row's first and last
 /// written column, the zeros between a wrap row and the border) replays only the arithmetic
 /// with the recorded pivots. It keeps each recorded pivot that passes the threshold test of
@@ -954,7 +954,7 @@ impl Lu {
 
 /// The tests compare the sparse LU with the dense elimination of the collocation blocks.
 #[cfg(test)]
-use super::dense::dense_solve;
+use crate::numerics::dense::dense_solve;
 
 /// Solves `a x = b` in place (`b` becomes `x`) with the factors in `lu`. Returns `false` if a
 /// pivot vanishes (the matrix is singular to working precision).
@@ -1428,9 +1428,9 @@ mod tests {
 
     #[test]
     fn the_spline_solvers_systems_match_the_dense_solve() {
-        use crate::spline::{solve, Params, SplineProblem};
+        use crate::plane::spline::{solve, Params, SplineProblem};
         use crate::Energy;
-        let glyph = super::super::glyph::GLYPH.to_vec();
+        let glyph = crate::plane::spline::glyph::GLYPH.to_vec();
         let few = vec![[0.0, 0.0], [1.0, 0.5], [2.2, 0.4], [3.0, -0.3], [3.5, 0.8]];
         let mut mats = Vec::new();
         let mut plane = |p: SplineProblem| {

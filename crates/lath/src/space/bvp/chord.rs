@@ -4,7 +4,7 @@
 
 use super::newton::{newton, Newton};
 use super::system::System;
-use crate::norms::max_abs;
+use crate::numerics::norms::max_abs;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 

@@ -3,8 +3,9 @@
 use super::search::ser_nodes;
 use super::system::Layout;
 use super::variation::series;
-use crate::grid::Grid;
-use crate::{cheb, Energy, PlaneCurve, PlaneProblem, PlaneState};
+use crate::numerics::cheb;
+use crate::numerics::grid::Grid;
+use crate::{Energy, PlaneCurve, PlaneProblem, PlaneState};
 
 /// A curve given by Chebyshev series of its tangent angle (and derivatives) and position.
 #[derive(Clone, Debug)]

@@ -6,8 +6,9 @@ use super::max_abs;
 use super::newton::{newton, newton_with, Newton};
 use super::system::{Cond, Kind, Layout, System};
 use super::variation::{is_variational, potential, second_variation, series};
-use crate::grid::Grid;
-use crate::{cheb, Energy};
+use crate::numerics::cheb;
+use crate::numerics::grid::Grid;
+use crate::Energy;
 use std::rc::Rc;
 
 /// The force-free companion problem: forces zero, the end position released, and the rotation

@@ -27,7 +27,7 @@
 //! floating-point operations in the same order, so they agree bit for bit (tested).
 
 use super::colloc::Grid;
-use super::dense::{dense_solve, solve_blocks};
+use crate::numerics::dense::{dense_solve, solve_blocks};
 use wide::f64x4;
 
 /// Largest state: `2 + (2 MAX_ORDER + 2) + 1`.
@@ -837,7 +837,7 @@ pub(crate) fn hamiltonian(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spline::shoot;
+    use crate::plane::spline::shoot;
 
     /// Newton on the collocation rows alone (the span as an initial value problem).
     fn settle(dims: Dims, grid: &Grid, p: &SpanParams, r0: [f64; 2]) -> (Vec<f64>, Eval) {

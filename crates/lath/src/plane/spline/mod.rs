@@ -58,10 +58,7 @@
 
 mod colloc;
 mod curve;
-mod dense;
 mod guess;
-#[doc(hidden)]
-pub mod linear;
 pub(crate) mod problem;
 #[cfg(test)]
 mod shoot;
@@ -73,7 +70,8 @@ pub use problem::SplineProblem;
 #[doc(hidden)]
 pub use span::SpanBench;
 
-use crate::norms::{max_abs, norm};
+use crate::numerics::linear;
+use crate::numerics::norms::{max_abs, norm};
 use crate::{Energy, Error, Report};
 use colloc::Grid;
 use problem::PinKind;
@@ -914,8 +912,8 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
 }
 
 #[cfg(test)]
-#[path = "../../tests/glyph/mod.rs"]
-mod glyph;
+#[path = "../../../tests/glyph/mod.rs"]
+pub(crate) mod glyph;
 
 #[cfg(test)]
 mod tests {

@@ -4,10 +4,10 @@
 //! A polynomial `w` of degree `< N` given by its values at the points has the `j`-fold
 //! integral `(J^j w)(sigma) = integral_0^sigma (sigma - t)^(j-1) / (j-1)! w(t) dt`, a
 //! polynomial of degree `< N + j` whose values at the points are `S_j w` exactly (built
-//! through the Chebyshev coefficients, [`crate::cheb`]). The last point is `sigma = 1`, so
+//! through the Chebyshev coefficients, [`crate::numerics::cheb`]). The last point is `sigma = 1`, so
 //! the last row of `S_j` gives the span's end values.
 
-use crate::cheb;
+use crate::numerics::cheb;
 use std::cell::RefCell;
 use std::rc::Rc;
 

@@ -11,10 +11,10 @@
 //! (SPEC §3, `M = (-1)^n beta kappa^(2n)` and `M' = Fx sin lambda - Fy cos lambda`). The span's
 //! parameters are `p = (lambda^(0..2n+1)(0), fx, fy, L)`; the tangent equations for
 //! `d y / d p_q` are marched alongside (forward sensitivities), all by fixed steps of the
-//! 8th order Dormand-Prince method (the coefficients of [`crate::rk`]).
+//! 8th order Dormand-Prince method (the coefficients of [`crate::numerics::rk`]).
 
 use super::span::{Dims, SpanParams, MAX_AUG};
-use crate::rk::{A, B, STAGES};
+use crate::numerics::rk::{A, B, STAGES};
 
 /// The right-hand side of the state (and, for `ndir > 0`, of its `ndir` sensitivities laid out
 /// after it, `state` values each).

@@ -6,8 +6,9 @@ use super::newton::newton;
 use super::plane::{plane_problem, Embedding};
 use super::quat::{self, Quat};
 use super::system::{moment, solve_top, Local, System};
+use crate::numerics::cheb;
 use crate::space::{march, DVec3, SpaceCurve, SpaceMarchProblem, SpaceProblem};
-use crate::{cheb, Error, PlaneCurve, N_DERIV};
+use crate::{Error, PlaneCurve, N_DERIV};
 
 /// Newton iterations and the best residual seen, over all solves of one search.
 #[derive(Clone, Copy, Debug, Default)]
@@ -134,11 +135,11 @@ pub(super) fn plane_start(
     tolerance: f64,
 ) -> Option<(Vec<f64>, Embedding)> {
     let (plane, emb) = plane_problem(problem)?;
-    let params = crate::solve::Params {
+    let params = crate::plane::bvp::Params {
         tolerance: tolerance.max(1e-13),
         ..Default::default()
     };
-    let sol = crate::solve(&plane, &params).ok()?;
+    let sol = crate::plane::bvp::solve(&plane, &params).ok()?;
     let l = problem.length;
     let n = sys.energy.order();
     let scale = l.powi(2 * n as i32 + 2) / problem.stiffness;
@@ -246,7 +247,7 @@ pub(super) fn march_start(problem: &SpaceProblem, sys: &System) -> Result<Vec<f6
         moment: DVec3::new(mm[0].v, mm[1].v, mm[2].v) * mscale,
         torque: None,
     };
-    let params = crate::march::Params { tolerance: 1e-13 };
+    let params = crate::plane::march::Params { tolerance: 1e-13 };
     let sol = march(&mp, &params)?;
     let samples = sample(&sol.curve, sys);
     Ok(state_from(sys, &samples, DVec3::ZERO))
@@ -394,13 +395,13 @@ fn fem_search(
     max_it: usize,
     count: &mut Counter,
 ) -> Option<(Vec<f64>, DVec3, Vec<String>)> {
-    let params = crate::fem::Params {
+    let params = crate::space::fem::Params {
         degree: 5,
         elements: 24,
         error_estimate: false,
-        ..crate::fem::Params::default()
+        ..crate::space::fem::Params::default()
     };
-    let sol = crate::fem::solve(problem, &params).ok()?;
+    let sol = crate::space::fem::solve(problem, &params).ok()?;
     let l = problem.length;
     // the rotation about the symmetry axis that puts r(L/2) in the gauge plane (scaled units)
     let turn = base.axis.map(|ax| {

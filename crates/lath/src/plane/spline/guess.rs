@@ -125,11 +125,11 @@ fn arc(chord: f64, als: f64, ale: f64) -> f64 {
 }
 
 /// The matrix and factors of [`global_sides`], kept between solves (a batch of splines with
-/// the same pins' pattern replays the factorisation's program, [`super::linear::Lu`]).
+/// the same pins' pattern replays the factorisation's program, [`crate::numerics::linear::Lu`]).
 #[derive(Default)]
 pub(crate) struct Fit {
-    mat: super::linear::Matrix,
-    lu: super::linear::Lu,
+    mat: crate::numerics::linear::Matrix,
+    lu: crate::numerics::linear::Lu,
 }
 
 /// Passes of [`global_sides`], each over the arc lengths of the last one's tangents (one:
@@ -264,7 +264,7 @@ fn inverse(free: [bool; 2]) -> &'static [[f64; 6]; 6] {
                 b[i][i] = 1.0;
             }
             // a X = I: X = a^(-1), its row i the factors of coefficient i on the conditions
-            let independent = super::dense::dense_solve(&mut a[..k * k], k, &mut b[..k]);
+            let independent = crate::numerics::dense::dense_solve(&mut a[..k * k], k, &mut b[..k]);
             assert!(
                 independent,
                 "the end conditions of a profile are independent"

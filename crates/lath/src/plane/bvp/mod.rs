@@ -35,8 +35,8 @@ mod variation;
 
 pub use curve::ChebCurve;
 
-use crate::grid::Grid;
-use crate::norms::max_abs;
+use crate::numerics::grid::Grid;
+use crate::numerics::norms::max_abs;
 use crate::{Error, PlaneProblem, Report, Solution};
 use newton::{newton, scaled_residual};
 use search::{attempt, regrid, tail_estimate, Counter};

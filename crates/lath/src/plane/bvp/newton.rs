@@ -2,7 +2,7 @@
 
 use super::max_abs;
 use super::system::{Kind, System};
-use crate::norms::norm;
+use crate::numerics::norms::norm;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 

@@ -3,7 +3,8 @@
 
 use super::colloc::Grid;
 use super::span::{Dims, SpanParams};
-use crate::{cheb, Energy, PlaneCurve, PlaneState, N_DERIV};
+use crate::numerics::cheb;
+use crate::{Energy, PlaneCurve, PlaneState, N_DERIV};
 
 /// Powers `0..=d` of a length (`d <= 2 MAX_ORDER + 2`).
 type Powers = [f64; 2 * crate::MAX_ORDER + 3];

@@ -49,8 +49,8 @@
 //! [`Error::Numerical`] instead of a curve.
 
 use crate::energy::sign;
+use crate::numerics::rk::{self, all_finite};
 use crate::problem::{MAX_ORDER, N_DERIV};
-use crate::rk::{self, all_finite};
 use crate::{Energy, Error, MarchProblem, PlaneCurve, PlaneState, Report, Solution};
 
 /// Storage size of the nondimensional state: `X, Y, Lambda_0..=Lambda_2n`, energy.

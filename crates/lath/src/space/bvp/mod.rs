@@ -43,7 +43,7 @@
 //! # Search
 //!
 //! Data that lie in one plane (points, tangents, curvature vectors and forces in it, moments
-//! normal to it): the plane spectral solver ([`crate::solve()`]) solves the plane problem at
+//! normal to it): the plane spectral solver ([`crate::plane::bvp::solve()`]) solves the plane problem at
 //! torque 0, its curve (embedded, `k2 = 0`) starts Newton, and a nonzero torque is reached by
 //! natural continuation. Otherwise: the curve marched from the start data with no force and
 //! `k^(2n)(0) = 0` ([`crate::space::march()`], an exact equilibrium with the problem's torque)
@@ -63,7 +63,7 @@
 //! restart along the modes of the second variation: the result is the equilibrium the
 //! continuation reaches. Where a continuation meets a fold of its path (the step halved below
 //! 1/1024), Newton is tried at the target from each curve passed, latest first. Where nothing
-//! reaches the data, the last resort is the paper's finite elements ([`crate::fem`], quintic,
+//! reaches the data, the last resort is the paper's finite elements ([`crate::space::fem`], quintic,
 //! 24 spans, with their own torque continuation): their curve, turned about the symmetry axis
 //! into the midpoint gauge where there is one, starts the collocation Newton, which polishes it
 //! to the tolerance, on the finite elements' branch. The paper's Fig. 7 set-up
@@ -95,7 +95,7 @@ mod system;
 
 pub use curve::SpaceChebCurve;
 
-use crate::grid::Grid;
+use crate::numerics::grid::Grid;
 use crate::space::{DVec3, SpaceProblem, SpaceSolution};
 use crate::{Error, Report};
 use chord::chord;

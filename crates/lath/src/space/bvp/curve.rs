@@ -3,8 +3,9 @@
 
 use super::quat;
 use super::system::{moment, At, Local, System};
+use crate::numerics::cheb;
 use crate::space::{DVec3, SpaceCurve, SpaceState};
-use crate::{cheb, Energy, N_DERIV};
+use crate::{Energy, N_DERIV};
 
 /// A spatial curve given by Chebyshev series (in `t = 2 s / L - 1`) of its scaled natural
 /// curvature derivatives `k^(j)`, `j <= 2n + 1`, of its frame quaternion and of its position.

@@ -5,7 +5,7 @@ use super::conditions::{perpendiculars, Axis, Cond, Kind};
 use super::dual::{dot, dotc, kv, D, FV, NL, QV, V};
 use super::quat::{self, Quat};
 use crate::energy::sign;
-use crate::grid::{taylor, Grid};
+use crate::numerics::grid::{taylor, Grid};
 use crate::space::DVec3;
 use crate::Energy;
 use faer::linalg::matmul::matmul;

@@ -5,9 +5,9 @@
 //! each span its end position (2), `H = h` (1) and the conditions of the pin at its end (`d`
 //! between two spans, `n + 1` at an open end); with a given length, `sum L = length` last.
 
-use super::linear::Matrix;
 use super::problem::PinKind;
 use super::span::{hamiltonian, sin_cos, Dims, SpanParams};
+use crate::numerics::linear::Matrix;
 use std::f64::consts::PI;
 
 /// One scalar condition at a pin between the end values `left` of one span and the start
@@ -294,8 +294,8 @@ impl System {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::spline::problem::PinKind;
-    use crate::spline::shoot::march;
+    use crate::plane::spline::problem::PinKind;
+    use crate::plane::spline::shoot::march;
 
     #[test]
     fn jacobian_matches_finite_differences() {
@@ -346,7 +346,7 @@ mod tests {
                     }
                 })
                 .collect();
-            let ends = |z: &[f64], sens: bool| -> Vec<[f64; crate::spline::span::MAX_AUG]> {
+            let ends = |z: &[f64], sens: bool| -> Vec<[f64; crate::plane::spline::span::MAX_AUG]> {
                 (0..sys.spans())
                     .map(|j| march(dims, &sys.span(z, j), sys.pins[j], 6, sens))
                     .collect()

@@ -1,7 +1,7 @@
 //! Damped Newton (Gauss-Newton where the midpoint gauge adds a row) with row weighting.
 
 use super::system::System;
-use crate::norms::{max_abs, norm};
+use crate::numerics::norms::{max_abs, norm};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::linalg::solvers::SolveLstsq;

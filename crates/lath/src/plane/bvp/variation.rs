@@ -2,8 +2,9 @@
 
 use super::system::{Cond, Kind, System};
 use crate::energy::sign;
-use crate::grid::Grid;
-use crate::{cheb, Energy};
+use crate::numerics::cheb;
+use crate::numerics::grid::Grid;
+use crate::Energy;
 use faer::Mat;
 
 /// Chebyshev series (in `t = 2 sigma - 1`) of `Lambda^(k)`, `k <= m` (`k = m` is `u`).

@@ -1,7 +1,7 @@
 //! The symbolic part of the collocation solver: Chebyshev-Lobatto nodes on `[0, 1]` and the
 //! spectral integration operators, built once per `(nodes, order)` and shared.
 
-use crate::cheb;
+use crate::numerics::cheb;
 use faer::Mat;
 use std::cell::RefCell;
 use std::collections::HashMap;
