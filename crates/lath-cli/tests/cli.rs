@@ -853,7 +853,7 @@ fn euler_spiral_has_no_force_no_moment_and_energy_4_5() {
 #[test]
 fn buckled_example_is_the_r3_arch() {
     let v = solve_example("buckled.toml");
-    // NUMERICS R3, d = 0.5, symmetric branch.
+    // R3 of docs/mathematics.md §9, d = 0.5, symmetric branch.
     let p = -f(&v["force"][0]);
     assert!((p - 5407.9201640).abs() < 1e-6 * 5407.92, "P = {p}");
     assert!((f(&v["moment0"]).abs() - 1112.2703874).abs() < 1e-6 * 1112.27);

@@ -38,6 +38,7 @@
 //! assert_eq!(input.problem.end.point, Some([0.5, 0.0]));
 //! assert_eq!(input.samples, 101);
 //!
+//! // parse_solve reads plane problems only; 3D ones are read by parse_any_solve:
 //! let err = parse_solve("length = 1\n[start]\npoint = [0, 0, 1]\n", InputFormat::Toml);
 //! assert_eq!(
 //!     err.unwrap_err().to_string(),

@@ -1,13 +1,13 @@
 //! Tests of the figure computations (`lath_io::figures`): the data, against analytic facts,
-//! SPEC invariants and the paper's statements.
+//! the invariants of docs/mathematics.md §4 and the paper's statements.
 
 use lath::plane::march::MarchCurve;
 use lath::space::SpaceCurve;
 use lath::PlaneCurve;
 use lath_io::figures::*;
 
-/// `H = beta (kappa'^2 / 2 - kappa kappa'') + F . T` (SPEC §3, plane form, `beta = 1`) at 41
-/// points of a marched curve: `(min, max)`.
+/// `H = beta (kappa'^2 / 2 - kappa kappa'') + F . T` (docs/mathematics.md §4, plane form,
+/// `beta = 1`) at 41 points of a marched curve: `(min, max)`.
 fn h_range(c: &MarchCurve, f: [f64; 2]) -> (f64, f64) {
     let l = c.length();
     let mut r = (f64::INFINITY, -f64::INFINITY);

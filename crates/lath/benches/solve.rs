@@ -4,7 +4,8 @@
 //! `cargo bench -p lath -- solve/r1`. Each case is solved once before timing and must succeed.
 //!
 //! Cases (L = 1, beta = 1):
-//! - `solve/r1`: NUMERICS.md R1, the Euler spiral between its own end data (DES, clamped).
+//! - `solve/r1`: R1 (docs/mathematics.md §9), the Euler spiral between its own end data (DES,
+//!   clamped).
 //! - `solve/random`: line 1 of `bench/compare.sh`'s `arc` problem set (seed 20130119), a random
 //!   moderate clamped DES problem (chord 0.34 L, turning -4.4 rad).
 //! - `solve/random_buckled`: line 2 of its `buckled` set, a clamped S-curve under compression

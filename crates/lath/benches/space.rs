@@ -5,8 +5,8 @@
 //! Each case is solved once before timing and must succeed.
 //!
 //! Cases (beta = 1):
-//! - `space/r5_helix`: NUMERICS.md R5, the helix `kappa = 2, tau = 0.7, L = 3` clamped in
-//!   position, tangent and curvature vector at both ends to its own data (DES).
+//! - `space/r5_helix`: R5 (docs/mathematics.md §9), the helix `kappa = 2, tau = 0.7, L = 3` clamped
+//!   in position, tangent and curvature vector at both ends to its own data (DES).
 //! - `space/r6_torque`: R6, the natural-curvature-linear curve `k = (0.5 + 1.5 s, -0.3 + 0.8 s)`,
 //!   `L = 2`, clamped to its own end data under the torque `mu = -0.85`.
 //! - `space/random`: a clamped 3D problem between the end data of the equilibrium marched from

@@ -1,6 +1,6 @@
-//! Convergence of `lath::space::fem` on the R1 Euler spiral (NUMERICS.md): position, `kappa'` and
-//! energy errors against the element count for cubic and quintic elements, with observed
-//! orders. Run with `cargo run --release -p lath --example fem_convergence`.
+//! Convergence of `lath::space::fem` on the R1 Euler spiral (docs/mathematics.md §9): position,
+//! `kappa'` and energy errors against the element count for cubic and quintic elements, with
+//! observed orders. Run with `cargo run --release -p lath --example fem_convergence`.
 
 use lath::space::fem::{self, Params};
 use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};

@@ -13,7 +13,7 @@ pub struct PlaneState {
     pub angle: f64,
     /// `curvature[j] = d^j kappa / ds^j` for `j <= 2n` (order `n`); later entries are 0.
     pub curvature: [f64; N_DERIV],
-    /// The internal moment `M(s)` (SPEC §1 sign convention).
+    /// The internal moment `M(s)` (sign convention: docs/mathematics.md §1).
     pub moment: f64,
 }
 

@@ -7,7 +7,7 @@ pub const MAX_ORDER: usize = 4;
 /// Number of curvature derivatives a [`crate::PlaneState`] carries: `kappa^(j)`, `j <= 2 MAX_ORDER`.
 pub const N_DERIV: usize = 2 * MAX_ORDER + 1;
 
-/// What holds one end of a plane curve (SPEC §4).
+/// What holds one end of a plane curve (docs/mathematics.md §5).
 ///
 /// Each end pairs a geometric quantity with its conjugate load; prescribe one of each pair, and
 /// an omitted geometric quantity takes the natural condition:
@@ -223,9 +223,9 @@ pub(crate) fn curvature_key(end: &str, j: usize) -> String {
 }
 
 impl PlaneProblem {
-    /// Checks the problem and resolves its end conditions (SPEC §4): exactly `n + 3` scalar
-    /// conditions per end, natural conditions where quantities are free, gauges fixed where
-    /// rigid motions are free.
+    /// Checks the problem and resolves its end conditions (docs/mathematics.md §5):
+    /// exactly `n + 3` scalar conditions per end, natural conditions where quantities are free,
+    /// gauges fixed where rigid motions are free.
     pub(crate) fn resolve(&self) -> Result<Resolved, Error> {
         check_positive("length", self.length)?;
         check_positive("stiffness", self.stiffness)?;

@@ -146,7 +146,8 @@ fn constant_moment_parabola() {
     );
 }
 
-/// NUMERICS R4: the pinned-pinned elastica (Euler buckling), half a pendulum period.
+/// R4 (docs/mathematics.md §9): the pinned-pinned elastica (Euler buckling), half a pendulum
+/// period.
 #[test]
 fn elastica_pinned_pinned() {
     let cases = [

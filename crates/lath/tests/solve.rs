@@ -1,7 +1,7 @@
 //! Tests of `lath::plane::bvp::solve`, the plane boundary value solver, each against independent truth:
 //! closed forms (Euler spiral, constant moment, circle), the tabulated reference values of
-//! NUMERICS.md (R1-R4, R7), elliptic integrals by the AGM, Gauss-Legendre quadrature, the
-//! invariances of the problem (rigid motion, reversal, mirror, scaling), the first and second
+//! docs/mathematics.md §9 (R1-R4, R7), elliptic integrals by the AGM, Gauss-Legendre quadrature,
+//! the invariances of the problem (rigid motion, reversal, mirror, scaling), the first and second
 //! variation of the energy, and the independent `march` integrator.
 
 use lath::plane::bvp::{self, ChebCurve, Params};
@@ -93,7 +93,8 @@ fn sgn(n: usize) -> f64 {
     }
 }
 
-/// The constitutive moment `M / beta` of SPEC §3 from a state's curvature derivatives.
+/// The constitutive moment `M / beta` of docs/mathematics.md §4 from a state's curvature
+/// derivatives.
 fn constitutive_moment(energy: Energy, st: &PlaneState) -> f64 {
     match energy {
         Energy::Order(n) => sgn(n) * st.curvature[2 * n],
@@ -101,7 +102,7 @@ fn constitutive_moment(energy: Energy, st: &PlaneState) -> f64 {
     }
 }
 
-/// The energy density (without `beta/2`) of SPEC §2 from a state.
+/// The energy density (without `beta/2`) of docs/mathematics.md §2 from a state.
 fn density(energy: Energy, st: &PlaneState) -> f64 {
     match energy {
         Energy::Order(n) => st.curvature[n] * st.curvature[n],
@@ -172,7 +173,8 @@ fn composite_gl(len: f64, panels: usize, pts: usize) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// The position at `s` of the curve with tangent angle `lam`, starting at `r0`, by composite
-/// Gauss-Legendre quadrature of `(cos, sin) lam` (NUMERICS.md: accurate to about 3e-16).
+/// Gauss-Legendre quadrature of `(cos, sin) lam` (accurate to about 3e-16 on pieces turning by
+/// at most about 1 rad).
 fn integrate_position(lam: impl Fn(f64) -> f64, r0: [f64; 2], s: f64) -> [f64; 2] {
     let (q, w) = composite_gl(s, 32, 10);
     let (mut x, mut y) = (Sum::default(), Sum::default());
@@ -257,10 +259,10 @@ fn moment_scale(p: &PlaneProblem, sol: &Sol, samples: &[PlaneState]) -> f64 {
 }
 
 /// Checks that `sol` meets the conditions of `p` to `tol` (relative to the scales of the
-/// solution), read off SPEC §4 and the `End` documentation independently of the solver:
-/// prescribed values, applied loads (`-F(0)`, `-M(0)` at the start, `F(L)`, `M(L)` at the end),
-/// natural conditions of free quantities, and the paper's mix (a pair given twice releases the
-/// natural condition of the lowest free pair).
+/// solution), read off docs/mathematics.md §5 and the `End` documentation independently of the
+/// solver: prescribed values, applied loads (`-F(0)`, `-M(0)` at the start, `F(L)`, `M(L)` at the
+/// end), natural conditions of free quantities, and the paper's mix (a pair given twice releases
+/// the natural condition of the lowest free pair).
 fn check_conditions(p: &PlaneProblem, sol: &Sol, tol: f64) -> Result<(), String> {
     let n = p.energy.order();
     let l = p.length;
@@ -631,8 +633,8 @@ fn r2_force_controlled(p: f64) -> PlaneProblem {
 
 #[test]
 fn r2_roots() {
-    // roots by mpmath (30 digits): 4.73004074486270402602, 7.85320462409583755648 (NUMERICS.md
-    // quotes m to 13 digits, off by 1e-13 and 3e-13; its P values agree)
+    // roots by mpmath (30 digits): 4.73004074486270402602, 7.85320462409583755648 (R2 in
+    // docs/mathematics.md §9 quotes m to 16 digits and P = m^4 to 8 decimals)
     let m1 = beam_root(4.5, 5.0);
     let m2 = beam_root(7.5, 8.2);
     assert!((m1 - 4.730_040_744_862_704).abs() < 1e-14, "{m1}");

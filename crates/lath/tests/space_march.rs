@@ -174,13 +174,13 @@ fn r5_helix() {
         kappa * tau.powi(j as i32) * DVec3::new(a.cos(), a.sin(), 0.0)
     };
     let cv: Vec<DVec3> = (0..2).map(|j| kj(j).x * nn + kj(j).y * bb).collect();
-    // SPEC §3: M = beta [kappa^2 tau T + (2 kappa' tau + kappa tau') N - (kappa'' - kappa
-    // tau^2) B] + mu T, here kappa' = tau' = 0.
+    // docs/mathematics.md §4: M = beta [kappa^2 tau T + (2 kappa' tau + kappa tau') N - (kappa'' -
+    // kappa tau^2) B] + mu T, here kappa' = tau' = 0.
     let m0 = beta * (kappa * kappa * tau * t + kappa * tau * tau * bb) + mu * t;
     let f = w * (mu + beta * tau * (kappa * kappa - tau * tau));
     assert!(
         (f - 5.206289658672479f64).abs() < 1e-14,
-        "NUMERICS R5 force {f}"
+        "R5 force {f}"
     );
     let mut p = SpaceMarchProblem {
         length: l,

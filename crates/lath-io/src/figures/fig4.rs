@@ -1,10 +1,11 @@
 //! Fig. 4: Euler spirals bent by forces along one line of action.
 //!
 //! A force `F = (Fx, 0)` whose line of action is `y = y_line` makes the moment
-//! `M = Fx (y - y_line)` (SPEC §1 with `M0 = Fx (y0 - y_line)`), and the DES equilibrium is
-//! `beta kappa'' + Fx (y - y_line) = 0` (paper eq. 30). All curves start as in Fig. 3, at the top
-//! of the circle with its curvature and `kappa' = 0`, heading right, have the same length, and
-//! differ only in `Fx` (tension positive). Each is marched by [`lath::plane::march::march`](fn@lath::plane::march::march).
+//! `M = Fx (y - y_line)` (docs/mathematics.md §4 with `M0 = Fx (y0 - y_line)`), and the DES
+//! equilibrium is `beta kappa'' + Fx (y - y_line) = 0` (paper eq. 30). All curves start as in
+//! Fig. 3, at the top of the circle with its curvature and `kappa' = 0`, heading right, have the
+//! same length, and differ only in `Fx` (tension positive). Each is marched by
+//! [`lath::plane::march::march`](fn@lath::plane::march::march).
 
 use lath::plane::march::MarchCurve;
 use lath::Error;

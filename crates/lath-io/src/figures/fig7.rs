@@ -1,8 +1,8 @@
 //! Fig. 7: the 3D deformed Euler spiral under a torque, by the paper's finite elements.
 //!
-//! The paper's set-up (SPEC §5): length `L`, ends fixed at `(-a, 0, 0)` and `(a, 0, 0)`, the
-//! tangents free, `kappa = 0` and `kappa' = 0` at both ends (the curvature vector `K` and
-//! `X = T'' - (T''.T) T` prescribed zero; the end moments that make `kappa' = 0` are
+//! The paper's set-up (docs/mathematics.md §7): length `L`, ends fixed at `(-a, 0, 0)` and
+//! `(a, 0, 0)`, the tangents free, `kappa = 0` and `kappa' = 0` at both ends (the curvature
+//! vector `K` and `X = T'' - (T''.T) T` prescribed zero; the end moments that make `kappa' = 0` are
 //! reactions), and a constant torque `mu` about the tangent, modelled as the distributed load
 //! `mu T x T''` (paper eq. 28). Solved by [`lath::space::fem::solve`] (B-splines, Newton on the KKT
 //! system, continuation in the torque where Newton does not converge directly). The torque

@@ -1,10 +1,11 @@
 //! Fig. 8: curvature against arc length for DES and DES-alt, and the quartic.
 //!
 //! The curve of Fig. 7 ([`super::fig7`]) for the energy `X.X` (DES, black) and for `T''.T''`
-//! (DES-alt, red, SPEC §2), both by [`lath::space::fem::solve`], with `s` scaled to `[-1, 1]` over the
-//! curve. The paper: the DES curvature is almost indistinguishable from the quartic
-//! `k_max (1 - s^2)^2`, `k_max` the largest curvature; DES-alt has a slightly lower peak spread
-//! further. The deviation stated is `max |kappa - k_max (1 - s^2)^2| / k_max` over 401 points.
+//! (DES-alt, red, docs/mathematics.md §2), both by [`lath::space::fem::solve`], with `s` scaled to
+//! `[-1, 1]` over the curve. The paper: the DES curvature is almost indistinguishable from the
+//! quartic `k_max (1 - s^2)^2`, `k_max` the largest curvature; DES-alt has a slightly lower peak
+//! spread further. The deviation stated is `max |kappa - k_max (1 - s^2)^2| / k_max` over 401
+//! points.
 
 use lath::space::fem::FemSolution;
 use lath::space::SpaceCurve;

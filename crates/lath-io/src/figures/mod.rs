@@ -1,4 +1,4 @@
-//! The paper's figures, recomputed (SPEC §5).
+//! The paper's figures, recomputed (docs/mathematics.md §7).
 //!
 //! One module per figure; each computes its data with the library's solvers (no shape is
 //! drawn by hand) and returns a data struct with its caption lines, which print every
@@ -100,8 +100,8 @@ pub struct TwoWay {
 
 impl TwoWay {
     /// Marches both ways from `point` at `angle`, `kappa = (kappa, kappa')` there, force `force`
-    /// and moment `moment` (SPEC §1 conventions for the forward direction): `ahead` for
-    /// `length_ahead`, `back` for `length_back` along the reversed curve, whose angle is
+    /// and moment `moment` (docs/mathematics.md §1 conventions for the forward direction): `ahead`
+    /// for `length_ahead`, `back` for `length_back` along the reversed curve, whose angle is
     /// `angle + pi`, curvature `-kappa`, rate `kappa'`, force `-F` and moment `-M` (the
     /// parts before and beyond a cut swap).
     pub fn march(

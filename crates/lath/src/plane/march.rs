@@ -1,6 +1,6 @@
 //! Marching the plane equilibrium equations from complete start data.
 //!
-//! # Equations (SPEC §1, §3)
+//! # Equations (docs/mathematics.md §1, §4)
 //!
 //! With tangent angle `lambda(s)`, signed curvature `kappa = lambda'` and the constant internal
 //! force `F = (Fx, Fy)`,

@@ -1,6 +1,6 @@
 //! Marching the spatial equilibrium equations from complete start data.
 //!
-//! # Equations (SPEC §1-§3)
+//! # Equations (docs/mathematics.md §1-§4)
 //!
 //! In the natural (Bishop) frame `T, M1, M2` (`T x M1 = M2`) with natural curvature
 //! `k = (k1, k2)`, `K_j = k1^(j) M1 + k2^(j) M2` and the constant internal force `F`:
@@ -31,8 +31,8 @@
 //! DES-alt: H = beta (|k'|^2 / 2 - k.k'' + 3/2 |k|^4) + F.T.
 //! ```
 //!
-//! `C` is the torque `mu` of the curve (SPEC §3): `(M.T)' = M.K` because `M' = -T x F`, and
-//! `M.K = (-1)^(n+1) beta (k1 k2^(2n) - k2 k1^(2n)) = (-1)^(n+1) beta W_n'`.
+//! `C` is the torque `mu` of the curve (docs/mathematics.md §4): `(M.T)' = M.K` because
+//! `M' = -T x F`, and `M.K = (-1)^(n+1) beta (k1 k2^(2n) - k2 k1^(2n)) = (-1)^(n+1) beta W_n'`.
 //!
 //! # State and scaling
 //!
@@ -92,7 +92,7 @@ pub struct SpaceMarchProblem {
     pub curvature: [DVec3; N_DERIV],
     /// The constant internal force `F`.
     pub force: DVec3,
-    /// The internal moment at the start, `M(0)` (SPEC §1 sign convention).
+    /// The internal moment at the start, `M(0)` (sign convention: docs/mathematics.md §1).
     pub moment: DVec3,
     /// The torque `mu` (the conserved `C` of the module documentation); if given it must agree
     /// with `moment` and `curvature` to `1e-9` relative. `None` takes it from them.

@@ -4,8 +4,8 @@
 //!
 //! Frames: the Frenet frame is singular where `kappa = 0`, so spatial curves are described in a
 //! natural (parallel transport, Bishop) frame `T, M1, M2` with `T' = k1 M1 + k2 M2`,
-//! `M1' = -k1 T`, `M2' = -k2 T` (SPEC §2): `|k| = kappa` and the angle of `k = (k1, k2)` grows at
-//! the rate `tau`.
+//! `M1' = -k1 T`, `M2' = -k2 T` (docs/mathematics.md §3): `|k| = kappa` and the angle of
+//! `k = (k1, k2)` grows at the rate `tau`.
 
 pub use glam::DVec3;
 
@@ -29,7 +29,7 @@ pub struct SpaceState {
     pub frame: [DVec3; 2],
     /// Natural curvature `k = (k1, k2)` and its arc-length derivatives: `natural[j] = d^j k/ds^j`.
     pub natural: [[f64; 2]; crate::N_DERIV],
-    /// The internal moment `M(s)` (SPEC §1 sign convention).
+    /// The internal moment `M(s)` (sign convention: docs/mathematics.md §1).
     pub moment: DVec3,
 }
 
@@ -94,8 +94,8 @@ pub trait SpaceCurve {
     }
 }
 
-/// What holds one end of a spatial curve (SPEC §4): one of each pair, the omitted geometric
-/// quantity taking its natural condition.
+/// What holds one end of a spatial curve (docs/mathematics.md §5): one of each pair, the omitted
+/// geometric quantity taking its natural condition.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SpaceEnd {
     /// Prescribed position.
@@ -125,7 +125,8 @@ pub struct SpaceProblem {
     pub start: SpaceEnd,
     /// Conditions at `s = L`.
     pub end: SpaceEnd,
-    /// The constant torque `mu` about the tangent carried by the natural frame (SPEC §3).
+    /// The constant torque `mu` about the tangent carried by the natural frame (docs/mathematics.md
+    /// §4).
     pub torque: f64,
 }
 
@@ -141,7 +142,8 @@ pub struct SpaceSolution<C> {
     /// The constant internal force `F`.
     pub force: DVec3,
     /// The torque `mu` about the tangent carried by the natural frame: the conserved
-    /// `C = M.T - beta (k1 k2' - k2 k1')` for DES (SPEC §3; other orders in [`mod@march`]).
+    /// `C = M.T - beta (k1 k2' - k2 k1')` for DES (docs/mathematics.md §4; other orders in
+    /// [`mod@march`]).
     pub torque: f64,
     /// The strain energy `beta/2 * integral(density) ds`.
     pub energy: f64,

@@ -16,8 +16,8 @@
 //! position is the Clenshaw-Curtis quadrature of `(cos, sin) Lambda`. With the force `(fx, fy)`
 //! and the start point, the `N + m + 4` unknowns meet `N` collocation equations and the
 //! `n + 3` conditions at each end, solved by damped Newton with a dense LU. Integrating rather
-//! than differentiating keeps the linear systems well conditioned (NUMERICS.md: a fourth
-//! derivative collocation matrix stalls near 1e-8).
+//! than differentiating keeps the linear systems well conditioned (a fourth
+//! derivative collocation matrix applied to the angle stalls near 1e-8).
 //!
 //! Globalisation: a direct Newton solve from the force-free curve that meets the angle and
 //! curvature conditions; if that fails, continuation from it to the actual end conditions; if

@@ -3,15 +3,16 @@
 //!
 //! Each pin is a frictionless sliding ring: its reaction is a point force perpendicular to the
 //! tangent, so between pins each span is an equilibrium with its own constant force `F_j`
-//! (SPEC §1, §3), and at a smooth pin the moment `M = (-1)^n beta kappa^(2n)` and all of
-//! `lambda, ..., lambda^(2n+1)` are continuous (DES: `kappa, kappa', kappa''` continuous,
+//! (docs/mathematics.md §4, §6), and at a smooth pin the moment `M = (-1)^n beta kappa^(2n)` and
+//! all of `lambda, ..., lambda^(2n+1)` are continuous (DES: `kappa, kappa', kappa''` continuous,
 //! `kappa'''` jumps). The conserved `H = beta (kappa'^2/2 - kappa kappa'') + F.T` (DES; order
 //! `n`: `beta (sum_{k=1}^{n+1} (-1)^(n+1-k) lambda^(2n+2-k) lambda^(k) - (lambda^(n+1))^2/2) + F.T`)
 //! is the negative derivative of a span's minimum energy with respect to its length, so a
 //! free length gives `H = tension` on every span, a given length one common unknown `H` with
 //! `sum L_j = length`. Free open ends take the natural conditions `lambda^(n+1..2n+1) = 0`
-//! (DES: `kappa' = kappa'' = 0`, SPEC §4); a prescribed tangent replaces the moment condition,
-//! a prescribed curvature `lambda^(2n) = 0`. A corner has the conditions of two free ends.
+//! (DES: `kappa' = kappa'' = 0`, docs/mathematics.md §5); a prescribed tangent replaces the moment
+//! condition, a prescribed curvature `lambda^(2n) = 0`. A corner has the conditions of two free
+//! ends.
 //!
 //! Numerics: each span is a Chebyshev collocation polynomial in integral form
 //! (the `span` module): its unknowns are `lambda^(2n+2)` at `N` Lobatto points and the `2n + 5` span

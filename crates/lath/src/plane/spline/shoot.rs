@@ -8,8 +8,8 @@
 //! d lambda^(2n+1)/dsigma = L (-1)^n (fx sin lambda - fy cos lambda),  de/dsigma = L (lambda^(n+1))^2 / 2
 //! ```
 //!
-//! (SPEC §3, `M = (-1)^n beta kappa^(2n)` and `M' = Fx sin lambda - Fy cos lambda`). The span's
-//! parameters are `p = (lambda^(0..2n+1)(0), fx, fy, L)`; the tangent equations for
+//! (docs/mathematics.md §4, `M = (-1)^n beta kappa^(2n)` and `M' = Fx sin lambda - Fy cos lambda`).
+//! The span's parameters are `p = (lambda^(0..2n+1)(0), fx, fy, L)`; the tangent equations for
 //! `d y / d p_q` are marched alongside (forward sensitivities), all by fixed steps of the
 //! 8th order Dormand-Prince method (the coefficients of [`crate::numerics::rk`]).
 

@@ -10,10 +10,10 @@
 //! w_i = G(lambda_i),   G = (-1)^n (fx sin lambda - fy cos lambda)
 //! ```
 //!
-//! (SPEC §3: `M = (-1)^n beta kappa^(2n)` and `M' = Fx sin lambda - Fy cos lambda`), and the
-//! end position `r(1) = r(0) + L sum_i W_i (cos, sin) lambda_i` by the Clenshaw-Curtis weights
-//! `W` (the integral of the interpolant of the tangent). Newton on the whole spline takes the
-//! collocation rows `R = w - G(lambda)` with the pin conditions; the collocation block
+//! (docs/mathematics.md §4: `M = (-1)^n beta kappa^(2n)` and `M' = Fx sin lambda - Fy cos lambda`),
+//! and the end position `r(1) = r(0) + L sum_i W_i (cos, sin) lambda_i` by the Clenshaw-Curtis
+//! weights `W` (the integral of the interpolant of the tangent). Newton on the whole spline takes
+//! the collocation rows `R = w - G(lambda)` with the pin conditions; the collocation block
 //! `A = dR/dw = I - diag(G'(lambda)) L^d S_d` of each span is eliminated first:
 //! `dw = -A^(-1) (R + B dp)`, `B = dR/dp`, so the end values `E(w, p)` enter the pin
 //! conditions as the condensed `E - E_w A^(-1) R + (E_p - E_w A^(-1) B) dp` ([`linearise`]),

@@ -1,5 +1,5 @@
 //! The end conditions of a [`SpaceProblem`] resolved to scaled vector conditions, mirroring the
-//! plane's `PlaneProblem::resolve` (SPEC §4), and the gauges.
+//! plane's `PlaneProblem::resolve` (docs/mathematics.md §5), and the gauges.
 //!
 //! At each end the rotational quantities form a chain of slots: slot 0 the tangent, slot
 //! `j + 1` the curvature derivative `k^(j)` (`j < 2n`; `K = k^(0)`, `X = k^(1)` as vectors

@@ -5,7 +5,7 @@
 //!
 //! Scaled to `L = beta = 1` (lengths by `L`, forces by `beta / L^(2n+2)`, moments and the torque
 //! by `beta / L^(2n+1)`, `n` the energy order). In the natural frame `T, M1, M2`
-//! (`T' = k1 M1 + k2 M2`, `M1' = -k1 T`, `M2' = -k2 T`, SPEC §2) the moment law
+//! (`T' = k1 M1 + k2 M2`, `M1' = -k1 T`, `M2' = -k2 T`, docs/mathematics.md §3) the moment law
 //! ([`mod@crate::space::march`]) is `M.M2 = E1`, `M.M1 = -E2` with the Euler-Lagrange vector
 //! `E = (-1)^n beta k^(2n)` (DES-alt `beta (2 |k|^2 k - k'')`), and `M.T = mu - (-1)^n beta W_n`
 //! (the conserved `C` is the torque `mu`; DES `M.T = mu + beta (k1 k2' - k2 k1')`). Since
@@ -68,17 +68,14 @@
 //! into the midpoint gauge where there is one, starts the collocation Newton, which polishes it
 //! to the tolerance, on the finite elements' branch. The paper's Fig. 7 set-up
 //! (`examples/space-fig7.toml`) is reached by the torque continuation up to a torque of about
-//! 96, where the path folds; at 100 it comes from the finite elements (about 8 s in release on
-//! the project's VM under load, nearly all of it in the failing continuations; the notes say
-//! which start was used).
+//! 96, where the path folds; at 100 it comes from the finite elements (slowly, nearly all of
+//! the time going to the failing continuations; the notes say which start was used).
 //!
-//! Cost (`benches/space.rs`, criterion medians on the project's 2-core VM at load 1.5): a
-//! random clamped problem 0.93 ms (12 Newton steps, most on the coarse grid), the clamped R5
-//! helix 1.46 ms, R6 under torque 2.36 ms, Fig. 7 at torque 30 7.0 ms, R1 in 3D 0.32 ms. One
-//! Newton step on the working grid is a dense in-place LU of the `6N + 4n + 12` unknowns (about
-//! 0.3 ms at `N = 24`, DES) and one Jacobian evaluation (about 0.14 ms); the coarse search can
-//! reach another equilibrium than a search on the working grid would (on 8 nodes the reversed
-//! R6 of the tests does).
+//! Cost (`benches/space.rs`; the measured times are in `bench/RESULTS.md`): a random clamped
+//! problem takes about 12 Newton steps, most on the coarse grid. One Newton step on the working
+//! grid is a dense in-place LU of the `6N + 4n + 12` unknowns and one Jacobian evaluation, the
+//! LU the larger part; the coarse search can reach another equilibrium than a search on the
+//! working grid would (on 8 nodes the reversed R6 of the tests does).
 
 // index loops over frame vectors and quaternion components read as the formulas
 #![allow(clippy::needless_range_loop)]

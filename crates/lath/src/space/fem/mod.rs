@@ -27,8 +27,8 @@
 //! discretisation error; [`FemSolution::max_stretch_error`] reports `max | |r'|/L - 1 |` over
 //! 32 points per span.
 //!
-//! **Torque.** The constant torque `mu` about the tangent (SPEC §3) is statically equivalent to
-//! the distributed load `p = mu T x T''` per unit arc length (eq. 28; derived: with
+//! **Torque.** The constant torque `mu` about the tangent (docs/mathematics.md §4) is statically
+//! equivalent to the distributed load `p = mu T x T''` per unit arc length (eq. 28; derived: with
 //! `M = M_b + mu T`, `M' + T x F = 0` and `(mu T)' = mu T' = T x (-mu T x T')`, the force
 //! `F~ = F - mu T x T'` balances the bending moment `M_b` alone and `F~' = -mu T x T''`). Its
 //! virtual work `integral p . dr ds` enters the residual (it is not conservative, so the Newton
@@ -50,12 +50,12 @@
 //! direction `perpendicular(chord)` (`y` for a chord along `x`) sized to make the length `L`.
 //! Other starts: [`solve_with_guess`].
 //!
-//! **Accuracy** (measured on the R1 Euler spiral, `examples/fem_convergence.rs`, as NUMERICS.md
-//! predicts): cubic elements give position and energy errors `O(h^2)`, `kappa'` only `O(h)`
-//! (piecewise constant third derivative), stretch `O(h^3)`; quintic elements give position and
-//! energy `O(h^6)` down to a round-off floor near `1e-13` in position (reached near 64 spans),
-//! `kappa'` `O(h^3)`, stretch `O(h^5)`. The Newton matrix has a condition number growing like
-//! `h^-6`, so the floor rises with the element count.
+//! **Accuracy** (measured on the R1 Euler spiral, `examples/fem_convergence.rs`, the orders
+//! expected of these elements): cubic elements give position and energy errors `O(h^2)`,
+//! `kappa'` only `O(h)` (piecewise constant third derivative), stretch `O(h^3)`; quintic elements
+//! give position and energy `O(h^6)` down to a round-off floor near `1e-13` in position (reached
+//! near 64 spans), `kappa'` `O(h^3)`, stretch `O(h^5)`. The Newton matrix has a condition number
+//! growing like `h^-6`, so the floor rises with the element count.
 //!
 //! **Error estimate** (`Report::error_estimate`, on by default, [`Params::error_estimate`]):
 //! Richardson extrapolation from one more solve on half the spans, started from the solution.
@@ -68,7 +68,7 @@
 //! first order in position and the estimate is about 2.5 times too small; quintic ones converge
 //! faster than 6 there and it is up to 4.4 times too large (`benches/fem.rs`). Cost: 3-4
 //! Newton iterations on a system of half the size plus the arc-length inversion of both curves
-//! at the samples; measured, it adds 30-95% to the solve's time (`bench/RESULTS.md`).
+//! at the samples (its measured share of the solve's time is in `bench/RESULTS.md`).
 
 mod bspline;
 mod curve;
@@ -126,9 +126,9 @@ pub struct FemSolution {
     pub curve: FemCurve,
     /// The strain energy `beta/2 * integral density ds` of the discrete curve.
     pub energy: f64,
-    /// The constant internal force `F` of the torque picture (SPEC §1), from the multipliers of
-    /// the position constraint at the end (`F(L)` = the reaction there plus `mu T x K`), or at
-    /// the start (`F(0) = -reaction + mu T x K`) if only the start is placed.
+    /// The constant internal force `F` of the torque picture (docs/mathematics.md §4), from the
+    /// multipliers of the position constraint at the end (`F(L)` = the reaction there plus
+    /// `mu T x K`), or at the start (`F(0) = -reaction + mu T x K`) if only the start is placed.
     pub force: DVec3,
     /// The worst `| |r'(u)|/L - 1 |` over 32 points per span.
     pub max_stretch_error: f64,

@@ -6,37 +6,38 @@
 //!
 //! Each pin is a frictionless sliding ring: its reaction is a point force perpendicular to the
 //! tangent, so between pins each span is an equilibrium with its own constant force `F_j`
-//! (SPEC §1, §3). In the natural frame `T, M1, M2` with natural curvature `k = (k1, k2)`
-//! (SPEC §2) the order-`n` energy is `beta/2 integral |k^(n)|^2 ds`; on a span
+//! (docs/mathematics.md §4, §6). In the natural frame `T, M1, M2` with natural curvature
+//! `k = (k1, k2)` (docs/mathematics.md §3) the order-`n` energy is
+//! `beta/2 integral |k^(n)|^2 ds`; on a span
 //!
 //! ```text
 //! M.M2 = (-1)^n beta k1^(2n),  M.M1 = -(-1)^n beta k2^(2n),   M' = -T x F,
 //! (DES: beta k1'' = -M.M2, beta k2'' = M.M1)
 //! ```
 //!
-//! and the torque vanishes, `C = M.T + (-1)^n beta W_n = mu = 0` (SPEC §3: no torque in a pure
-//! energy minimisation; DES `M.T = beta (k1 k2' - k2 k1')`). At a smooth pin the frame and
-//! `k, ..., k^(2n)` are continuous (the moment is continuous at a point force) and `k^(2n+1)`
+//! and the torque vanishes, `C = M.T + (-1)^n beta W_n = mu = 0` (docs/mathematics.md §4: no torque
+//! in a pure energy minimisation; DES `M.T = beta (k1 k2' - k2 k1')`). At a smooth pin the frame
+//! and `k, ..., k^(2n)` are continuous (the moment is continuous at a point force) and `k^(2n+1)`
 //! jumps (DES: `k, k', k''` continuous, `k'''` jumps). `H = beta (sum_j (-1)^(n-j) k^(j).k^(2n-j)
 //! - |k^(n)|^2/2) + F.T` is the negative derivative of a span's minimum energy with respect to
 //! its length: a free length gives `H = tension` on every span, a given length one common
 //! unknown `H` with `sum L_j = length`. Free open ends take the natural conditions
-//! `k^(n..2n) = 0` (DES: `k' = k'' = 0`, SPEC §4); a prescribed tangent replaces the moment
-//! condition `k^(2n) = 0`, a prescribed curvature vector (only together with a tangent) the
+//! `k^(n..2n) = 0` (DES: `k' = k'' = 0`, docs/mathematics.md §5); a prescribed tangent replaces the
+//! moment condition `k^(2n) = 0`, a prescribed curvature vector (only together with a tangent) the
 //! condition `k^(2n-1) = 0`. A corner has the conditions of two free ends. Around a closed
 //! curve the natural frame comes back turned about `T` by the holonomy angle, an unknown.
 //!
 //! # Numerics
 //!
-//! Multiple shooting as in the plane: each span is marched from its start frame and
-//! curvature derivatives with force `F_j` over length `L_j` by a fixed number of 8th order
-//! Dormand-Prince steps, its derivatives by forward-mode dual numbers carried through the
-//! same steps.
+//! Multiple shooting (the plane spline uses collocation instead): each span is marched from its
+//! start frame and curvature derivatives with force `F_j` over length `L_j` by a fixed number
+//! of 8th order Dormand-Prince steps, its derivatives by forward-mode dual numbers carried
+//! through the same steps.
 //! The `4n + 9` unknowns a span (DES: 13: frame rotation 3, `k, k', k''` 6, `F` 3, `L` 1)
 //! and as many conditions (end position 3, `H` 1, continuity 9) form a block bidiagonal
-//! (cyclic when closed) system solved by damped Newton with the zero-skipping LU of the plane
-//! spline; the frame rotations are re-based after every step, and the rotation of the frame
-//! about `T` at pin 0 and after each corner is fixed (gauge). The step count doubles until two
+//! (cyclic when closed) system solved by damped Newton with the sparse LU of the plane spline
+//! (`numerics::linear`); the frame rotations are re-based after every step, and the rotation
+//! of the frame about `T` at pin 0 and after each corner is fixed (gauge). The step count doubles until two
 //! step counts agree to the tolerance.
 //!
 //! The start: for pins that are not coplanar first the circle through each pin and its

@@ -11,9 +11,10 @@
 //! ```
 //!
 //! The last pair is `M' = -T x F` for the perpendicular moment `M.M2 = s_n k1^(2n)`,
-//! `M.M1 = -s_n k2^(2n)` (SPEC §3, [`crate::space::march`]); the tangential moment is the one of
-//! zero torque, `C = M.T + s_n W_n = mu = 0` (SPEC §3: a pure energy minimisation carries no
-//! torque), so the force and the curvature derivatives up to `2n` determine the span.
+//! `M.M1 = -s_n k2^(2n)` (docs/mathematics.md §4, [`crate::space::march`]); the tangential moment
+//! is the one of zero torque, `C = M.T + s_n W_n = mu = 0` (docs/mathematics.md §4: a pure energy
+//! minimisation carries no torque), so the force and the curvature derivatives up to `2n` determine
+//! the span.
 //!
 //! Parameters `p = (omega, k^(0..2n)(0), F, L)`, `4n + 9` of them: `omega` rotates the span's
 //! reference start frame (`R(omega)`, Rodrigues); the derivatives are taken for a small

@@ -14,8 +14,8 @@
 //!   and `k^(2n)` (the moment) by `T_a = t`, `T_b = t` and the twist `(M1_a x M1_b).t = 0`;
 //!   a prescribed curvature vector `c` replaces `k^(0)` and `k^(2n-1)` by `K_a = K_b = c`;
 //! - a corner: two free ends (`k^(n..2n) = 0` on both sides) and the gauge of `b`'s frame;
-//! - open end: `k^(j) = 0`, `j = n..2n` (DES: `k' = k'' = 0`, SPEC §4), a prescribed tangent
-//!   in place of `k^(2n) = 0`, a prescribed curvature vector in place of `k^(2n-1) = 0`.
+//! - open end: `k^(j) = 0`, `j = n..2n` (DES: `k' = k'' = 0`, docs/mathematics.md §5), a prescribed
+//!   tangent in place of `k^(2n) = 0`, a prescribed curvature vector in place of `k^(2n-1) = 0`.
 
 use super::dual::{cross, dot, Scalar, D, V3};
 use super::problem::PinKind;
