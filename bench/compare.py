@@ -66,7 +66,7 @@ def generate(n, seed, tolerance, samples, family="arc"):
 
     family "buckled": end angles independent of the chord's arc, a0, a1 = phi + U(-0.8, 0.8),
     kappa0, kappa1 = U(-2, 2) / L: S-shapes and loops under compression P L^4/beta ~ 2e3-6e3
-    (beyond the first buckling loads), like the arch of NUMERICS.md R3.
+    (beyond the first buckling loads), like the arch R3 of docs/mathematics.md §9.
     """
     rng = np.random.default_rng(seed)
     out = []

@@ -3,7 +3,8 @@
 Called by `bench/compare.sh --space`, which builds lath and the virtual environment.
 
 1. Generates N seeded random clamped 3D DES problems (L = beta = 1, no torque; see generate())
-   plus NUMERICS.md R5 (helix) and R6 (torque), as lath JSON lines, into OUT/problems.jsonl.
+   plus R5 (helix) and R6 (torque) of docs/mathematics.md §9, as lath JSON lines, into
+   OUT/problems.jsonl.
 2. Times lath in-process with the bench_space example: finite elements (`lath::space::fem::solve`) at
    each --fem configuration (DEGREE:ELEMENTS), the bare solve and with the error estimate, and
    the spectral solver (`lath::space::bvp`) at each --spectral tolerance.
@@ -39,7 +40,7 @@ BRANCH = 1e-3  # position difference (relative to L) above which two solutions d
 
 # ------------------------------------------------------------------------------------------
 # Natural-frame kinematics: state r, T, M1, M2 with r' = T, T' = k1 M1 + k2 M2,
-# M1' = -k1 T, M2' = -k2 T (SPEC.md section 2).
+# M1' = -k1 T, M2' = -k2 T (docs/mathematics.md §3).
 
 
 def gauge(t):
@@ -121,7 +122,7 @@ def generate(n, seed, samples):
         sol = frame_curve(k, 1.0)
         out.append(problem_line(1.0, end_data(sol, k, 0.0), end_data(sol, k, 1.0), 0.0,
                                 samples, f"{kind} {i + 1}"))
-    # R5: the helix kappa = 2, tau = 0.7, L = 3 (NUMERICS.md), clamped to its own data
+    # R5: the helix kappa = 2, tau = 0.7, L = 3 (docs/mathematics.md §9), clamped to its own data
     kap, tau, length = 2.0, 0.7, 3.0
     w = math.hypot(kap, tau)
     rad, h = kap / w**2, tau / w**2
@@ -143,7 +144,7 @@ def generate(n, seed, samples):
 
 
 # ------------------------------------------------------------------------------------------
-# solve_bvp on the natural-frame equilibrium (SPEC.md sections 2-3):
+# solve_bvp on the natural-frame equilibrium (docs/mathematics.md §3-4):
 # state y (19): r (0-2), T (3-5), M1 (6-8), M2 (9-11), k (12-13), k' (14-15), M (16-18);
 # unknown parameters F (3).
 #   r' = T, T' = k1 M1 + k2 M2, M1' = -k1 T, M2' = -k2 T, k' = k', beta k1'' = -M.M2,
