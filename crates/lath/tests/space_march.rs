@@ -180,7 +180,7 @@ fn r5_helix() {
     let f = w * (mu + beta * tau * (kappa * kappa - tau * tau));
     assert!(
         (f - 5.206289658672479f64).abs() < 1e-14,
-        "R5 force {f}"
+        "R5 axial force {f} (docs/mathematics.md §9)"
     );
     let mut p = SpaceMarchProblem {
         length: l,
