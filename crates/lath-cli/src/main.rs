@@ -347,11 +347,9 @@ fn export_sampling(
     chord_tolerance: Option<f64>,
     accuracy: Option<f64>,
 ) -> Sampling {
-    Sampling {
-        samples,
-        chord_tolerance,
-        accuracy: accuracy.unwrap_or(lath_io::FIT_ACCURACY),
-    }
+    Sampling::uniform(samples)
+        .with_chord_tolerance(chord_tolerance)
+        .with_accuracy(accuracy.unwrap_or(lath_io::FIT_ACCURACY))
 }
 
 /// A rendering error for `file`: a chord tolerance that needs too many vertices is bad input.
@@ -896,10 +894,7 @@ fn plot(args: &PlotArgs) -> anyhow::Result<ExitCode> {
             let input = lath_io::parse_any(&text, input_format).map_err(|e| read_error(file, e))?;
             (compute(file, input)?, false)
         };
-    let options = PlotOptions {
-        comb: args.comb,
-        ..PlotOptions::default()
-    };
+    let options = PlotOptions::default().with_comb(args.comb);
     let figure = match &output {
         AnyOutput::Plane(o) => curve_figure(o, options),
         AnyOutput::Space(o) => space_figure(o, options),

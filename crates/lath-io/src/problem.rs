@@ -173,10 +173,7 @@ pub struct SolveInput {
 impl SolveInput {
     /// The solver parameters: the file's tolerance, the solver's defaults otherwise.
     pub fn params(&self) -> lath::plane::bvp::Params {
-        lath::plane::bvp::Params {
-            tolerance: self.tolerance,
-            ..lath::plane::bvp::Params::default()
-        }
+        lath::plane::bvp::Params::default().with_tolerance(self.tolerance)
     }
 }
 
@@ -194,12 +191,7 @@ pub struct MarchInput {
 impl MarchInput {
     /// The integrator parameters: the file's tolerance, the integrator's defaults otherwise.
     pub fn params(&self) -> lath::plane::march::Params {
-        // The update keeps this compiling when the integrator gains parameters.
-        #[allow(clippy::needless_update)]
-        lath::plane::march::Params {
-            tolerance: self.tolerance,
-            ..lath::plane::march::Params::default()
-        }
+        lath::plane::march::Params::default().with_tolerance(self.tolerance)
     }
 }
 
@@ -217,12 +209,7 @@ pub struct SpaceMarchInput {
 impl SpaceMarchInput {
     /// The integrator parameters: the file's tolerance, the integrator's defaults otherwise.
     pub fn params(&self) -> lath::plane::march::Params {
-        // The update keeps this compiling when the integrator gains parameters.
-        #[allow(clippy::needless_update)]
-        lath::plane::march::Params {
-            tolerance: self.tolerance,
-            ..lath::plane::march::Params::default()
-        }
+        lath::plane::march::Params::default().with_tolerance(self.tolerance)
     }
 }
 
@@ -261,20 +248,15 @@ pub struct SpaceSolveInput {
 impl SpaceSolveInput {
     /// The spectral solver's parameters: the file's tolerance, the solver's defaults otherwise.
     pub fn spectral_params(&self) -> lath::space::bvp::Params {
-        lath::space::bvp::Params {
-            tolerance: self.tolerance,
-            ..lath::space::bvp::Params::default()
-        }
+        lath::space::bvp::Params::default().with_tolerance(self.tolerance)
     }
 
     /// The finite element parameters: the file's degree and elements, the solver's defaults
     /// otherwise (Newton tolerance `1e-12` on the row-scaled residual).
     pub fn params(&self) -> lath::space::fem::Params {
-        lath::space::fem::Params {
-            degree: self.degree,
-            elements: self.elements,
-            ..lath::space::fem::Params::default()
-        }
+        lath::space::fem::Params::default()
+            .with_degree(self.degree)
+            .with_elements(self.elements)
     }
 }
 

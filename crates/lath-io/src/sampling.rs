@@ -17,13 +17,27 @@ use crate::Error;
 pub const MAX_ADAPTIVE_VERTICES: usize = 100_000;
 
 /// How to sample a curve for output.
+///
+/// [`Sampling::default`] is [`DEFAULT_SAMPLES`](crate::DEFAULT_SAMPLES) uniform samples; the
+/// `with_*` setters change one field (the struct is `#[non_exhaustive]`).
+///
+/// ```
+/// use lath_io::Sampling;
+///
+/// let s = Sampling::uniform(11).with_chord_tolerance(Some(1e-6));
+/// assert_eq!(s, Sampling::adaptive(11, 1e-6));
+/// let at = Sampling::uniform(5).positions(2.0, |s| [s, 0.0, 0.0]).unwrap();
+/// assert_eq!(at, [0.0, 0.5, 1.0, 1.5, 2.0]);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Sampling {
     /// The number of samples uniform in arc length (the problem file's `samples`; fewer than 2
-    /// are taken as 2).
+    /// are taken as 2; default [`DEFAULT_SAMPLES`](crate::DEFAULT_SAMPLES)).
     pub samples: usize,
     /// With a tolerance relative to the length: refine the uniform samples until every chord
-    /// is within `tol * L` of the curve's midpoint on it (see the [module docs](self)).
+    /// is within `tol * L` of the curve's midpoint on it (see the [module docs](self));
+    /// default `None`.
     pub chord_tolerance: Option<f64>,
     /// For SVG, which is fitted rather than sampled: the accuracy of the cubic Bezier fit,
     /// relative to the length (see [`SvgOptions::accuracy`](crate::SvgOptions::accuracy));
@@ -31,7 +45,34 @@ pub struct Sampling {
     pub accuracy: f64,
 }
 
+impl Default for Sampling {
+    fn default() -> Self {
+        Sampling::uniform(crate::DEFAULT_SAMPLES)
+    }
+}
+
 impl Sampling {
+    /// Sets [`samples`](Self::samples) (default [`DEFAULT_SAMPLES`](crate::DEFAULT_SAMPLES)).
+    #[must_use]
+    pub fn with_samples(mut self, samples: usize) -> Self {
+        self.samples = samples;
+        self
+    }
+
+    /// Sets [`chord_tolerance`](Self::chord_tolerance) (default `None`).
+    #[must_use]
+    pub fn with_chord_tolerance(mut self, chord_tolerance: Option<f64>) -> Self {
+        self.chord_tolerance = chord_tolerance;
+        self
+    }
+
+    /// Sets [`accuracy`](Self::accuracy) (default [`FIT_ACCURACY`]).
+    #[must_use]
+    pub fn with_accuracy(mut self, accuracy: f64) -> Self {
+        self.accuracy = accuracy;
+        self
+    }
+
     /// `samples` uniform samples.
     pub fn uniform(samples: usize) -> Self {
         Sampling {

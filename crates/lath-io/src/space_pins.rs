@@ -41,10 +41,7 @@ pub struct SpacePinsInput {
 impl SpacePinsInput {
     /// The solver parameters: the file's tolerance, the solver's defaults otherwise.
     pub fn params(&self) -> Params {
-        Params {
-            tolerance: self.tolerance,
-            ..Params::default()
-        }
+        Params::default().with_tolerance(self.tolerance)
     }
 }
 

@@ -13,16 +13,25 @@ use crate::Error;
 /// ([`SvgOptions::accuracy`]).
 pub const FIT_ACCURACY: f64 = 1e-4;
 
-/// What to draw besides the curve.
+/// What to draw besides the curve: [`SvgOptions::default`] and the `with_*` setters (the
+/// struct is `#[non_exhaustive]`).
+///
+/// ```
+/// let options = lath_io::SvgOptions::default().with_comb(true).with_comb_teeth(31);
+/// assert_eq!((options.comb, options.comb_teeth), (true, 31));
+/// assert_eq!(options.accuracy, lath_io::FIT_ACCURACY);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct SvgOptions {
     /// Draw a curvature comb: at each of `comb_teeth` points uniform in arc length, a tooth
     /// along the normal of length proportional to the curvature, on the convex side of the
-    /// curve (away from the centre of curvature), the tips joined by the comb's outline.
+    /// curve (away from the centre of curvature), the tips joined by the comb's outline
+    /// (default `false`).
     pub comb: bool,
-    /// Number of teeth of the comb (at least 2).
+    /// Number of teeth of the comb (at least 2; default 101).
     pub comb_teeth: usize,
-    /// Width in pixels of the larger side of the drawing.
+    /// Width in pixels of the larger side of the drawing (default 800).
     pub size_px: f64,
     /// Accuracy of the Bezier fit relative to the length `L`: the fitted path stays within
     /// `accuracy * L` of the curve (kurbo's `fit_to_bezpath`); default [`FIT_ACCURACY`].
@@ -37,6 +46,36 @@ impl Default for SvgOptions {
             size_px: 800.0,
             accuracy: FIT_ACCURACY,
         }
+    }
+}
+
+impl SvgOptions {
+    /// Sets [`comb`](Self::comb) (default `false`).
+    #[must_use]
+    pub fn with_comb(mut self, comb: bool) -> Self {
+        self.comb = comb;
+        self
+    }
+
+    /// Sets [`comb_teeth`](Self::comb_teeth) (default `101`).
+    #[must_use]
+    pub fn with_comb_teeth(mut self, comb_teeth: usize) -> Self {
+        self.comb_teeth = comb_teeth;
+        self
+    }
+
+    /// Sets [`size_px`](Self::size_px) (default 800).
+    #[must_use]
+    pub fn with_size_px(mut self, size_px: f64) -> Self {
+        self.size_px = size_px;
+        self
+    }
+
+    /// Sets [`accuracy`](Self::accuracy) (default [`FIT_ACCURACY`]).
+    #[must_use]
+    pub fn with_accuracy(mut self, accuracy: f64) -> Self {
+        self.accuracy = accuracy;
+        self
     }
 }
 

@@ -780,11 +780,7 @@ fn svg_is_xml_and_its_path_follows_the_curve() {
 #[test]
 fn svg_comb() {
     let curve = Clothoid::r1();
-    let options = SvgOptions {
-        comb: true,
-        comb_teeth: 31,
-        ..SvgOptions::default()
-    };
+    let options = SvgOptions::default().with_comb(true).with_comb_teeth(31);
     let text = to_svg(&curve, &options).unwrap();
     let doc = roxmltree::Document::parse(&text).unwrap();
     let outline = kurbo::BezPath::from_svg(svg_path(&doc, "comb").unwrap()).unwrap();
@@ -1269,10 +1265,7 @@ fn space_svg_is_the_plan_view() {
     use lath::space::SpaceCurve;
     let sol = march_space(R6_TOML);
     for comb in [false, true] {
-        let options = SvgOptions {
-            comb,
-            ..SvgOptions::default()
-        };
+        let options = SvgOptions::default().with_comb(comb);
         let text = to_svg_space(&sol.curve, &options).unwrap();
         let doc = roxmltree::Document::parse(&text).expect("well-formed XML");
         assert_eq!(svg_path(&doc, "comb").is_some(), comb);
@@ -1833,10 +1826,7 @@ fn svg_beziers_meet_the_stated_accuracy_in_the_plane() {
     );
     // The default is 1e-4 of the length.
     let default = to_svg(&curve, &SvgOptions::default()).unwrap();
-    let options = SvgOptions {
-        accuracy: 1e-4,
-        ..SvgOptions::default()
-    };
+    let options = SvgOptions::default().with_accuracy(1e-4);
     assert_eq!(default, to_svg(&curve, &options).unwrap());
 }
 
@@ -1870,10 +1860,7 @@ fn svg_accuracy_out_of_range_is_an_input_error() {
     let curve = Clothoid::r1();
     let sol = march_space(R6_TOML);
     for bad in [0.0, -1e-4, 1.0, f64::NAN, f64::INFINITY, 1e-12] {
-        let options = SvgOptions {
-            accuracy: bad,
-            ..SvgOptions::default()
-        };
+        let options = SvgOptions::default().with_accuracy(bad);
         assert_key(&to_svg(&curve, &options).unwrap_err(), "accuracy");
         assert_key(&to_svg_space(&sol.curve, &options).unwrap_err(), "accuracy");
         assert_key(&fit_curve_to(&curve, bad).unwrap_err(), "accuracy");

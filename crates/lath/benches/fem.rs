@@ -87,12 +87,10 @@ fn distance(pts: &[DVec3], reference: &[DVec3], l: f64, about_x: bool) -> f64 {
 }
 
 fn params(degree: usize, elements: usize, error_estimate: bool) -> Params {
-    Params {
-        degree,
-        elements,
-        error_estimate,
-        ..Params::default()
-    }
+    Params::default()
+        .with_degree(degree)
+        .with_elements(elements)
+        .with_error_estimate(error_estimate)
 }
 
 fn bench_fem(c: &mut Criterion) {

@@ -44,7 +44,11 @@ fn clamp_to(c: &impl SpaceCurve, torque: f64) -> SpaceProblem {
 }
 
 fn marched(mp: SpaceMarchProblem) -> SpaceProblem {
-    let m = space::march(&mp, &lath::plane::march::Params { tolerance: 1e-14 }).expect("march");
+    let m = space::march(
+        &mp,
+        &lath::plane::march::Params::default().with_tolerance(1e-14),
+    )
+    .expect("march");
     clamp_to(&m.curve, m.torque)
 }
 

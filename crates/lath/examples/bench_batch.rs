@@ -131,10 +131,7 @@ fn main() {
             continue;
         }
         let (p, tol) = problem(line).unwrap_or_else(|e| panic!("{file}:{}: {e}", i + 1));
-        let params = lath::plane::bvp::Params {
-            tolerance: tol,
-            ..Default::default()
-        };
+        let params = lath::plane::bvp::Params::default().with_tolerance(tol);
         problems.push((i + 1, p, params));
     }
     let repeat = repeat.max(1);

@@ -1,7 +1,7 @@
 //! In-process timing of the factorisation and solve (`Lu::refactor` + `Lu::solve`) of the span
 //! systems the spline solvers produce, the present `Lu` (which replays the elimination it
 //! recorded) side by side with the previous one (`OldLu` below, threshold pivoting every step
-//! each time): `cargo run --release -p lath --example bench_lu [rounds] [case]` (`case`: a
+//! each time): `cargo run --release -p lath --features bench-internals --example bench_lu [rounds] [case]` (`case`: a
 //! part of the case names to run only those). The matrices are the Jacobians of the Newton
 //! steps of a solve (captured with `linear::capture`): libspiro's 15-point glyph closed
 //! (smooth, and with corners at pins 0, 1, 7, 8; DES and order 2), open with free and with

@@ -137,12 +137,10 @@ struct Outcome {
 fn run(m: Method, p: &SpaceProblem, estimate: bool, samples: usize) -> Result<Outcome, String> {
     match m {
         Method::Fem { degree, elements } => {
-            let params = fem::Params {
-                degree,
-                elements,
-                error_estimate: estimate,
-                ..fem::Params::default()
-            };
+            let params = fem::Params::default()
+                .with_degree(degree)
+                .with_elements(elements)
+                .with_error_estimate(estimate);
             let s = fem::solve(p, &params).map_err(|e| e.to_string())?;
             Ok(Outcome {
                 iterations: s.report.iterations,
@@ -160,10 +158,7 @@ fn run(m: Method, p: &SpaceProblem, estimate: bool, samples: usize) -> Result<Ou
             })
         }
         Method::Spectral { tolerance } => {
-            let params = lath::space::bvp::Params {
-                tolerance,
-                ..Default::default()
-            };
+            let params = lath::space::bvp::Params::default().with_tolerance(tolerance);
             let s = lath::space::bvp::solve(p, &params).map_err(|e| e.to_string())?;
             Ok(Outcome {
                 iterations: s.report.iterations,

@@ -1,7 +1,7 @@
 //! In-process timing of one spline span's linearisation (`span::linearise`: the collocation
 //! block, its dense solve with the `d + 4` right-hand sides, the condensation) and evaluation
 //! (`span::eval`), the kernels specialised on `N` against the generic ones, interleaved in one
-//! run: `cargo run --release -p lath --example bench_span [rounds]`. Prints the median ns a
+//! run: `cargo run --release -p lath --features bench-internals --example bench_span [rounds]`. Prints the median ns a
 //! call over the rounds of each and the ratio generic / specialised, and checks that both give
 //! the same condensed linearisation.
 

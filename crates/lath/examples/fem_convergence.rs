@@ -90,11 +90,7 @@ fn main() {
         );
         let mut prev: Option<(f64, [f64; 3])> = None;
         for e in [4, 8, 16, 32, 64, 128] {
-            let params = Params {
-                degree,
-                elements: e,
-                ..Params::default()
-            };
+            let params = Params::default().with_degree(degree).with_elements(e);
             let t0 = std::time::Instant::now();
             let sol = match fem::solve(&problem, &params) {
                 Ok(s) => s,

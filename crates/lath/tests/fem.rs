@@ -24,11 +24,9 @@ fn r3() -> (PlaneProblem, SpaceProblem) {
 }
 
 fn fem(problem: &SpaceProblem, degree: usize, elements: usize) -> FemSolution {
-    let params = Params {
-        degree,
-        elements,
-        ..Params::default()
-    };
+    let params = Params::default()
+        .with_degree(degree)
+        .with_elements(elements);
     fem::solve(problem, &params).expect("fem solve")
 }
 
@@ -153,18 +151,9 @@ fn a_rigid_rotation_rotates_the_solution() {
 fn bad_input_is_refused() {
     let (_, space) = r1();
     for params in [
-        Params {
-            elements: 0,
-            ..Params::default()
-        },
-        Params {
-            degree: 2,
-            ..Params::default()
-        },
-        Params {
-            degree: 6,
-            ..Params::default()
-        },
+        Params::default().with_elements(0),
+        Params::default().with_degree(2),
+        Params::default().with_degree(6),
     ] {
         assert!(matches!(
             fem::solve(&space, &params),
@@ -189,10 +178,7 @@ fn bad_input_is_refused() {
         fem::solve(&bad, &Params::default()),
         Err(Error::Input { .. })
     ));
-    let few = Params {
-        max_iterations: 1,
-        ..Params::default()
-    };
+    let few = Params::default().with_max_iterations(1);
     assert!(matches!(
         fem::solve(&space, &few),
         Err(Error::Numerical { .. })
@@ -202,10 +188,7 @@ fn bad_input_is_refused() {
 /// Continuation in the torque from the plane curve (`mu = 0`).
 fn fig7_solve(a: f64, mu: f64, energy: Energy, params: &Params) -> FemSolution {
     // the error estimate (a second solve) only for the last step
-    let quiet = Params {
-        error_estimate: false,
-        ..*params
-    };
+    let quiet = params.with_error_estimate(false);
     let mut sol = fem::solve(&fig7(a, 0.0, energy), &quiet).expect("plane start");
     let steps = 8;
     for i in 1..=steps {
@@ -219,11 +202,7 @@ fn fig7_solve(a: f64, mu: f64, energy: Energy, params: &Params) -> FemSolution {
 
 #[test]
 fn fig7_torque_curve() {
-    let params = Params {
-        degree: 5,
-        elements: 24,
-        ..Params::default()
-    };
+    let params = Params::default().with_degree(5).with_elements(24);
     let (a, mu) = (0.6, 30.0);
     let sol = fig7_solve(a, mu, Energy::DES, &params);
     let c = &sol.curve;
@@ -332,11 +311,7 @@ fn r6_torque_load_sign() {
         },
         torque: mu,
     };
-    let params = Params {
-        degree: 5,
-        elements: 16,
-        ..Params::default()
-    };
+    let params = Params::default().with_degree(5).with_elements(16);
     let guess = |u: f64| path[((u * n as f64).round() as usize).min(n)];
     let err = |mu: f64| {
         let sol = fem::solve_with_guess(&problem(mu), &params, &guess).expect("solve");
@@ -374,11 +349,7 @@ fn r6_torque_load_sign() {
 /// the torque from 0 and says so; the curve meets its end conditions.
 #[test]
 fn solve_continues_in_the_torque_where_newton_fails() {
-    let params = Params {
-        degree: 5,
-        elements: 24,
-        ..Params::default()
-    };
+    let params = Params::default().with_degree(5).with_elements(24);
     let p = fig7(0.6, 100.0, Energy::DES);
     let sol = fem::solve(&p, &params).expect("continuation in the torque");
     assert!(
@@ -463,11 +434,7 @@ fn error_estimate_brackets_the_true_error() {
     for (name, problem, exact, degree, es) in cases {
         for e in es {
             let l = problem.length;
-            let params = Params {
-                degree,
-                elements: e,
-                ..Params::default()
-            };
+            let params = Params::default().with_degree(degree).with_elements(e);
             // Newton does not reach the helix (a full turn) from the default guess; start from
             // the helix itself (the estimate's second solve starts from the solution anyway)
             let sol = fem::solve_with_guess(problem, &params, &|u| exact(u * l)).expect("solve");

@@ -372,13 +372,13 @@ fn tolerance_sweep() {
         },
     ];
     for p in cases {
-        let reference = march(&p, &Params { tolerance: 1e-13 })
+        let reference = march(&p, &Params::default().with_tolerance(1e-13))
             .unwrap()
             .curve
             .eval(p.length);
         let mut previous = f64::INFINITY;
         for tol in [1e-6, 1e-8, 1e-10] {
-            let sol = march(&p, &Params { tolerance: tol }).unwrap();
+            let sol = march(&p, &Params::default().with_tolerance(tol)).unwrap();
             let end = sol.curve.eval(p.length);
             let err = (end.point[0] - reference.point[0]).hypot(end.point[1] - reference.point[1])
                 / p.length;
@@ -442,7 +442,7 @@ fn bad_input() {
     let p = problem(Energy::DES, &[0.5, 3.0], [0.0, 0.0], 0.0);
     for tolerance in [0.0, -1e-8, f64::NAN] {
         assert!(matches!(
-            march(&p, &Params { tolerance }),
+            march(&p, &Params::default().with_tolerance(tolerance)),
             Err(Error::Input { .. })
         ));
     }

@@ -18,10 +18,7 @@ type Sol = Solution<ChebCurve>;
 // helpers
 
 fn params(tolerance: f64) -> Params {
-    Params {
-        tolerance,
-        ..Params::default()
-    }
+    Params::default().with_tolerance(tolerance)
 }
 
 fn run_with(p: &PlaneProblem, prm: &Params) -> Sol {
@@ -392,7 +389,7 @@ fn march_from(p: &PlaneProblem, sol: &Sol, tol: f64) -> Result<Solution<MarchCur
         force: sol.force,
         moment: st.moment,
     };
-    march::march(&mp, &march::Params { tolerance: tol })
+    march::march(&mp, &march::Params::default().with_tolerance(tol))
 }
 
 /// R1: the Euler spiral `lambda = 0.1 + 0.5 s + 1.5 s^2`, `L = 1`, from the origin.
@@ -1577,7 +1574,7 @@ fn paper_mix_transition_that_exists() {
         force: [-1127.1922402454, -325.1599736555],
         moment: -192.1878651783,
     };
-    let m = march::march(&mp, &march::Params { tolerance: 1e-13 }).unwrap();
+    let m = march::march(&mp, &march::Params::default().with_tolerance(1e-13)).unwrap();
     let e = m.curve.eval(1.0);
     assert!(dist(e.point, end) < 1e-8, "{:?}", e.point);
     assert!((e.curvature[0] - k1).abs() < 1e-7 && e.curvature[1].abs() < 1e-6);

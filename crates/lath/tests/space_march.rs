@@ -36,7 +36,7 @@ impl Rng {
 }
 
 fn params(tol: f64) -> Params {
-    Params { tolerance: tol }
+    Params::default().with_tolerance(tol)
 }
 
 fn run(p: &SpaceMarchProblem, tol: f64) -> SpaceSolution<SpaceMarchCurve> {

@@ -33,31 +33,9 @@ fn r1_in_3d() {
     assert!((sol.energy - 4.5).abs() < 1e-9);
 }
 
-#[test]
-fn jacobian() {
-    let (_, space) = r1();
-    for e in [
-        Energy::ELASTICA,
-        Energy::DES,
-        Energy::DesAlt,
-        Energy::Order(2),
-    ] {
-        let mut p = space;
-        p.energy = e;
-        p.torque = 0.7;
-        if e == Energy::ELASTICA {
-            p.start.curvature = None;
-            p.end.curvature = None;
-        }
-        let w = ssolve::jacobian_check(&p, 10, 3).unwrap();
-        println!("{e:?}: {w:e}");
-        assert!(w < 1e-6, "{e:?}: {w}");
-    }
-}
-
 /// The march from complete start data (a known equilibrium), for end data.
 fn marched(mp: &space::SpaceMarchProblem) -> lath::space::SpaceSolution<space::SpaceMarchCurve> {
-    let params = lath::plane::march::Params { tolerance: 1e-14 };
+    let params = lath::plane::march::Params::default().with_tolerance(1e-14);
     space::march(mp, &params).expect("march")
 }
 
@@ -541,11 +519,9 @@ fn r6_reversed() {
 }
 
 fn fem(p: &SpaceProblem, elements: usize) -> lath::space::fem::FemSolution {
-    let params = lath::space::fem::Params {
-        degree: 5,
-        elements,
-        ..Default::default()
-    };
+    let params = lath::space::fem::Params::default()
+        .with_degree(5)
+        .with_elements(elements);
     lath::space::fem::solve(p, &params).expect("fem")
 }
 
@@ -640,11 +616,9 @@ fn agrees_with_the_finite_elements() {
     for (p, tol) in [(r1().1, 1e-9), (r6, 1e-5), (random_clamped(), 1e-7)] {
         let sol = solve(&p);
         // the finite elements from their default guess, else from this curve
-        let params = lath::space::fem::Params {
-            degree: 5,
-            elements: 32,
-            ..Default::default()
-        };
+        let params = lath::space::fem::Params::default()
+            .with_degree(5)
+            .with_elements(32);
         let l = p.length;
         let f = lath::space::fem::solve(&p, &params)
             .or_else(|_| {
@@ -708,18 +682,12 @@ fn bad_input_is_refused() {
         ..p
     };
     assert!(input(&free), "orientation undetermined");
-    let tol = Params {
-        tolerance: 0.0,
-        ..Params::default()
-    };
+    let tol = Params::default().with_tolerance(0.0);
     assert!(matches!(
         space::bvp::solve(&p, &tol),
         Err(lath::Error::Input { .. })
     ));
-    let few = Params {
-        max_iterations: 0,
-        ..Params::default()
-    };
+    let few = Params::default().with_max_iterations(0);
     assert!(matches!(
         space::bvp::solve(&random_clamped(), &few),
         Err(lath::Error::Numerical { .. })
@@ -800,11 +768,9 @@ fn applied_loads_at_a_free_end() {
     );
     assert!(e.curvature_rate_vector().length() < 1e-9);
     check_invariants(&sol);
-    let params = lath::space::fem::Params {
-        degree: 5,
-        elements: 16,
-        ..Default::default()
-    };
+    let params = lath::space::fem::Params::default()
+        .with_degree(5)
+        .with_elements(16);
     let f =
         lath::space::fem::solve_with_guess(&p, &params, &|u| sol.curve.eval(u).point).expect("fem");
     let err = distance(&f.curve, &sol.curve, &|v| v);

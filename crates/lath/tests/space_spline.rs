@@ -450,14 +450,7 @@ fn the_circle_start_and_the_plane_continuation_agree() {
         .collect();
     let p = open(&pins);
     let a = run(&p);
-    let b = solve(
-        &p,
-        &Params {
-            circle_start: false,
-            ..Params::default()
-        },
-    )
-    .unwrap();
+    let b = solve(&p, &Params::default().with_circle_start(false)).unwrap();
     assert!(
         a.report.notes[0].contains("circles"),
         "{:?}",

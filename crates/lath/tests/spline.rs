@@ -294,12 +294,10 @@ fn the_error_estimate_bounds_the_distance_to_a_finer_solution() {
         let s = run(&p);
         let fine = solve(
             &p,
-            &Params {
-                tolerance: 1e-13,
-                min_nodes: 40,
-                max_nodes: 90,
-                ..Params::default()
-            },
+            &Params::default()
+                .with_tolerance(1e-13)
+                .with_min_nodes(40)
+                .with_max_nodes(90),
         )
         .unwrap();
         // the estimate is relative to the mean chord

@@ -381,7 +381,7 @@ fn euler_spiral(
         force: [0.0, 0.0],
         moment: 0.0,
     };
-    lath::plane::march::march(&problem, &MarchParams { tolerance: 1e-12 })
+    lath::plane::march::march(&problem, &MarchParams::default().with_tolerance(1e-12))
 }
 
 /// The truss with `n` diamonds bent towards the spiral with end curvatures `k` (by `model`),

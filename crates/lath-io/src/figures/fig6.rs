@@ -142,10 +142,7 @@ fn problem(p: &Params, theta: f64) -> PlaneProblem {
 
 /// Solves for the red curve: the secant method on `theta` for `kappa'(P1) = 0`.
 pub fn red(p: &Params) -> Result<Red, Error> {
-    let params = SolveParams {
-        tolerance: 1e-12,
-        ..SolveParams::default()
-    };
+    let params = SolveParams::default().with_tolerance(1e-12);
     let l = p.length;
     let solve = |theta: f64| -> Result<(f64, Solution<ChebCurve>), Error> {
         let sol = lath::plane::bvp::solve(&problem(p, theta), &params)?;

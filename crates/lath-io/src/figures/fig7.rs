@@ -68,11 +68,9 @@ pub fn problem(p: &Params, energy: Energy) -> SpaceProblem {
 
 /// Solves the problem of Figs. 7 and 8 for `energy`.
 pub fn solve(p: &Params, energy: Energy) -> Result<FemSolution, Error> {
-    let params = FemParams {
-        degree: p.degree,
-        elements: p.elements,
-        ..FemParams::default()
-    };
+    let params = FemParams::default()
+        .with_degree(p.degree)
+        .with_elements(p.elements);
     lath::space::fem::solve(&problem(p, energy), &params)
 }
 

@@ -77,9 +77,7 @@ pub(crate) fn march_des(
         force,
         moment,
     };
-    let params = MarchParams {
-        tolerance: MARCH_TOLERANCE,
-    };
+    let params = MarchParams::default().with_tolerance(MARCH_TOLERANCE);
     Ok(lath::plane::march::march(&problem, &params)?.curve)
 }
 

@@ -5,17 +5,26 @@ use super::figure::{Color, Figure, Line, Markers, Panel, Segments};
 use super::PlotError;
 use crate::output::{Output, SpaceOutput};
 
-/// What `lath plot` draws besides the curve, and how large.
+/// What `lath plot` draws besides the curve, and how large: [`PlotOptions::default`] and the
+/// `with_*` setters (the struct is `#[non_exhaustive]`).
+///
+/// ```
+/// let options = lath_io::plot::PlotOptions::default().with_comb(true);
+/// assert!(options.comb);
+/// assert_eq!(options.panel_size, (480, 360));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct PlotOptions {
     /// Draw a curvature comb on the curve views: teeth along the normal, on the convex side
     /// (away from the centre of curvature; in 3D along `-K`), of length `scale * kappa` with
-    /// the largest tooth 15% of the curve's extent, the tips joined by the comb's outline.
+    /// the largest tooth 15% of the curve's extent, the tips joined by the comb's outline
+    /// (default `false`).
     pub comb: bool,
     /// Most teeth of the comb (at least 2): every sample if there are no more, else samples
-    /// evenly spread over them.
+    /// evenly spread over them (default 101).
     pub comb_teeth: usize,
-    /// Size of each panel in pixels.
+    /// Size of each panel in pixels (default `(480, 360)`).
     pub panel_size: (u32, u32),
 }
 
@@ -26,6 +35,29 @@ impl Default for PlotOptions {
             comb_teeth: 101,
             panel_size: (480, 360),
         }
+    }
+}
+
+impl PlotOptions {
+    /// Sets [`comb`](Self::comb) (default `false`).
+    #[must_use]
+    pub fn with_comb(mut self, comb: bool) -> Self {
+        self.comb = comb;
+        self
+    }
+
+    /// Sets [`comb_teeth`](Self::comb_teeth) (default `101`).
+    #[must_use]
+    pub fn with_comb_teeth(mut self, comb_teeth: usize) -> Self {
+        self.comb_teeth = comb_teeth;
+        self
+    }
+
+    /// Sets [`panel_size`](Self::panel_size) (default `(480, 360)`).
+    #[must_use]
+    pub fn with_panel_size(mut self, panel_size: (u32, u32)) -> Self {
+        self.panel_size = panel_size;
+        self
     }
 }
 

@@ -24,10 +24,7 @@ fn helix() -> SpaceOutput {
 }
 
 fn comb() -> PlotOptions {
-    PlotOptions {
-        comb: true,
-        ..PlotOptions::default()
-    }
+    PlotOptions::default().with_comb(true)
 }
 
 /// The text of every `<text>` element.

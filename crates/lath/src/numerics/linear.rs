@@ -446,6 +446,7 @@ impl Lu {
     /// How many factorisations were replayed, replayed up to a failed pivot and finished in
     /// full, and factored from the start: `[replayed, resumed, full]` (for the tests and
     /// benches).
+    #[cfg(any(test, feature = "bench-internals"))]
     #[doc(hidden)]
     pub fn counts(&self) -> [usize; 3] {
         [self.replays, self.resumed, self.fulls]
@@ -980,6 +981,7 @@ thread_local! {
 /// Runs `f` and returns, with its value, copies of the matrices [`solve`] was given on this
 /// thread meanwhile (a hook for the benches and tests of the factorisation on the systems the
 /// spline solvers produce).
+#[cfg(any(test, feature = "bench-internals"))]
 #[doc(hidden)]
 pub fn capture<T>(f: impl FnOnce() -> T) -> (T, Vec<Matrix>) {
     let outer = CAPTURE.with(|c| c.borrow_mut().replace(Vec::new()));

@@ -4,7 +4,12 @@
 pub mod cheb;
 pub(crate) mod dense;
 pub(crate) mod grid;
+/// The sparse LU of the spline solvers, public only with the `bench-internals` feature (for the
+/// examples that time it; not part of the stable API).
+#[cfg(feature = "bench-internals")]
 #[doc(hidden)]
 pub mod linear;
+#[cfg(not(feature = "bench-internals"))]
+pub(crate) mod linear;
 pub(crate) mod norms;
 pub(crate) mod rk;

@@ -59,7 +59,19 @@ const DIM: usize = 2 * MAX_ORDER + 4;
 type State = [f64; DIM];
 
 /// Parameters of [`march`].
+///
+/// Built from [`Params::default`] with the `with_*` setters (the struct is
+/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+/// its default.
+///
+/// ```
+/// use lath::plane::march::Params;
+///
+/// let params = Params::default().with_tolerance(1e-12);
+/// assert_eq!(params.tolerance, 1e-12);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Params {
     /// Target accuracy of the state relative to the length (default `1e-10`): positions relative
     /// to `L`, angle derivatives `L^k lambda^(k)` in a mixed absolute/relative sense
@@ -70,6 +82,15 @@ pub struct Params {
 impl Default for Params {
     fn default() -> Self {
         Params { tolerance: 1e-10 }
+    }
+}
+
+impl Params {
+    /// Sets [`tolerance`](Self::tolerance) (default `1e-10`).
+    #[must_use]
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
     }
 }
 

@@ -44,7 +44,21 @@ use system::{scale_conditions, System};
 use variation::strain_energy;
 
 /// Parameters of [`solve`].
+///
+/// Built from [`Params::default`] with the `with_*` setters (the struct is
+/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+/// its default.
+///
+/// ```
+/// use lath::plane::bvp::Params;
+///
+/// let params = Params::default().with_tolerance(1e-12).with_max_nodes(200);
+/// assert_eq!(params.tolerance, 1e-12);
+/// assert_eq!(params.max_nodes, 200);
+/// assert_eq!(params.min_nodes, 24); // the default
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Params {
     /// Target position accuracy relative to the length (default `1e-10`).
     pub tolerance: f64,
@@ -64,6 +78,36 @@ impl Default for Params {
             max_nodes: 400,
             max_iterations: 40,
         }
+    }
+}
+
+impl Params {
+    /// Sets [`tolerance`](Self::tolerance) (default `1e-10`).
+    #[must_use]
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
+    }
+
+    /// Sets [`min_nodes`](Self::min_nodes) (default `24`).
+    #[must_use]
+    pub fn with_min_nodes(mut self, min_nodes: usize) -> Self {
+        self.min_nodes = min_nodes;
+        self
+    }
+
+    /// Sets [`max_nodes`](Self::max_nodes) (default `400`).
+    #[must_use]
+    pub fn with_max_nodes(mut self, max_nodes: usize) -> Self {
+        self.max_nodes = max_nodes;
+        self
+    }
+
+    /// Sets [`max_iterations`](Self::max_iterations) (default `40`).
+    #[must_use]
+    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
+        self.max_iterations = max_iterations;
+        self
     }
 }
 

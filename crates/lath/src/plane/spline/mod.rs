@@ -67,6 +67,7 @@ mod system;
 
 pub use curve::SplineCurve;
 pub use problem::SplineProblem;
+#[cfg(feature = "bench-internals")]
 #[doc(hidden)]
 pub use span::SpanBench;
 
@@ -79,7 +80,21 @@ use span::{Dims, Eval, SpanParams, SpanWork, MAX_AUG};
 use system::{interior, open_end, Cond, System};
 
 /// Parameters of [`solve`].
+///
+/// Built from [`Params::default`] with the `with_*` setters (the struct is
+/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+/// its default.
+///
+/// ```
+/// use lath::plane::spline::Params;
+///
+/// let params = Params::default().with_tolerance(1e-12).with_max_stretch(6.0);
+/// assert_eq!(params.tolerance, 1e-12);
+/// assert_eq!(params.max_stretch, 6.0);
+/// assert_eq!(params.max_nodes, 64); // the default
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Params {
     /// Target accuracy of positions relative to the mean chord (default `1e-10`): the error
     /// estimate must be within it, and the residual of the conditions within `1e-3` of it.
@@ -104,6 +119,43 @@ impl Default for Params {
             max_iterations: 60,
             max_stretch: 4.0,
         }
+    }
+}
+
+impl Params {
+    /// Sets [`tolerance`](Self::tolerance) (default `1e-10`).
+    #[must_use]
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
+    }
+
+    /// Sets [`min_nodes`](Self::min_nodes) (default `6`).
+    #[must_use]
+    pub fn with_min_nodes(mut self, min_nodes: usize) -> Self {
+        self.min_nodes = min_nodes;
+        self
+    }
+
+    /// Sets [`max_nodes`](Self::max_nodes) (default `64`).
+    #[must_use]
+    pub fn with_max_nodes(mut self, max_nodes: usize) -> Self {
+        self.max_nodes = max_nodes;
+        self
+    }
+
+    /// Sets [`max_iterations`](Self::max_iterations) (default `60`).
+    #[must_use]
+    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
+        self.max_iterations = max_iterations;
+        self
+    }
+
+    /// Sets [`max_stretch`](Self::max_stretch) (default `4`).
+    #[must_use]
+    pub fn with_max_stretch(mut self, max_stretch: f64) -> Self {
+        self.max_stretch = max_stretch;
+        self
     }
 }
 

@@ -176,6 +176,7 @@ pub(crate) fn eval(
 }
 
 /// [`eval`] without the kernels specialised on `N` (the reference for tests and benches).
+#[cfg(any(test, feature = "bench-internals"))]
 pub(crate) fn eval_generic(
     dims: Dims,
     grid: &Grid,
@@ -718,6 +719,7 @@ pub(crate) fn step_w(np: usize, work: &SpanWork, dp: &[f64], dw: &mut [f64]) {
 /// A bench hook (not API): one span of order `order` on `nodes` points with parameters like
 /// those of the tests, its collocation values settled (the span as an initial value problem),
 /// to time `span::linearise` and `span::eval` against their generic kernels.
+#[cfg(feature = "bench-internals")]
 #[doc(hidden)]
 #[derive(Debug)]
 pub struct SpanBench {
@@ -730,6 +732,7 @@ pub struct SpanBench {
     out: Box<[f64; MAX_AUG]>,
 }
 
+#[cfg(feature = "bench-internals")]
 impl SpanBench {
     /// The span of order `order <= MAX_ORDER` on `nodes >= 2` points.
     pub fn new(order: usize, nodes: usize) -> SpanBench {

@@ -105,7 +105,21 @@ use start::{regrid, search, Counter};
 use system::System;
 
 /// Parameters of [`solve`].
+///
+/// Built from [`Params::default`] with the `with_*` setters (the struct is
+/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+/// its default.
+///
+/// ```
+/// use lath::space::bvp::Params;
+///
+/// let params = Params::default().with_tolerance(1e-12).with_search_nodes(24);
+/// assert_eq!(params.tolerance, 1e-12);
+/// assert_eq!(params.search_nodes, 24);
+/// assert_eq!(params.max_nodes, 200); // the default
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Params {
     /// Target position accuracy relative to the length (default `1e-10`).
     pub tolerance: f64,
@@ -132,6 +146,43 @@ impl Default for Params {
             max_iterations: 40,
             search_nodes: 10,
         }
+    }
+}
+
+impl Params {
+    /// Sets [`tolerance`](Self::tolerance) (default `1e-10`).
+    #[must_use]
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
+    }
+
+    /// Sets [`min_nodes`](Self::min_nodes) (default `24`).
+    #[must_use]
+    pub fn with_min_nodes(mut self, min_nodes: usize) -> Self {
+        self.min_nodes = min_nodes;
+        self
+    }
+
+    /// Sets [`max_nodes`](Self::max_nodes) (default `200`).
+    #[must_use]
+    pub fn with_max_nodes(mut self, max_nodes: usize) -> Self {
+        self.max_nodes = max_nodes;
+        self
+    }
+
+    /// Sets [`max_iterations`](Self::max_iterations) (default `40`).
+    #[must_use]
+    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
+        self.max_iterations = max_iterations;
+        self
+    }
+
+    /// Sets [`search_nodes`](Self::search_nodes) (default `10`).
+    #[must_use]
+    pub fn with_search_nodes(mut self, search_nodes: usize) -> Self {
+        self.search_nodes = search_nodes;
+        self
     }
 }
 
@@ -327,9 +378,9 @@ fn gauge_note(g: DVec3) -> String {
 }
 
 /// The largest relative difference between the analytic Jacobian and central differences at a
-/// pseudo-random state of `problem`'s discrete system on `nodes` nodes (a test helper).
-#[doc(hidden)]
-pub fn jacobian_check(problem: &SpaceProblem, nodes: usize, seed: u64) -> Result<f64, Error> {
+/// pseudo-random state of `problem`'s discrete system on `nodes` nodes.
+#[cfg(test)]
+fn jacobian_check(problem: &SpaceProblem, nodes: usize, seed: u64) -> Result<f64, Error> {
     let resolved = conditions::resolve(problem)?;
     let order = problem.energy.order();
     let m = 2 * order + 1;
@@ -368,4 +419,51 @@ pub fn jacobian_check(problem: &SpaceProblem, nodes: usize, seed: u64) -> Result
         }
     }
     Ok(worst)
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::space::{DVec3, SpaceEnd, SpaceProblem};
+    use crate::Energy;
+
+    /// The end of the R1 Euler spiral clamped in position, tangent and curvature.
+    fn end(point: [f64; 2], angle: f64, kappa: f64) -> SpaceEnd {
+        let (s, c) = angle.sin_cos();
+        SpaceEnd {
+            point: Some(DVec3::new(point[0], point[1], 0.0)),
+            tangent: Some(DVec3::new(c, s, 0.0)),
+            curvature: Some(DVec3::new(-s, c, 0.0) * kappa),
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn jacobian() {
+        // R1, the Euler spiral `lambda = 0.1 + 0.5 s + 1.5 s^2`, in 3D
+        let space = SpaceProblem {
+            length: 1.0,
+            stiffness: 1.0,
+            energy: Energy::DES,
+            start: end([0.0, 0.0], 0.1, 0.5),
+            end: end([0.5639404407930605, 0.6183675279793057], 2.1, 3.5),
+            torque: 0.0,
+        };
+        for e in [
+            Energy::ELASTICA,
+            Energy::DES,
+            Energy::DesAlt,
+            Energy::Order(2),
+        ] {
+            let mut p = space;
+            p.energy = e;
+            p.torque = 0.7;
+            if e == Energy::ELASTICA {
+                p.start.curvature = None;
+                p.end.curvature = None;
+            }
+            let w = super::jacobian_check(&p, 10, 3).unwrap();
+            println!("{e:?}: {w:e}");
+            assert!(w < 1e-6, "{e:?}: {w}");
+        }
+    }
 }

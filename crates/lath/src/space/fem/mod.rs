@@ -90,20 +90,34 @@ use faer::Mat;
 use system::{newton, System};
 
 /// Parameters of [`solve`].
+///
+/// Built from [`Params::default`] with the `with_*` setters (the struct is
+/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+/// its default.
+///
+/// ```
+/// use lath::space::fem::Params;
+///
+/// let params = Params::default().with_degree(5).with_elements(16).with_error_estimate(false);
+/// assert_eq!((params.degree, params.elements), (5, 16));
+/// assert!(!params.error_estimate);
+/// assert_eq!(params.tolerance, 1e-12); // the default
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Params {
-    /// B-spline degree, 3 (the paper's cubic element), 4 or 5.
+    /// B-spline degree, 3 (the paper's cubic element), 4 or 5 (default 3).
     pub degree: usize,
-    /// Number of spans (elements), at least 1.
+    /// Number of spans (elements), at least 1 (default 32).
     pub elements: usize,
     /// Newton tolerance on the row-scaled residual (each KKT row divided by its largest
-    /// Jacobian entry).
+    /// Jacobian entry; default `1e-12`).
     pub tolerance: f64,
-    /// Most Newton iterations.
+    /// Most Newton iterations (default 50).
     pub max_iterations: usize,
     /// Whether to compute the a-posteriori position error estimate
     /// ([`Report::error_estimate`], see the module docs): one more solve on half the spans,
-    /// started from the solution. When false the estimate is NaN.
+    /// started from the solution. When false the estimate is NaN (default `true`).
     pub error_estimate: bool,
 }
 
@@ -116,6 +130,43 @@ impl Default for Params {
             max_iterations: 50,
             error_estimate: true,
         }
+    }
+}
+
+impl Params {
+    /// Sets [`degree`](Self::degree) (default `3`).
+    #[must_use]
+    pub fn with_degree(mut self, degree: usize) -> Self {
+        self.degree = degree;
+        self
+    }
+
+    /// Sets [`elements`](Self::elements) (default `32`).
+    #[must_use]
+    pub fn with_elements(mut self, elements: usize) -> Self {
+        self.elements = elements;
+        self
+    }
+
+    /// Sets [`tolerance`](Self::tolerance) (default `1e-12`).
+    #[must_use]
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
+    }
+
+    /// Sets [`max_iterations`](Self::max_iterations) (default `50`).
+    #[must_use]
+    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
+        self.max_iterations = max_iterations;
+        self
+    }
+
+    /// Sets [`error_estimate`](Self::error_estimate) (default `true`).
+    #[must_use]
+    pub fn with_error_estimate(mut self, error_estimate: bool) -> Self {
+        self.error_estimate = error_estimate;
+        self
     }
 }
 

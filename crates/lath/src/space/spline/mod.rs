@@ -74,7 +74,21 @@ use span::{march, Dims, SpanParams, KS};
 use system::{Iterate, System};
 
 /// Parameters of [`solve`].
+///
+/// Built from [`Params::default`] with the `with_*` setters (the struct is
+/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+/// its default.
+///
+/// ```
+/// use lath::space::spline::Params;
+///
+/// let params = Params::default().with_tolerance(1e-12).with_circle_start(false);
+/// assert_eq!(params.tolerance, 1e-12);
+/// assert!(!params.circle_start);
+/// assert_eq!(params.max_steps, 256); // the default
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct Params {
     /// Target accuracy of positions relative to the mean chord (default `1e-10`).
     pub tolerance: f64,
@@ -104,6 +118,57 @@ impl Default for Params {
             min_continuation_step: 1.0 / 256.0,
             circle_start: true,
         }
+    }
+}
+
+impl Params {
+    /// Sets [`tolerance`](Self::tolerance) (default `1e-10`).
+    #[must_use]
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
+    }
+
+    /// Sets [`min_steps`](Self::min_steps) (default `4`).
+    #[must_use]
+    pub fn with_min_steps(mut self, min_steps: usize) -> Self {
+        self.min_steps = min_steps;
+        self
+    }
+
+    /// Sets [`max_steps`](Self::max_steps) (default `256`).
+    #[must_use]
+    pub fn with_max_steps(mut self, max_steps: usize) -> Self {
+        self.max_steps = max_steps;
+        self
+    }
+
+    /// Sets [`max_iterations`](Self::max_iterations) (default `60`).
+    #[must_use]
+    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
+        self.max_iterations = max_iterations;
+        self
+    }
+
+    /// Sets [`max_stretch`](Self::max_stretch) (default `4`).
+    #[must_use]
+    pub fn with_max_stretch(mut self, max_stretch: f64) -> Self {
+        self.max_stretch = max_stretch;
+        self
+    }
+
+    /// Sets [`min_continuation_step`](Self::min_continuation_step) (default `1/256`).
+    #[must_use]
+    pub fn with_min_continuation_step(mut self, min_continuation_step: f64) -> Self {
+        self.min_continuation_step = min_continuation_step;
+        self
+    }
+
+    /// Sets [`circle_start`](Self::circle_start) (default `true`).
+    #[must_use]
+    pub fn with_circle_start(mut self, circle_start: bool) -> Self {
+        self.circle_start = circle_start;
+        self
     }
 }
 
