@@ -20,11 +20,12 @@
 //!   ([`to_dxf`]).
 //! - [`svg`]: the curve (a 3D curve's plan view) drawn as fitted cubic Beziers, optionally
 //!   with a curvature comb.
-//! - [`plot`]: figures (panels of curves and profiles, with axes and legends) as SVG or
-//!   PNG, and the figures of `lath plot` ([`plot::curve_figure`], [`plot::space_figure`]).
-//! - [`figures`]: the paper's Figs. 1 and 3-8 recomputed with the library's solvers, each a
-//!   data struct with its caption and a [`plot::Figure`] (`lath figures`; [`figures::build`],
-//!   [`figures::all`]).
+//! - [`plot`] (feature `plot`, on by default): figures (panels of curves and profiles, with
+//!   axes and legends) as SVG or PNG, and the figures of `lath plot`
+//!   ([`plot::curve_figure`], [`plot::space_figure`]).
+//! - [`figures`] (feature `plot`): the paper's Figs. 1 and 3-8 recomputed with the library's
+//!   solvers, each a data struct with its caption and a [`plot::Figure`] (`lath figures`;
+//!   [`figures::build`], [`figures::all`]).
 //! - [`mod@write`]: choosing a format ([`OutputFormat`], [`render`]) and atomic file writes
 //!   ([`write_atomic`], in parts: [`AtomicFile`]).
 //!
@@ -56,11 +57,13 @@
 
 pub mod cad;
 mod error;
+#[cfg(feature = "plot")]
 pub mod figures;
 pub mod output;
 pub mod pins;
 mod pins_json;
 pub mod pins_output;
+#[cfg(feature = "plot")]
 pub mod plot;
 pub mod problem;
 pub mod result_file;

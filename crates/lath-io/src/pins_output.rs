@@ -418,6 +418,7 @@ mod tests {
         }
     }
 
+    #[cfg(feature = "plot")]
     #[test]
     fn plot_marks_the_pins() {
         use crate::plot::{curve_figure, Color, PlotOptions};
