@@ -318,24 +318,30 @@ def load():
         return float("nan")
 
 
-def run_batch(lath, path, repeat, threads):
+def run_batch(lath, path, repeat, threads, baseline=None):
+    """`lath batch path` repeat times: (walls, cpus, stdout); with `baseline` (another lath
+    binary) that one runs before each run of `lath`, alternately under the same load, and its
+    (walls, cpus, stdout) come fourth (else None)."""
     env = dict(os.environ)
     if threads is not None:
         env["RAYON_NUM_THREADS"] = str(threads)
-    walls, cpus = [], []
-    out = None
+    runs = {lath: ([], [], None)}
+    if baseline:
+        runs[baseline] = ([], [], None)
     for _ in range(repeat):
-        c = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t = time.perf_counter()
-        r = subprocess.run([lath, "batch", path], env=env, stdout=subprocess.PIPE,
-                           stderr=subprocess.PIPE, text=True)
-        walls.append(time.perf_counter() - t)
-        c2 = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpus.append(c2.ru_utime - c.ru_utime + c2.ru_stime - c.ru_stime)
-        if r.returncode not in (0, 1):
-            sys.exit(f"lath batch exited with {r.returncode}: {r.stderr}")
-        out = r.stdout
-    return walls, cpus, out
+        for binary in ([baseline] if baseline else []) + [lath]:
+            walls, cpus, _ = runs[binary]
+            c = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t = time.perf_counter()
+            r = subprocess.run([binary, "batch", path], env=env, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+            walls.append(time.perf_counter() - t)
+            c2 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpus.append(c2.ru_utime - c.ru_utime + c2.ru_stime - c.ru_stime)
+            if r.returncode not in (0, 1):
+                sys.exit(f"{binary} batch exited with {r.returncode}: {r.stderr}")
+            runs[binary] = (walls, cpus, r.stdout)
+    return (*runs[lath], runs[baseline] if baseline else None)
 
 
 # ------------------------------------------------------------------------------------------
@@ -358,6 +364,8 @@ def main():
     ap.add_argument("--batch-repeat", type=int, default=5)
     ap.add_argument("--inproc-repeat", type=int, default=5)
     ap.add_argument("--workers", type=int, default=2, help="pool for the untimed parts")
+    ap.add_argument("--baseline", default=None,
+                    help="another lath binary, its `lath batch` run alternately with --lath's")
     a = ap.parse_args()
 
     os.makedirs(a.out, exist_ok=True)
@@ -374,8 +382,8 @@ def main():
 
     loads = {"start": load()}
     # --- lath, whole process
-    walls, cpus, out = run_batch(a.lath, path, a.batch_repeat, None)
-    walls1, cpus1, out1 = run_batch(a.lath, path, a.batch_repeat, 1)
+    walls, cpus, out, base = run_batch(a.lath, path, a.batch_repeat, None, a.baseline)
+    walls1, cpus1, out1, base1 = run_batch(a.lath, path, a.batch_repeat, 1, a.baseline)
     with open(os.path.join(a.out, "lath_batch.jsonl"), "w") as f:
         f.write(out)
     lath = [json.loads(line) for line in out.splitlines()]
@@ -384,6 +392,9 @@ def main():
     loads["after lath batch"] = load()
     print(f"lath batch: {[f'{w:.3f}' for w in walls]} s (default threads), "
           f"{[f'{w:.3f}' for w in walls1]} s (1 thread)", flush=True)
+    if base:
+        print(f"BASELINE {a.baseline} batch: {[f'{w:.3f}' for w in base[0]]} s (default "
+              f"threads), {[f'{w:.3f}' for w in base1[0]]} s (1 thread)", flush=True)
 
     # --- lath, in-process
     times_path = os.path.join(a.out, "lath_inproc_times.txt")
@@ -560,6 +571,23 @@ def main():
       f"{', '.join(f'{x:.4f}' for x in walls)}; RAYON_NUM_THREADS=1: "
       f"{', '.join(f'{x:.4f}' for x in walls1)}")
     w("")
+    baseline = None
+    if base:
+        bper, bper1 = statistics.median(base[0]) / n, statistics.median(base1[0]) / n
+        baseline = {"path": a.baseline, "batch_walls_s": base[0], "batch_walls_1thread_s": base1[0],
+                    "batch_cpu_s": base[1], "batch_cpu_1thread_s": base1[1],
+                    "per_problem_s": bper, "per_problem_1thread_s": bper1,
+                    "ratio": bper / batch_per, "ratio_1thread": bper1 / batch1_per,
+                    "same_output": base[2] == out}
+        w(f"BASELINE `{a.baseline}`, `lath batch` run alternately with this build's (the runs "
+          f"above, the same load): median per problem {fmt_t(bper)} default threads, "
+          f"{fmt_t(bper1)} 1 thread, against this build's {fmt_t(batch_per)} and "
+          f"{fmt_t(batch1_per)}: BASELINE / this build {bper / batch_per:.3f} and "
+          f"{bper1 / batch1_per:.3f}; wall clock (s) "
+          f"{', '.join(f'{x:.4f}' for x in base[0])}; 1 thread "
+          f"{', '.join(f'{x:.4f}' for x in base1[0])}; output "
+          f"{'the same' if base[2] == out else 'different'} bytes")
+        w("")
     w("CPU time (user + system; less sensitive to competing load than wall clock), per "
       f"problem: `lath batch` default threads {fmt_t(batch_cpu)} (all threads), 1 thread "
       f"{fmt_t(batch1_cpu)}; " + "; ".join(
@@ -589,7 +617,8 @@ def main():
                    "scipy_median_s": {str(t): v for t, v in sp_med.items()},
                    "scipy_mean_s": {str(t): v for t, v in sp_mean.items()},
                    "scipy_status": {str(t): v for t, v in sp_status.items()},
-                   "accuracy": rows, "load_average": loads, "lath_failures": failures}, f, indent=1, default=float)
+                   "accuracy": rows, "load_average": loads, "lath_failures": failures,
+                   "baseline": baseline}, f, indent=1, default=float)
 
 
 if __name__ == "__main__":

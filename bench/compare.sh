@@ -18,7 +18,11 @@
 # --quick: 100 arc and 50 buckled problems, fewer repeats (a smoke test, a few minutes); with
 # --space, 6 random problems plus R5 and R6.
 # Environment: PYTHON (default python3) creates the venv; N (default 1000) problems in the
-# arc family, NB (default 300) in the buckled family.
+# arc family, NB (default 300) in the buckled family; BASELINE (optional: the path of another
+# `lath` binary, e.g. one built from an older commit with `--target-dir`): its `lath batch`
+# runs alternately with this build's on the same problem files (before each run of this one),
+# so that both medians and their ratio come from one run under the same load (in report.md and
+# summary.json, with whether the two outputs are the same bytes).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -85,14 +89,21 @@ mkdir -p "$out"
         find crates/lath/src crates/lath-io/src crates/lath-cli/src Cargo.lock -type f \
         -print0 | sort -z | xargs -0 sha256sum | sha256sum | cut -c1-16)"
     echo "lath --version: $("$lath" --version)"
+    if [[ -n "${BASELINE:-}" ]]; then
+        echo "BASELINE: $BASELINE ($("$BASELINE" --version))"
+    fi
 } | tee "$out/machine.txt"
+baseline=()
+if [[ -n "${BASELINE:-}" ]]; then
+    baseline=(--baseline "$BASELINE")
+fi
 
 # --- run
 if (( space )); then
     echo
     echo "=== space (-n $n3) ==="
     "$venv/bin/python" "$here/compare3d.py" --lath "$lath" --example "$example_space" \
-        --out "$out/space" -n "$n3" "${extra[@]+"${extra[@]}"}"
+        --out "$out/space" -n "$n3" "${baseline[@]+"${baseline[@]}"}" "${extra[@]+"${extra[@]}"}"
     exit 0
 fi
 for family in arc buckled; do
@@ -105,5 +116,6 @@ for family in arc buckled; do
     fi
     echo "=== family $family (${args[*]}) ==="
     "$venv/bin/python" "$here/compare.py" --lath "$lath" --example "$example" \
-        --out "$out/$family" "${args[@]}" "${extra[@]+"${extra[@]}"}"
+        --out "$out/$family" "${args[@]}" "${baseline[@]+"${baseline[@]}"}" \
+        "${extra[@]+"${extra[@]}"}"
 done

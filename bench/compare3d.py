@@ -365,6 +365,8 @@ def main():
     ap.add_argument("--scipy-max-nodes", type=int, default=20000)
     ap.add_argument("--batch-repeat", type=int, default=3)
     ap.add_argument("--inproc-repeat", type=int, default=5)
+    ap.add_argument("--baseline", default=None,
+                    help="another lath binary, its `lath batch` run alternately with --lath's")
     a = ap.parse_args()
 
     os.makedirs(a.out, exist_ok=True)
@@ -433,26 +435,37 @@ def main():
             for p in problems:
                 q = dict(p, solver=solver) if solver else p
                 f.write(json.dumps(q, separators=(",", ":")) + "\n")
-        walls, cpus = [], []
-        bout = None
+        # (with --baseline, that binary's run before each of --lath's, under the same load)
+        runs = {b: ([], [], None) for b in ([a.baseline] if a.baseline else []) + [a.lath]}
         for _ in range(a.batch_repeat):
-            c = resource.getrusage(resource.RUSAGE_CHILDREN)
-            t = time.perf_counter()
-            br = subprocess.run([a.lath, "batch", bpath], stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE, text=True)
-            walls.append(time.perf_counter() - t)
-            c2 = resource.getrusage(resource.RUSAGE_CHILDREN)
-            cpus.append(c2.ru_utime - c.ru_utime + c2.ru_stime - c.ru_stime)
-            if br.returncode not in (0, 1):
-                sys.exit(f"lath batch exited with {br.returncode}: {br.stderr}")
-            bout = br.stdout
+            for binary, (walls, cpus, _) in list(runs.items()):
+                c = resource.getrusage(resource.RUSAGE_CHILDREN)
+                t = time.perf_counter()
+                br = subprocess.run([binary, "batch", bpath], stdout=subprocess.PIPE,
+                                    stderr=subprocess.PIPE, text=True)
+                walls.append(time.perf_counter() - t)
+                c2 = resource.getrusage(resource.RUSAGE_CHILDREN)
+                cpus.append(c2.ru_utime - c.ru_utime + c2.ru_stime - c.ru_stime)
+                if br.returncode not in (0, 1):
+                    sys.exit(f"{binary} batch exited with {br.returncode}: {br.stderr}")
+                runs[binary] = (walls, cpus, br.stdout)
+        walls, cpus, bout = runs[a.lath]
         blines = [json.loads(x) for x in bout.splitlines()]
         ok = sum("error" not in o for o in blines)
         loads[f"after lath batch {cfg}"] = load()
         print(f"lath batch ({cfg}): {[f'{w:.3f}' for w in walls]} s, solved {ok}", flush=True)
-        batches.append({"cfg": cfg, "label": label, "walls": walls, "cpus": cpus, "ok": ok,
-                        "per": statistics.median(walls) / len(problems),
-                        "cpu_per": statistics.median(cpus) / len(problems)})
+        batch = {"cfg": cfg, "label": label, "walls": walls, "cpus": cpus, "ok": ok,
+                 "per": statistics.median(walls) / len(problems),
+                 "cpu_per": statistics.median(cpus) / len(problems)}
+        if a.baseline:
+            bwalls, bcpus, bbout = runs[a.baseline]
+            bper = statistics.median(bwalls) / len(problems)
+            batch["baseline"] = {"path": a.baseline, "walls": bwalls, "cpus": bcpus,
+                                 "per": bper, "ratio": bper / batch["per"],
+                                 "same_output": bbout == bout}
+            print(f"BASELINE {a.baseline} batch ({cfg}): {[f'{w:.3f}' for w in bwalls]} s",
+                  flush=True)
+        batches.append(batch)
 
     # --- solve_bvp
     sp = {}
@@ -605,6 +618,14 @@ def main():
           ", ".join(f"{x:.3f}" for x in b["walls"]) + "; CPU (s): " +
           ", ".join(f"{x:.3f}" for x in b["cpus"]))
         w("")
+        if "baseline" in b:
+            x = b["baseline"]
+            w(f"BASELINE `{x['path']}`, `lath batch` {b['cfg']} run alternately with this "
+              f"build's (the runs above, the same load): median per problem {fmt_t(x['per'])} "
+              f"against this build's {fmt_t(b['per'])}: BASELINE / this build "
+              f"{x['ratio']:.3f}; wall clock (s) " + ", ".join(f"{v:.3f}" for v in x["walls"]) +
+              f"; output {'the same' if x['same_output'] else 'different'} bytes")
+            w("")
     w("")
     w("1-minute load average: " + ", ".join(f"{k} {v:.2f}" for k, v in loads.items()))
     w("")
