@@ -466,8 +466,14 @@ struct Export {
 type LineResult = Result<(Vec<u8>, Option<String>), String>;
 
 /// One line of a batch: the compact JSON result (without its newline) and, with an export, the
-/// curve rendered in its format; or the error message.
-fn batch_line(line: &str, export: Option<&Export>, buf: Vec<u8>) -> LineResult {
+/// curve rendered in its format; or the error message. A plane spline is solved in the buffers
+/// of `ws` (the thread's, lent from line to line; the result does not depend on them).
+fn batch_line(
+    line: &str,
+    export: Option<&Export>,
+    buf: Vec<u8>,
+    ws: &mut lath::plane::spline::Workspace,
+) -> LineResult {
     let compute = || -> LineResult {
         let failed = |method: Method, e: lath::Error| match e {
             lath::Error::Input { key, reason } => format!("{key}: {reason}"),
@@ -500,7 +506,7 @@ fn batch_line(line: &str, export: Option<&Export>, buf: Vec<u8>) -> LineResult {
                     )
                 }
                 AnyPins::Plane(input) => {
-                    let sol = lath::plane::spline::solve(&input.problem, &input.params())
+                    let sol = lath::plane::spline::solve_with(&input.problem, &input.params(), ws)
                         .map_err(|e| failed(Method::Solve, e))?;
                     let output = lath_io::pins::output(&sol, None, input.samples);
                     let file = sampling(input.samples).map(|(x, sampling)| {
@@ -603,8 +609,11 @@ fn batch_line(line: &str, export: Option<&Export>, buf: Vec<u8>) -> LineResult {
         }
         Ok((json, file.map(rendered).transpose()?))
     };
-    catch_unwind(AssertUnwindSafe(compute))
-        .unwrap_or_else(|_| Err("internal error (this is a bug)".into()))
+    catch_unwind(AssertUnwindSafe(compute)).unwrap_or_else(|_| {
+        // (a panic may have left the buffers half written: fresh ones for the next line)
+        *ws = lath::plane::spline::Workspace::new();
+        Err("internal error (this is a bug)".into())
+    })
 }
 
 /// The extension of a format's files.
@@ -671,8 +680,8 @@ fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         let results: Vec<LineResult> = part
             .par_iter()
             .zip(std::mem::take(&mut spare))
-            .map(|((_, l), buf)| {
-                let r = batch_line(l, export.as_ref(), buf);
+            .map_init(lath::plane::spline::Workspace::new, |ws, ((_, l), buf)| {
+                let r = batch_line(l, export.as_ref(), buf, ws);
                 progress.inc(1);
                 r
             })

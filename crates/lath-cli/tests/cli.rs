@@ -2415,3 +2415,150 @@ fn batch_writes_every_format_to_its_out_dir() {
     assert!(!out.exists());
     assert!(!Path::new("x.svg").exists());
 }
+
+// ---------------------------------------------------------------------------------------------
+// Reproducible batches (needs lath::solve, lath::march and the splines).
+
+/// `lath` with `args` and `stdin`, its rayon pool of `threads` threads: the exit code and
+/// standard output.
+fn run_threads(threads: usize, args: &[&OsStr], stdin: &str) -> (i32, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lath"))
+        .args(args)
+        .env("RAYON_NUM_THREADS", threads.to_string())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the lath binary runs");
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(stderr, "", "lath {args:?}");
+    (
+        out.status.code().unwrap(),
+        String::from_utf8(out.stdout).unwrap(),
+    )
+}
+
+/// The JSON text `text` without the whitespace outside its strings (a pretty-printed output
+/// as the compact line of a batch).
+fn compact(text: &str) -> String {
+    let (mut out, mut quoted, mut escaped) = (String::new(), false, false);
+    for c in text.chars() {
+        if quoted {
+            out.push(c);
+            (quoted, escaped) = match (escaped, c) {
+                (true, _) => (true, false),
+                (false, '\\') => (true, true),
+                (false, '"') => (false, false),
+                _ => (true, false),
+            };
+        } else if c == '"' {
+            out.push(c);
+            quoted = true;
+        } else if !c.is_whitespace() {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Needs lath::solve, lath::march and the splines.
+#[test]
+fn batch_lines_are_the_bits_of_their_lone_solves_in_any_order_and_thread_count() {
+    let pins = |pins: &[[f64; 2]], extra: &str| {
+        let p: Vec<String> = pins
+            .iter()
+            .map(|q| format!("[{}, {}]", q[0], q[1]))
+            .collect();
+        format!("{{\"pins\": [{}]{extra}, \"samples\": 9}}", p.join(", "))
+    };
+    let few = [[0.0, 0.0], [1.0, 0.5], [2.2, 0.4], [3.0, -0.3], [3.5, 0.8]];
+    let r6 = "[1.0, 0.0, 0.3], [0.7071067811865476, 0.7071067811865476, 0.0], \
+              [0.0, 1.0, -0.3], [-0.7071067811865476, 0.7071067811865476, 0.0], \
+              [-1.0, 0.0, 0.3], [-0.7071067811865476, -0.7071067811865476, 0.0], \
+              [0.0, -1.0, -0.3], [0.7071067811865476, -0.7071067811865476, 0.0]";
+    // (each line, the command that solves it alone)
+    let lines: Vec<(String, &str)> = vec![
+        (
+            r#"{"length": 1.0, "samples": 7, "start": {"point": [0.0, 0.0], "angle": 0.1, "curvature": 0.5}, "end": {"point": [0.5639404407930605, 0.6183675279793057], "angle": 2.1, "curvature": 3.5}}"#.into(),
+            "solve",
+        ),
+        (
+            r#"{"length": 1.0, "samples": 7, "start": {"point": [0.0, 0.0], "angle": 0.1, "curvature": 0.5, "curvature_rate": 3.0}, "load": {"force": [0.0, 0.0], "moment": 0.0}}"#.into(),
+            "march",
+        ),
+        (
+            r#"{"length": 2.0, "energy": "elastica", "samples": 5, "start": {"angle": 0.0}, "load": {"force": [-1.0, 0.0], "moment": 0.5}}"#.into(),
+            "march",
+        ),
+        (pins(&GLYPH, ", \"closed\": true"), "solve"),
+        (pins(&GLYPH, ", \"closed\": true, \"corners\": [0, 1, 7, 8]"), "solve"),
+        (pins(&few, ""), "solve"),
+        (pins(&few, ", \"closed\": true, \"energy\": \"order-2\""), "solve"),
+        (pins(&few, ", \"tension\": 2.0"), "solve"),
+        (
+            format!("{{\"pins\": [{r6}], \"closed\": true, \"samples\": 9}}"),
+            "solve",
+        ),
+        (
+            r#"{"length": 3.0, "energy": "des", "samples": 9, "start": {"point": [0.4454342984409799, 0.0, 0.0], "tangent": [0.0, 0.9438583563660173, 0.33035042472810605], "curvature": [-1.9999999999999998, 0.0, 0.0]}, "end": {"point": [0.44422509169116564, 0.03279911796959531, 0.9910512741843182], "tangent": [-0.06950008494044882, 0.9412960932008748, 0.33035042472810605], "curvature": [-1.9945706616933336, -0.14726803968348293, 0.0]}}"#.into(),
+            "solve",
+        ),
+        (
+            r#"{"length": 3.0, "energy": "des", "samples": 9, "start": {"point": [0.4454342984409799, 0.0, 0.0], "tangent": [0.0, 2.0, 0.7], "frame": [-1.0, 0.0, 0.0], "curvature": [-2.0, 0.0, 0.0], "curvature_rate": [0.0, -0.46249059461934844, 1.3214016989124244]}, "load": {"force": [0.0, 0.0, 5.206289658672479], "moment": [0.0, 2.319059981591305, 1.849962378477394], "torque": 0.0}}"#.into(),
+            "march",
+        ),
+    ];
+    let batch = [OsStr::new("batch"), OsStr::new("-")];
+    // each line alone: as `lath solve` / `lath march` prints it (pretty), compacted, and as a
+    // batch of one line
+    let alone: Vec<String> = lines
+        .iter()
+        .map(|(line, command)| {
+            let (code, out) = run_threads(1, &[OsStr::new(command), OsStr::new("-")], line);
+            assert_eq!(code, 0, "{line}");
+            let (code, one) = run_threads(1, &batch, &format!("{line}\n"));
+            assert_eq!(code, 0, "{line}");
+            assert_eq!(
+                one,
+                format!("{}\n", compact(&out)),
+                "lath {command} and a batch of one"
+            );
+            one
+        })
+        .collect();
+    // the whole batch (each line twice) in order and shuffled, on one and on two threads
+    let n = lines.len();
+    let forwards: Vec<usize> = (0..2 * n).map(|k| k % n).collect();
+    let mut shuffled = forwards.clone();
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    for i in (1..shuffled.len()).rev() {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        shuffled.swap(i, (seed >> 33) as usize % (i + 1));
+    }
+    let reversed: Vec<usize> = forwards.iter().rev().copied().collect();
+    for order in [&forwards, &shuffled, &reversed] {
+        let text: String = order.iter().map(|&i| format!("{}\n", lines[i].0)).collect();
+        for threads in [1, 2] {
+            let (code, out) = run_threads(threads, &batch, &text);
+            assert_eq!(code, 0);
+            let got: Vec<&str> = out.split_inclusive('\n').collect();
+            assert_eq!(got.len(), order.len());
+            for (g, &i) in got.iter().zip(order) {
+                assert!(
+                    *g == alone[i],
+                    "line {i} ({} threads, order {order:?}): not the bytes of its lone solve",
+                    threads
+                );
+            }
+        }
+    }
+}

@@ -470,3 +470,67 @@ fn the_circle_start_and_the_plane_continuation_agree() {
         assert!((a.curve.eval(t).point - b.curve.eval(t).point).length() < 1e-9);
     }
 }
+
+/// The bits of a solution: samples of the curve (position, frame, natural curvature and its
+/// derivatives, moment), the pins' arc lengths, forces, energy, length and iterations.
+fn fingerprint(s: &SpaceSplineSolution) -> Vec<u64> {
+    let mut v: Vec<u64> = Vec::new();
+    let bits = |u: DVec3| u.to_array().map(f64::to_bits);
+    for st in s.curve.samples(41) {
+        v.push(st.s.to_bits());
+        for u in [st.point, st.tangent, st.frame[0], st.frame[1], st.moment] {
+            v.extend(bits(u));
+        }
+        v.extend(st.natural.iter().flat_map(|k| k.map(f64::to_bits)));
+    }
+    v.extend(s.pin_s.iter().map(|x| x.to_bits()));
+    v.extend(s.forces.iter().flat_map(|&f| bits(f)));
+    v.extend([s.hamiltonian, s.holonomy, s.energy, s.length].map(f64::to_bits));
+    v.push(s.report.iterations as u64);
+    v
+}
+
+#[test]
+fn results_do_not_depend_on_what_the_thread_solved_before() {
+    let helix_pins = helix(&[0.0, 0.9, 2.0, 2.8, 4.0]);
+    let ps = vec![
+        open(&helix_pins),
+        closed(&saddle(7)),
+        SpaceSplineProblem {
+            corners: vec![0, 4],
+            ..closed(&saddle(8))
+        },
+        SpaceSplineProblem {
+            tension: 2.0,
+            ..open(&helix_pins)
+        },
+    ];
+    let print = |p: &SpaceSplineProblem| fingerprint(&run(p));
+    // each problem alone, on a thread of its own
+    let alone: Vec<Vec<u64>> = ps
+        .iter()
+        .map(|p| std::thread::scope(|s| s.spawn(|| print(p)).join().unwrap()))
+        .collect();
+    let check = |got: &[Vec<u64>], order: &[usize], what: &str| {
+        for (f, &i) in got.iter().zip(order) {
+            assert!(
+                *f == alone[i],
+                "problem {i} {what}: not the bits of its lone solve"
+            );
+        }
+    };
+    let forwards: Vec<usize> = (0..ps.len()).collect();
+    let backwards: Vec<usize> = forwards.iter().rev().copied().collect();
+    for (order, what) in [(&forwards, "after the others"), (&backwards, "in reverse")] {
+        let got: Vec<Vec<u64>> = order.iter().map(|&i| print(&ps[i])).collect();
+        check(&got, order, what);
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let mixed = [2, 0, 3, 3, 1, 0, 2, 1];
+    use rayon::prelude::*;
+    let got: Vec<Vec<u64>> = pool.install(|| mixed.par_iter().map(|&i| print(&ps[i])).collect());
+    check(&got, &mixed, "in a pool of two threads");
+}

@@ -359,3 +359,110 @@ fn a_steep_zigzag_needs_tension_and_gets_it() {
         assert!(s.length > 50f64.sqrt() && s.length < 8.2, "{}", s.length);
     }
 }
+
+/// The bits of a solution: samples of the curve (position, angle, curvature and its
+/// derivatives, moment), the pins' arc lengths, forces, energy, length and iterations.
+fn fingerprint(s: &SplineSolution) -> Vec<u64> {
+    let mut v: Vec<u64> = Vec::new();
+    for st in s.curve.samples(41) {
+        v.extend([st.s, st.point[0], st.point[1], st.angle, st.moment].map(f64::to_bits));
+        v.extend(st.curvature.map(f64::to_bits));
+    }
+    v.extend(s.pin_s.iter().map(|x| x.to_bits()));
+    v.extend(s.forces.iter().flat_map(|f| f.map(f64::to_bits)));
+    v.extend([s.hamiltonian, s.energy, s.length].map(f64::to_bits));
+    v.push(s.report.iterations as u64);
+    v
+}
+
+/// Problems of different sizes and patterns (smooth, corners, open and closed, orders 0 to 4,
+/// tension, given length, prescribed angles): the glyph's two, a few pins' many.
+fn assorted() -> Vec<SplineProblem> {
+    let few = [[0.0, 0.0], [1.0, 0.5], [2.2, 0.4], [3.0, -0.3], [3.5, 0.8]];
+    let mut ps = vec![
+        SplineProblem {
+            pins: GLYPH.to_vec(),
+            closed: true,
+            ..SplineProblem::default()
+        },
+        SplineProblem {
+            pins: GLYPH.to_vec(),
+            closed: true,
+            corners: vec![0, 1, 7, 8],
+            ..SplineProblem::default()
+        },
+    ];
+    for n in 0..=4 {
+        for closed in [false, true] {
+            ps.push(SplineProblem {
+                pins: few.to_vec(),
+                closed,
+                corners: if closed { vec![2] } else { vec![] },
+                energy: Energy::Order(n),
+                ..SplineProblem::default()
+            });
+        }
+    }
+    ps.push(SplineProblem {
+        pins: few.to_vec(),
+        length: Some(4.6),
+        ..SplineProblem::default()
+    });
+    ps.push(SplineProblem {
+        pins: few.to_vec(),
+        tension: 2.0,
+        tangents: vec![(0, 0.3)],
+        ..SplineProblem::default()
+    });
+    ps
+}
+
+#[test]
+fn results_do_not_depend_on_what_the_thread_solved_before() {
+    let ps = assorted();
+    let print = |p: &SplineProblem| fingerprint(&run(p));
+    // each problem alone, on a thread of its own
+    let alone: Vec<Vec<u64>> = ps
+        .iter()
+        .map(|p| std::thread::scope(|s| s.spawn(|| print(p)).join().unwrap()))
+        .collect();
+    let check = |got: &[Vec<u64>], order: &[usize], what: &str| {
+        for (f, &i) in got.iter().zip(order) {
+            assert!(
+                *f == alone[i],
+                "problem {i} {what}: not the bits of its lone solve"
+            );
+        }
+    };
+    // one after the other on this thread, forwards, backwards, and twice each
+    let forwards: Vec<usize> = (0..ps.len()).collect();
+    let backwards: Vec<usize> = forwards.iter().rev().copied().collect();
+    let twice: Vec<usize> = forwards.iter().flat_map(|&i| [i, i]).collect();
+    for (order, what) in [
+        (&forwards, "after the others"),
+        (&backwards, "in reverse"),
+        (&twice, "solved twice"),
+    ] {
+        let got: Vec<Vec<u64>> = order.iter().map(|&i| print(&ps[i])).collect();
+        check(&got, order, what);
+    }
+    // in a pool of two threads, in two interleavings
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    let mut mixed: Vec<usize> = (0..3 * ps.len()).map(|k| k % ps.len()).collect();
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    for i in (1..mixed.len()).rev() {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        mixed.swap(i, (seed >> 33) as usize % (i + 1));
+    }
+    for order in [&mixed, &backwards] {
+        use rayon::prelude::*;
+        let got: Vec<Vec<u64>> =
+            pool.install(|| order.par_iter().map(|&i| print(&ps[i])).collect());
+        check(&got, order, "in a pool of two threads");
+    }
+}

@@ -443,6 +443,13 @@ impl Lu {
         self.factor(a, s)
     }
 
+    /// Forgets the recorded elimination: the next [`Lu::refactor`] factors in full (its
+    /// result then depends on its matrix only, not on the matrices factored before; the
+    /// buffers keep their memory).
+    pub fn forget(&mut self) {
+        self.prog.valid = false;
+    }
+
     /// How many factorisations were replayed, replayed up to a failed pivot and finished in
     /// full, and factored from the start: `[replayed, resumed, full]` (for the tests and
     /// benches).

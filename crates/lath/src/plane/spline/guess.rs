@@ -124,12 +124,20 @@ fn arc(chord: f64, als: f64, ale: f64) -> f64 {
     }
 }
 
-/// The matrix and factors of [`global_sides`], kept between solves (a batch of splines with
-/// the same pins' pattern replays the factorisation's program, [`crate::numerics::linear::Lu`]).
+/// The matrix and factors of [`global_sides`], kept for a solve's starts (a continuation's
+/// replay the first one's factorisation program, [`crate::numerics::linear::Lu`]) and their
+/// buffers for the next solve.
 #[derive(Default)]
 pub(crate) struct Fit {
     mat: crate::numerics::linear::Matrix,
     lu: crate::numerics::linear::Lu,
+}
+
+impl Fit {
+    /// Forgets the recorded pivots (at the start of a solve).
+    pub(crate) fn forget(&mut self) {
+        self.lu.forget();
+    }
 }
 
 /// Passes of [`global_sides`], each over the arc lengths of the last one's tangents (one:

@@ -232,10 +232,17 @@ impl Iterate {
     }
 }
 
-/// Buffers of [`Driver::newton`], kept for a whole solve and between the solves of a thread (a batch
-/// of splines allocates them once).
+/// The buffers of a spline solve ([`solve_with`]): the Jacobian, its factors, the span
+/// buffers, the start's fit. A caller that solves many splines passes one to each solve so
+/// that their memory is allocated once (a batch: one a thread); nothing numeric is carried
+/// from one solve to the next (each solve forgets the pivots its factorisations recorded
+/// before, [`linear::Lu`], and overwrites every buffer it reads), so a problem's result does
+/// not depend on what the workspace solved before: it is the same bits as [`solve`]'s, alone,
+/// anywhere in a batch, with any thread count. Within a solve the factorisations replay the
+/// pivots recorded on its first Newton step (the span system's pattern does not depend on
+/// the grid).
 #[derive(Default)]
-struct Workspace {
+pub struct Workspace {
     jac: linear::Matrix,
     lu: linear::Lu,
     spans: Vec<SpanWork>,
@@ -243,10 +250,30 @@ struct Workspace {
     dz: Vec<f64>,
     dw: Vec<f64>,
     trial: Option<Iterate>,
-    /// The iterate of the last solve, for its span buffers.
+    /// The iterate of the last solve, for its span buffers (their values are overwritten).
     spare: Option<Iterate>,
     /// The start's fit.
     fit: guess::Fit,
+}
+
+impl std::fmt::Debug for Workspace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Workspace").finish_non_exhaustive()
+    }
+}
+
+impl Workspace {
+    /// A workspace with no buffers yet (they grow on first use).
+    pub fn new() -> Workspace {
+        Workspace::default()
+    }
+
+    /// Forgets what the last solve left that could change the next one's numbers: the
+    /// recorded pivots of the factorisations.
+    fn forget(&mut self) {
+        self.lu.forget();
+        self.fit.forget();
+    }
 }
 
 /// How a [`Driver::newton`] run ends: the residual to reach and the iterations it must at least take.
@@ -260,20 +287,9 @@ struct Stop {
 /// latest residual (for the report).
 struct Driver<'a> {
     params: &'a Params,
-    ws: Workspace,
+    ws: &'a mut Workspace,
     iterations: usize,
     last: f64,
-}
-
-thread_local! {
-    static WORK: std::cell::RefCell<Workspace> = std::cell::RefCell::new(Workspace::default());
-}
-
-impl Drop for Driver<'_> {
-    fn drop(&mut self) {
-        let ws = std::mem::take(&mut self.ws);
-        WORK.with(|w| *w.borrow_mut() = ws);
-    }
 }
 
 impl Driver<'_> {
@@ -345,7 +361,7 @@ impl Driver<'_> {
     /// Damped Newton from `x` until `stop`; returns the final residual, or `None`.
     fn newton(&mut self, sys: &System, grid: &Grid, x: &mut Iterate, stop: Stop) -> Option<f64> {
         let params = self.params;
-        let (ws, it, last) = (&mut self.ws, &mut self.iterations, &mut self.last);
+        let (ws, it, last) = (&mut *self.ws, &mut self.iterations, &mut self.last);
         let (p, n, m) = (sys.dims.params(), grid.n, sys.spans());
         let l_of = |z: &[f64], j: usize| z[j * p + sys.dims.d + 2];
         ws.spans.resize_with(m, SpanWork::default);
@@ -542,8 +558,18 @@ fn regrid(from: &Grid, to: &Grid, w: &[f64]) -> Vec<f64> {
 ///
 /// Returns [`Error::Input`] for a bad problem and [`Error::Numerical`] (with a suggestion)
 /// when no such curve was found near the natural start; never a curve that misses the pins.
-#[allow(clippy::needless_range_loop)]
 pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution, Error> {
+    solve_with(problem, params, &mut Workspace::new())
+}
+
+/// [`solve`] in the buffers of `ws` (allocated by the first solve, reused by the next): the
+/// same result, whatever `ws` solved before ([`Workspace`]).
+#[allow(clippy::needless_range_loop)]
+pub fn solve_with(
+    problem: &SplineProblem,
+    params: &Params,
+    ws: &mut Workspace,
+) -> Result<SplineSolution, Error> {
     let kinds = problem.check()?;
     crate::problem::check_tolerance(params.tolerance)?;
     if params.min_nodes < 4 || params.min_nodes > params.max_nodes {
@@ -605,7 +631,10 @@ pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution,
     let straight = straight_for(h);
     let mut driver = Driver {
         params,
-        ws: WORK.with(|w| std::mem::take(&mut *w.borrow_mut())),
+        ws: {
+            ws.forget();
+            ws
+        },
         iterations: 0,
         last: f64::INFINITY,
     };
