@@ -1,6 +1,7 @@
 //! Per-line phase times of `lath batch` for plane spline problems, in-process: parse
-//! (`parse_any_pins`), solve (`lath::plane::spline::solve`), output (`pins::output`) and JSON
-//! (`Output::write_json_line` into a buffer of the last line, as `lath batch` does), in microseconds a line, and the mean JSON line length.
+//! (`lath_io::parse`), solve (`lath::solve`), output (`Output::new`) and JSON
+//! (`Output::write_json_line` into a buffer of the last line, as `lath batch` does), in
+//! microseconds a line, and the mean JSON line length.
 //!
 //!     cargo run --release -p lath-io --example phase_time FILE.jsonl
 //!
@@ -18,16 +19,14 @@ fn main() {
     let t0 = Instant::now();
     for l in &lines {
         let t = Instant::now();
-        let input = lath_io::parse_any_pins(l, lath_io::InputFormat::Json)
-            .unwrap()
-            .unwrap();
-        let lath_io::AnyPins::Plane(input) = input else {
-            panic!()
+        let input = lath_io::parse(l, lath_io::InputFormat::Json).unwrap();
+        let lath::Problem::Spline(_) = &input.problem else {
+            panic!("not a plane spline problem")
         };
         let t1 = Instant::now();
-        let sol = lath::plane::spline::solve(&input.problem, &input.params()).unwrap();
+        let sol = lath::solve(&input.problem, &input.params).unwrap();
         let t2 = Instant::now();
-        let out = lath_io::pins::output(&sol, None, input.samples);
+        let out = lath_io::Output::new(&sol, input.samples);
         assert!(out.is_finite());
         let t3 = Instant::now();
         buf.clear();

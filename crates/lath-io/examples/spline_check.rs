@@ -17,9 +17,9 @@
 use std::collections::HashMap;
 use std::process::ExitCode;
 
-use lath::plane::spline::SplineSolution;
-use lath::PlaneCurve;
-use lath_io::{parse_output, parse_pins, AnyOutput, InputFormat, PinsInput};
+use lath::plane::spline::SplineProblem;
+use lath::{PlaneCurve, Problem, Solution};
+use lath_io::{InputFormat, Output};
 
 fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
@@ -51,8 +51,8 @@ struct Worst {
 
 fn check_line(
     n: usize,
-    input: &PinsInput,
-    sol: &SplineSolution,
+    problem: &SplineProblem,
+    sol: &Solution,
     result: &str,
     tol: f64,
     worst: &mut Worst,
@@ -62,13 +62,14 @@ fn check_line(
     if let Some(e) = value.get("error") {
         return Err(format!("line {n}: the batch failed: {e}"));
     }
-    let AnyOutput::Plane(out) = parse_output(result).map_err(|e| format!("line {n}: {e}"))? else {
+    let Output::Plane(out) = Output::from_json(result).map_err(|e| format!("line {n}: {e}"))?
+    else {
         return Err(format!("line {n}: not a plane result"));
     };
     if !out.converged {
         return Err(format!("line {n}: not converged"));
     }
-    let pins = &input.problem.pins;
+    let pins = &problem.pins;
     let scale = size(pins);
     let pin_s = out.pin_s.as_deref().unwrap_or(&[]);
     if pin_s.len() != pins.len() {
@@ -87,26 +88,26 @@ fn check_line(
         worst.at_pins = worst.at_pins.max(dist(out.point[i], *pin) / scale);
     }
     // The same curve as solved here.
-    let length = sol.length;
-    for (a, b) in pin_s.iter().zip(&sol.pin_s) {
+    let curve = sol.curve.as_plane().ok_or("the solve here is not plane")?;
+    let sol_pin_s = sol.pin_s.as_deref().ok_or("the solve here has no pin_s")?;
+    let length = curve.length();
+    for (a, b) in pin_s.iter().zip(sol_pin_s) {
         worst.same_curve = worst.same_curve.max((a - b).abs() / length);
     }
     for (s, p) in out.s.iter().zip(&out.point) {
-        worst.same_curve = worst
-            .same_curve
-            .max(dist(*p, sol.curve.eval(*s).point) / scale);
+        worst.same_curve = worst.same_curve.max(dist(*p, curve.eval(*s).point) / scale);
     }
     // Where each span ends: just below the next pin_s, and at the length for the last span.
     let np = pins.len();
     let ends = (1..np)
-        .map(|j| (j, sol.pin_s[j].next_down()))
-        .chain(input.problem.closed.then_some((0, length)));
+        .map(|j| (j, sol_pin_s[j].next_down()))
+        .chain(problem.closed.then_some((0, length)));
     for (j, s) in ends {
-        let miss = dist(sol.curve.eval(s).point, pins[j]) / scale;
+        let miss = dist(curve.eval(s).point, pins[j]) / scale;
         worst.span_ends = worst.span_ends.max(miss);
     }
     // The last sample is the end of the last span: the last pin, or pin 0 again if closed.
-    let end_pin = if input.problem.closed { 0 } else { np - 1 };
+    let end_pin = if problem.closed { 0 } else { np - 1 };
     let last = out.point[out.point.len() - 1];
     worst.span_ends = worst.span_ends.max(dist(last, pins[end_pin]) / scale);
     worst.iterations.push(out.iterations);
@@ -160,32 +161,32 @@ fn main() -> ExitCode {
         );
         return ExitCode::from(1);
     }
-    let mut solved: HashMap<&str, (PinsInput, SplineSolution)> = HashMap::new();
+    let mut solved: HashMap<&str, (SplineProblem, Solution)> = HashMap::new();
     let mut worst = Worst::default();
     for (i, (problem, result)) in problems.iter().zip(&results).enumerate() {
         let n = i + 1;
         if !solved.contains_key(problem) {
-            let input = match parse_pins(problem, InputFormat::Json) {
-                Some(Ok(input)) => input,
-                Some(Err(e)) => {
+            let input = match lath_io::parse(problem, InputFormat::Json) {
+                Ok(input) => input,
+                Err(e) => {
                     eprintln!("spline_check: problem {n}: {e}");
                     return ExitCode::from(2);
                 }
-                None => {
-                    eprintln!("spline_check: problem {n}: not a spline problem (no pins)");
-                    return ExitCode::from(2);
-                }
             };
-            match lath::plane::spline::solve(&input.problem, &input.params()) {
-                Ok(sol) => solved.insert(problem, (input, sol)),
+            let Problem::Spline(spline) = &input.problem else {
+                eprintln!("spline_check: problem {n}: not a spline problem (no pins)");
+                return ExitCode::from(2);
+            };
+            match input.solve() {
+                Ok(sol) => solved.insert(problem, (spline.clone(), sol)),
                 Err(e) => {
                     eprintln!("spline_check: problem {n}: the solve here failed: {e}");
                     return ExitCode::from(1);
                 }
             };
         }
-        let (input, sol) = &solved[problem];
-        if let Err(e) = check_line(n, input, sol, result, tol, &mut worst) {
+        let (spline, sol) = &solved[problem];
+        if let Err(e) = check_line(n, spline, sol, result, tol, &mut worst) {
             eprintln!("spline_check: {e}");
             return ExitCode::from(1);
         }

@@ -7,10 +7,9 @@
 //! never more than [`MAX_ADAPTIVE_VERTICES`] (an error names `chord_tolerance` if more would
 //! be needed).
 
-use lath::space::SpaceCurve;
-use lath::PlaneCurve;
+use lath::{Curve, PlaneCurve};
 
-use crate::svg::FIT_ACCURACY;
+use crate::format::svg::FIT_ACCURACY;
 use crate::Error;
 
 /// The most vertices adaptive sampling makes.
@@ -40,7 +39,7 @@ pub struct Sampling {
     /// default `None`.
     pub chord_tolerance: Option<f64>,
     /// For SVG, which is fitted rather than sampled: the accuracy of the cubic Bezier fit,
-    /// relative to the length (see [`SvgOptions::accuracy`](crate::SvgOptions::accuracy));
+    /// relative to the length (see [`SvgOptions::accuracy`](crate::format::svg::SvgOptions::accuracy));
     /// default [`FIT_ACCURACY`].
     pub accuracy: f64,
 }
@@ -100,10 +99,10 @@ impl Sampling {
         })
     }
 
-    /// The arc lengths at which to sample the spatial curve `curve` (in increasing order, both
+    /// The arc lengths at which to sample `curve`, plane or spatial (in increasing order, both
     /// ends included).
-    pub fn space_positions<C: SpaceCurve>(&self, curve: &C) -> Result<Vec<f64>, Error> {
-        self.positions(curve.length(), |s| curve.eval(s).point.to_array())
+    pub fn curve_positions(&self, curve: &Curve) -> Result<Vec<f64>, Error> {
+        self.positions(curve.length(), |s| curve.point(s).to_array())
     }
 
     /// The arc lengths on `[0, length]` for the curve with positions `point(s)`.

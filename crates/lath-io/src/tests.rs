@@ -3,9 +3,16 @@
 use std::f64::consts::{PI, TAU};
 use std::path::Path;
 
-use lath::space::SpaceCurve;
-use lath::{Energy, PlaneCurve, PlaneState, Report, Solution, N_DERIV};
+use lath::plane::PlaneSolution;
+use lath::space::{DVec3, SpaceCurve};
+use lath::{AnySpaceCurve, Energy, PlaneCurve, PlaneState, Report, Solution, N_DERIV};
 
+use crate::format::svg::{self, fit_curve, fit_curve_to, to_svg, to_svg_space, SvgOptions};
+use crate::input::{
+    parse_any, parse_any_march, parse_any_solve, parse_march, parse_solve, parse_space_march,
+    AnyMarch, AnySolve, ProblemInput, SpaceMarchInput, SpaceMethod,
+};
+use crate::model::Header;
 use crate::*;
 
 // ---------------------------------------------------------------------------------------------
@@ -128,8 +135,8 @@ impl PlaneCurve for Clothoid {
     }
 }
 
-fn solution<C: PlaneCurve>(curve: C) -> Solution<C> {
-    Solution {
+fn solution<C: PlaneCurve>(curve: C) -> PlaneSolution<C> {
+    PlaneSolution {
         curve,
         energy_kind: Energy::DES,
         stiffness: 1.0,
@@ -144,6 +151,84 @@ fn solution<C: PlaneCurve>(curve: C) -> Solution<C> {
             notes: vec!["a note".into()],
         },
     }
+}
+
+/// The parts of `sol` but its curve, computed by `method`, as a [`lath::Solution`] of it has
+/// them.
+fn header<C: PlaneCurve>(sol: &PlaneSolution<C>, method: Method) -> Header<'_> {
+    Header {
+        method,
+        energy_kind: sol.energy_kind,
+        stiffness: sol.stiffness,
+        energy: sol.energy,
+        force: DVec3::new(sol.force[0], sol.force[1], 0.0),
+        torque: 0.0,
+        moment0: DVec3::new(0.0, 0.0, sol.moment0()),
+        pin_s: None,
+        span_forces: None,
+        max_stretch_error: None,
+        report: &sol.report,
+    }
+}
+
+/// [`Output::new`] of a plane solution whose curve is of any type.
+fn plane_output<C: PlaneCurve>(
+    sol: &PlaneSolution<C>,
+    method: Method,
+    samples: usize,
+) -> PlaneOutput {
+    let s = Sampling::uniform(samples)
+        .plane_positions(&sol.curve)
+        .unwrap();
+    PlaneOutput::at(&header(sol, method), &sol.curve, &s)
+}
+
+/// The [`Export`] of `format` sampled as `sampling` says (its fit accuracy for SVG only).
+fn export(sampling: &Sampling, format: OutputFormat, comb: bool) -> Export {
+    let svg = format == OutputFormat::Svg;
+    Export {
+        comb,
+        chord_tolerance: sampling.chord_tolerance,
+        accuracy: svg.then_some(sampling.accuracy),
+        ..Export::new(format)
+    }
+}
+
+/// [`render`] of a plane solution whose curve is of any type, sampled as `sampling` says.
+fn render_plane<C: PlaneCurve>(
+    sol: &PlaneSolution<C>,
+    method: Method,
+    sampling: &Sampling,
+    format: OutputFormat,
+    comb: bool,
+) -> Result<String, Error> {
+    let export = export(sampling, format, comb);
+    let bytes = format::render_plane(&header(sol, method), &sol.curve, &export, sampling.samples)?;
+    Ok(String::from_utf8(bytes).unwrap())
+}
+
+/// [`render`] of `sol`, sampled as `sampling` says.
+fn render_sampled(
+    sol: &Solution,
+    sampling: &Sampling,
+    format: OutputFormat,
+    comb: bool,
+) -> Result<String, Error> {
+    let bytes = render(sol, &export(sampling, format, comb), sampling.samples)?;
+    Ok(String::from_utf8(bytes).unwrap())
+}
+
+/// The spatial output of `sol` ([`Output::new`]).
+fn space_output(sol: &Solution, samples: usize) -> SpaceOutput {
+    match Output::new(sol, samples) {
+        Output::Space(o) => o,
+        Output::Plane(_) => panic!("a spatial output"),
+    }
+}
+
+/// The spatial curve of `sol`.
+fn space_curve(sol: &Solution) -> &AnySpaceCurve {
+    sol.curve.as_space().expect("a spatial curve")
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -637,7 +722,7 @@ const JSON_KEYS: [&str; 20] = [
 #[test]
 fn output_samples_the_curve() {
     let sol = solution(Clothoid::r1());
-    let out = Output::new(&sol, Method::Solve, 11);
+    let out = plane_output(&sol, Method::Solve, 11);
     assert_eq!(out.s.len(), 11);
     assert_eq!(out.s[0], 0.0);
     assert_eq!(out.s[10], 1.0);
@@ -656,10 +741,10 @@ fn output_samples_the_curve() {
 #[test]
 fn json_round_trip_with_exact_keys() {
     let sol = solution(Clothoid::r1());
-    let out = Output::new(&sol, Method::March, 21);
+    let out = plane_output(&sol, Method::March, 21);
     let text = out.to_json();
     assert!(text.ends_with('\n'));
-    let back: Output = serde_json::from_str(&text).unwrap();
+    let back: PlaneOutput = serde_json::from_str(&text).unwrap();
     assert_eq!(back, out, "full precision round trip");
 
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
@@ -677,26 +762,26 @@ fn json_round_trip_with_exact_keys() {
     assert_eq!(obj["point"][20].as_array().unwrap().len(), 2);
     assert_eq!(obj["residual"].as_f64(), Some(1.25e-15));
 
-    let line = out.to_json_line();
+    let line = Output::Plane(out.clone()).to_json_line();
     assert!(!line.contains('\n'));
-    assert_eq!(serde_json::from_str::<Output>(&line).unwrap(), out);
+    assert_eq!(serde_json::from_str::<PlaneOutput>(&line).unwrap(), out);
 }
 
 #[test]
 fn json_writes_non_finite_as_null() {
     let mut sol = solution(Clothoid::r1());
     sol.report.residual = f64::NAN;
-    let out = Output::new(&sol, Method::Solve, 2);
+    let out = plane_output(&sol, Method::Solve, 2);
     let v: serde_json::Value = serde_json::from_str(&out.to_json()).unwrap();
     assert!(v["residual"].is_null());
-    let back: Output = serde_json::from_str(&out.to_json()).unwrap();
+    let back: PlaneOutput = serde_json::from_str(&out.to_json()).unwrap();
     assert!(back.residual.is_nan());
 }
 
 #[test]
 fn csv_round_trip() {
     let sol = solution(Clothoid::r1());
-    let out = Output::new(&sol, Method::Solve, 17);
+    let out = plane_output(&sol, Method::Solve, 17);
     let text = out.to_csv();
     let mut lines = text.lines();
     assert_eq!(
@@ -831,7 +916,10 @@ impl PlaneCurve for Broken {
 fn non_finite_results_are_refused() {
     assert!(matches!(fit_curve(&Broken), Err(Error::Output(_))));
     for format in [OutputFormat::Json, OutputFormat::Csv, OutputFormat::Svg] {
-        let e = render(&solution(Broken), Method::March, 5, format, true).unwrap_err();
+        // (a comb is for SVG only: an input error elsewhere)
+        let comb = format == OutputFormat::Svg;
+        let e =
+            render_plane(&solution(Broken), Method::March, &uniform(5), format, comb).unwrap_err();
         assert!(!e.is_input());
     }
 }
@@ -839,11 +927,14 @@ fn non_finite_results_are_refused() {
 #[test]
 fn render_formats() {
     let sol = solution(Clothoid::r1());
-    let json = render(&sol, Method::Solve, 5, OutputFormat::Json, false).unwrap();
-    assert_eq!(serde_json::from_str::<Output>(&json).unwrap().s.len(), 5);
-    let csv = render(&sol, Method::Solve, 5, OutputFormat::Csv, false).unwrap();
+    let json = render_plane(&sol, Method::Solve, &uniform(5), OutputFormat::Json, false).unwrap();
+    assert_eq!(
+        serde_json::from_str::<PlaneOutput>(&json).unwrap().s.len(),
+        5
+    );
+    let csv = render_plane(&sol, Method::Solve, &uniform(5), OutputFormat::Csv, false).unwrap();
     assert_eq!(csv.lines().count(), 6);
-    let svg = render(&sol, Method::Solve, 5, OutputFormat::Svg, true).unwrap();
+    let svg = render_plane(&sol, Method::Solve, &uniform(5), OutputFormat::Svg, true).unwrap();
     assert!(roxmltree::Document::parse(&svg).is_ok());
 }
 
@@ -1122,9 +1213,15 @@ fn a_3d_boundary_value_problem_is_not_supported_yet() {
     }
 }
 
-fn march_space(text: &str) -> lath::space::SpaceSolution<lath::space::SpaceMarchCurve> {
+fn march_space(text: &str) -> Solution {
     let i = space(text);
-    lath::space::march::march(&i.problem, &i.params()).unwrap()
+    lath::space::march::march(&i.problem, &i.params())
+        .unwrap()
+        .into()
+}
+
+fn uniform(samples: usize) -> Sampling {
+    Sampling::uniform(samples)
 }
 
 const SPACE_KEYS: [&str; 23] = [
@@ -1156,12 +1253,12 @@ const SPACE_KEYS: [&str; 23] = [
 #[test]
 fn space_output_json_has_the_contract_keys_in_order() {
     let sol = march_space(R6_TOML);
-    let out = SpaceOutput::new(&sol, Method::March, 21);
+    let out = space_output(&sol, 21);
     assert!(out.is_finite());
     let text = out.to_json();
     let back: SpaceOutput = serde_json::from_str(&text).unwrap();
     assert_eq!(back, out, "full precision round trip");
-    let line = out.to_json_line();
+    let line = Output::Space(out.clone()).to_json_line();
     assert!(!line.contains('\n'));
     assert_eq!(serde_json::from_str::<SpaceOutput>(&line).unwrap(), out);
     // Keys in the documented order (serde_json's Value would sort them: find them in the text).
@@ -1202,7 +1299,7 @@ fn torsion_is_null_where_the_curvature_vanishes() {
         "length = 2\nsamples = 5\n[start]\nframe = [0, 1, 0]\ncurvature = [0, -1, 0]\n\
          curvature_rate = [0, 1, 0]\n[load]",
     );
-    let out = SpaceOutput::new(&sol, Method::March, 5);
+    let out = space_output(&sol, 5);
     assert!(
         out.curvature[2] < 1e-8 * out.curvature[0],
         "{:?}",
@@ -1226,11 +1323,7 @@ fn torsion_is_null_where_the_curvature_vanishes() {
     assert!(rows[0][9].parse::<f64>().is_ok());
 
     // A straight line has no torsion anywhere.
-    let out = SpaceOutput::new(
-        &march_space("length = 1\n[load]\ntorque = 0"),
-        Method::March,
-        3,
-    );
+    let out = space_output(&march_space("length = 1\n[load]\ntorque = 0"), 3);
     assert_eq!(out.torsion, vec![None; 3]);
     assert_eq!(out.curvature_torsion, vec![0.0; 3]);
 }
@@ -1238,7 +1331,7 @@ fn torsion_is_null_where_the_curvature_vanishes() {
 #[test]
 fn space_csv_round_trip() {
     let sol = march_space(R6_TOML);
-    let out = SpaceOutput::new(&sol, Method::March, 9);
+    let out = space_output(&sol, 9);
     let text = out.to_csv();
     let rows: Vec<Vec<f64>> = text
         .lines()
@@ -1262,18 +1355,18 @@ fn space_csv_round_trip() {
 
 #[test]
 fn space_svg_is_the_plan_view() {
-    use lath::space::SpaceCurve;
     let sol = march_space(R6_TOML);
+    let curve = space_curve(&sol);
     for comb in [false, true] {
         let options = SvgOptions::default().with_comb(comb);
-        let text = to_svg_space(&sol.curve, &options).unwrap();
+        let text = to_svg_space(curve, &options).unwrap();
         let doc = roxmltree::Document::parse(&text).expect("well-formed XML");
         assert_eq!(svg_path(&doc, "comb").is_some(), comb);
         let path = kurbo::BezPath::from_svg(svg_path(&doc, "curve").unwrap()).unwrap();
         let segs: Vec<kurbo::PathSeg> = path.segments().collect();
         assert!(segs.iter().all(|s| matches!(s, kurbo::PathSeg::Cubic(_))));
         // The Beziers follow the projection (x, y) within the fit accuracy.
-        let dense = sol.curve.samples(4001);
+        let dense = curve.samples(4001);
         for seg in &segs {
             for k in 0..=8 {
                 let p = kurbo::ParamCurve::eval(seg, k as f64 / 8.0);
@@ -1290,7 +1383,7 @@ fn space_svg_is_the_plan_view() {
 
     // A curve that stands up out of the plane (here: straight up the z axis) is a polyline.
     let sol = march_space("length = 1\n[start]\ntangent = [0, 0, 1]\n[load]\ntorque = 0");
-    let text = to_svg_space(&sol.curve, &SvgOptions::default()).unwrap();
+    let text = to_svg_space(space_curve(&sol), &SvgOptions::default()).unwrap();
     let doc = roxmltree::Document::parse(&text).unwrap();
     let d = svg_path(&doc, "curve").unwrap();
     let path = kurbo::BezPath::from_svg(d).unwrap();
@@ -1298,11 +1391,11 @@ fn space_svg_is_the_plan_view() {
         .segments()
         .all(|s| matches!(s, kurbo::PathSeg::Line(_))));
 
-    let json = render_space(&sol, Method::March, 5, OutputFormat::Json, false).unwrap();
+    let json = render_sampled(&sol, &uniform(5), OutputFormat::Json, false).unwrap();
     assert!(json.contains("\"torque\""));
-    let csv = render_space(&sol, Method::March, 5, OutputFormat::Csv, false).unwrap();
+    let csv = render_sampled(&sol, &uniform(5), OutputFormat::Csv, false).unwrap();
     assert_eq!(csv.lines().count(), 6);
-    let svg = render_space(&sol, Method::March, 5, OutputFormat::Svg, true).unwrap();
+    let svg = render_sampled(&sol, &uniform(5), OutputFormat::Svg, true).unwrap();
     assert!(svg.contains("id=\"curve\""));
 }
 
@@ -1371,7 +1464,7 @@ fn a_3d_solve_is_spectral_by_default() {
     assert_eq!(i.method, SpaceMethod::Spectral);
     // and it solves (the spectral solver, lath::space::bvp)
     let sol = lath::space::bvp::solve(&i.problem, &i.spectral_params()).unwrap();
-    let out = SpaceOutput::new(&sol, Method::Solve, 5);
+    let out = space_output(&sol.into(), 5);
     assert_eq!(out.method, Method::Solve);
     assert!((out.point[4][0] - 1.0).abs() < 1e-8);
 }
@@ -1492,14 +1585,15 @@ fn fem_output_has_the_space_keys_and_the_stretch() {
         panic!("a 3D solve")
     };
     let sol = lath::space::fem::solve(&i.problem, &i.params()).unwrap();
-    let out = SpaceOutput::from_fem(&sol, &i.problem, i.samples);
+    let fem = Solution::from_fem(sol.clone(), &i.problem);
+    let out = space_output(&fem, i.samples);
     assert_eq!(out.method, Method::Fem);
     // the Richardson estimate of lath::space::fem
     assert_eq!(out.error_estimate, sol.report.error_estimate);
     assert!(out.error_estimate > 0.0 && out.error_estimate < 1e-2);
     assert_eq!(out.max_stretch_error, Some(sol.max_stretch_error));
     assert!(out.is_finite());
-    let json = render_fem(&sol, &i.problem, 5, OutputFormat::Json, false).unwrap();
+    let json = render_sampled(&fem, &uniform(5), OutputFormat::Json, false).unwrap();
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(v["method"], "fem");
     assert!(v["error_estimate"].is_number());
@@ -1509,9 +1603,9 @@ fn fem_output_has_the_space_keys_and_the_stretch() {
     // a march's output has no `max_stretch_error` key
     let m = parse_space_march("length = 1\n", InputFormat::Toml).unwrap();
     let msol = lath::space::march::march(&m.problem, &m.params()).unwrap();
-    let json = render_space(&msol, Method::March, 3, OutputFormat::Json, false).unwrap();
+    let json = render_sampled(&msol.into(), &uniform(3), OutputFormat::Json, false).unwrap();
     assert!(!json.contains("max_stretch_error"));
-    assert!(render_fem(&sol, &i.problem, 5, OutputFormat::Svg, false)
+    assert!(render_sampled(&fem, &uniform(5), OutputFormat::Svg, false)
         .unwrap()
         .contains("<path"));
 }
@@ -1581,18 +1675,18 @@ fn assert_same_points(got: &[[f64; 3]], want: &[[f64; 3]], scale: f64) {
     }
 }
 
-fn plane_points(out: &Output) -> Vec<[f64; 3]> {
+fn plane_points(out: &PlaneOutput) -> Vec<[f64; 3]> {
     out.point.iter().map(|p| [p[0], p[1], 0.0]).collect()
 }
 
 #[test]
 fn obj_and_dxf_read_back_to_the_plane_samples() {
     let sol = solution(Clothoid::r1());
-    let want = plane_points(&Output::new(&sol, Method::Solve, 21));
-    let obj = render(&sol, Method::Solve, 21, OutputFormat::Obj, false).unwrap();
+    let want = plane_points(&plane_output(&sol, Method::Solve, 21));
+    let obj = render_plane(&sol, Method::Solve, &uniform(21), OutputFormat::Obj, false).unwrap();
     assert!(obj.starts_with("# lath curve: energy des, length 1.0, 21 samples\n"));
     assert_same_points(&read_obj(&obj), &want, 1.0);
-    let dxf = render(&sol, Method::Solve, 21, OutputFormat::Dxf, false).unwrap();
+    let dxf = render_plane(&sol, Method::Solve, &uniform(21), OutputFormat::Dxf, false).unwrap();
     assert!(dxf.contains("$ACADVER\n  1\nAC1009\n") && dxf.ends_with("  0\nEOF\n"));
     assert!(dxf.contains("  0\nSEQEND\n"));
     assert_same_points(&read_dxf(&dxf), &want, 1.0);
@@ -1601,19 +1695,20 @@ fn obj_and_dxf_read_back_to_the_plane_samples() {
 #[test]
 fn obj_and_dxf_read_back_to_the_space_samples() {
     let sol = march_space(R6_TOML);
-    let want = SpaceOutput::new(&sol, Method::March, 33).point;
-    let obj = render_space(&sol, Method::March, 33, OutputFormat::Obj, false).unwrap();
+    let want = space_output(&sol, 33).point;
+    let obj = render_sampled(&sol, &uniform(33), OutputFormat::Obj, false).unwrap();
     assert!(obj.starts_with("# lath curve: energy des, length 2.0, 33 samples\n"));
     assert_same_points(&read_obj(&obj), &want, 2.0);
-    let dxf = render_space(&sol, Method::March, 33, OutputFormat::Dxf, false).unwrap();
+    let dxf = render_sampled(&sol, &uniform(33), OutputFormat::Dxf, false).unwrap();
     assert_same_points(&read_dxf(&dxf), &want, 2.0);
-    assert!(render_space(&sol, Method::March, 33, OutputFormat::Obj, false).is_ok());
+    assert!(render_sampled(&sol, &uniform(33), OutputFormat::Obj, false).is_ok());
 }
 
 #[test]
 fn obj_and_dxf_refuse_non_finite_results() {
     for format in [OutputFormat::Obj, OutputFormat::Dxf] {
-        let e = render(&solution(Broken), Method::March, 5, format, false).unwrap_err();
+        let e =
+            render_plane(&solution(Broken), Method::March, &uniform(5), format, false).unwrap_err();
         assert!(!e.is_input());
     }
 }
@@ -1640,8 +1735,9 @@ fn adaptive_sampling_meets_the_chord_tolerance_in_the_plane() {
     let length = sol.curve.length();
     let tol = 1e-5;
     let sampling = Sampling::adaptive(input.samples, tol);
-    let json = render_sampled(&sol, Method::Solve, &sampling, OutputFormat::Json, false).unwrap();
-    let out: Output = serde_json::from_str(&json).unwrap();
+    let solution: Solution = sol.clone().into();
+    let json = render_sampled(&solution, &sampling, OutputFormat::Json, false).unwrap();
+    let out: PlaneOutput = serde_json::from_str(&json).unwrap();
     assert!(out.s.len() > input.samples, "refined: {}", out.s.len());
     assert!(out.s.windows(2).all(|w| w[0] < w[1]));
     assert_eq!((out.s[0], *out.s.last().unwrap()), (0.0, length));
@@ -1656,11 +1752,11 @@ fn adaptive_sampling_meets_the_chord_tolerance_in_the_plane() {
     let worst = polyline_deviation(&out.s, &points, &dense);
     assert!(worst < 1.5 * tol * length, "{worst:e}");
     // Every sampled format takes the same vertices.
-    let obj = render_sampled(&sol, Method::Solve, &sampling, OutputFormat::Obj, false).unwrap();
+    let obj = render_sampled(&solution, &sampling, OutputFormat::Obj, false).unwrap();
     assert_same_points(&read_obj(&obj), &points, length);
-    let dxf = render_sampled(&sol, Method::Solve, &sampling, OutputFormat::Dxf, false).unwrap();
+    let dxf = render_sampled(&solution, &sampling, OutputFormat::Dxf, false).unwrap();
     assert_same_points(&read_dxf(&dxf), &points, length);
-    let csv = render_sampled(&sol, Method::Solve, &sampling, OutputFormat::Csv, false).unwrap();
+    let csv = render_sampled(&solution, &sampling, OutputFormat::Csv, false).unwrap();
     assert_eq!(csv.lines().count(), out.s.len() + 1);
 }
 
@@ -1671,27 +1767,25 @@ fn adaptive_sampling_meets_the_chord_tolerance_in_space() {
     )
     .unwrap();
     let sol = march_space(&text);
-    let length = sol.curve.length();
+    let curve = space_curve(&sol);
+    let length = curve.length();
     let tol = 1e-6;
     let sampling = Sampling::adaptive(11, tol);
-    let json =
-        render_space_sampled(&sol, Method::March, &sampling, OutputFormat::Json, false).unwrap();
+    let json = render_sampled(&sol, &sampling, OutputFormat::Json, false).unwrap();
     let out: SpaceOutput = serde_json::from_str(&json).unwrap();
     assert!(out.s.len() > 11, "refined: {}", out.s.len());
     assert!(out.s.windows(2).all(|w| w[0] < w[1]));
     let dense: Vec<(f64, [f64; 3])> = (0..=20_000)
         .map(|i| {
             let s = length * i as f64 / 20_000.0;
-            (s, sol.curve.eval(s).point.to_array())
+            (s, curve.eval(s).point.to_array())
         })
         .collect();
     let worst = polyline_deviation(&out.s, &out.point, &dense);
     assert!(worst < 1.5 * tol * length, "{worst:e}");
-    let dxf =
-        render_space_sampled(&sol, Method::March, &sampling, OutputFormat::Dxf, false).unwrap();
+    let dxf = render_sampled(&sol, &sampling, OutputFormat::Dxf, false).unwrap();
     assert_same_points(&read_dxf(&dxf), &out.point, length);
-    let obj =
-        render_space_sampled(&sol, Method::March, &sampling, OutputFormat::Obj, false).unwrap();
+    let obj = render_sampled(&sol, &sampling, OutputFormat::Obj, false).unwrap();
     assert_same_points(&read_obj(&obj), &out.point, length);
 }
 
@@ -1807,8 +1901,7 @@ fn svg_beziers_meet_the_stated_accuracy_in_the_plane() {
     for accuracy in [1e-3, 1e-4, 1e-6, 1e-8] {
         let mut sampling = Sampling::uniform(11);
         sampling.accuracy = accuracy;
-        let text =
-            render_sampled(&sol, Method::Solve, &sampling, OutputFormat::Svg, false).unwrap();
+        let text = render_plane(&sol, Method::Solve, &sampling, OutputFormat::Svg, false).unwrap();
         let cubics = svg_cubics(&text);
         let (a, b) = (curve.eval(0.0).point, curve.eval(1.0).point);
         let (p, q) = (cubics[0][0], cubics.last().unwrap()[3]);
@@ -1833,16 +1926,16 @@ fn svg_beziers_meet_the_stated_accuracy_in_the_plane() {
 #[test]
 fn svg_plan_view_beziers_meet_the_stated_accuracy() {
     let sol = march_space(R6_TOML);
-    let length = sol.curve.length();
+    let curve = space_curve(&sol);
+    let length = curve.length();
     let plan = |s: f64| {
-        let p = sol.curve.eval(s).point;
+        let p = curve.eval(s).point;
         [p.x, p.y]
     };
     for accuracy in [1e-3, 1e-5, 1e-7] {
         let mut sampling = Sampling::uniform(11);
         sampling.accuracy = accuracy;
-        let text =
-            render_space_sampled(&sol, Method::March, &sampling, OutputFormat::Svg, false).unwrap();
+        let text = render_sampled(&sol, &sampling, OutputFormat::Svg, false).unwrap();
         let cubics = svg_cubics(&text);
         let dev = cubics_deviation(&cubics, length, plan);
         assert!(
@@ -1862,7 +1955,10 @@ fn svg_accuracy_out_of_range_is_an_input_error() {
     for bad in [0.0, -1e-4, 1.0, f64::NAN, f64::INFINITY, 1e-12] {
         let options = SvgOptions::default().with_accuracy(bad);
         assert_key(&to_svg(&curve, &options).unwrap_err(), "accuracy");
-        assert_key(&to_svg_space(&sol.curve, &options).unwrap_err(), "accuracy");
+        assert_key(
+            &to_svg_space(space_curve(&sol), &options).unwrap_err(),
+            "accuracy",
+        );
         assert_key(&fit_curve_to(&curve, bad).unwrap_err(), "accuracy");
     }
     assert!(check_accuracy(1e-10).is_ok() && check_accuracy(0.5).is_ok());

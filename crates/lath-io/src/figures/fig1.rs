@@ -367,7 +367,7 @@ fn thomas(lower: &[f64], diag: &[f64], upper: &[f64], rhs: &[f64]) -> Option<Vec
 fn euler_spiral(
     length: f64,
     k: [f64; 2],
-) -> Result<lath::Solution<lath::plane::march::MarchCurve>, Error> {
+) -> Result<lath::plane::PlaneSolution<lath::plane::march::MarchCurve>, Error> {
     let mut curvature = [0.0; N_DERIV];
     curvature[0] = k[0];
     curvature[1] = (k[1] - k[0]) / length;

@@ -21,7 +21,8 @@
 //! red curve, whose march is compared with the solve. Beyond `P1` and `P2` the red curve continues by marching.
 
 use lath::plane::bvp::{ChebCurve, Params as SolveParams};
-use lath::{End, Energy, Error, PlaneCurve, PlaneProblem, Solution, N_DERIV};
+use lath::plane::PlaneSolution as Solution;
+use lath::{End, Energy, Error, PlaneCurve, PlaneProblem, N_DERIV};
 
 use super::fig5::Star;
 use super::{circle, figure, line, march_des, markers, numerical, points, view};

@@ -3,7 +3,7 @@
 
 use super::figure::{Color, Figure, Line, Markers, Panel, Segments};
 use super::PlotError;
-use crate::output::{Output, SpaceOutput};
+use crate::model::{Output, PlaneOutput, SpaceOutput};
 
 /// What `lath plot` draws besides the curve, and how large: [`PlotOptions::default`] and the
 /// `with_*` setters (the struct is `#[non_exhaustive]`).
@@ -201,7 +201,7 @@ fn extent(points: impl Iterator<Item = [f64; 2]>) -> f64 {
 ///
 /// Fails on series of different lengths, fewer than 2 samples, or non-finite data (the
 /// report's residual and error estimate may be unknown: they are printed `n/a`).
-pub fn curve_figure(out: &Output, options: PlotOptions) -> Result<Figure, PlotError> {
+pub fn curve_figure(out: &PlaneOutput, options: PlotOptions) -> Result<Figure, PlotError> {
     let n = out.s.len();
     check_lengths(
         n,
@@ -340,7 +340,7 @@ pub fn curve_figure(out: &Output, options: PlotOptions) -> Result<Figure, PlotEr
 
 /// The point of a plane result at arc length `s`: the sample's where one is at `s`, else
 /// interpolated linearly between the neighbouring samples (clamped to the ends).
-fn point_at(out: &Output, s: f64) -> [f64; 2] {
+fn point_at(out: &PlaneOutput, s: f64) -> [f64; 2] {
     let n = out.s.len();
     let j = out.s.partition_point(|&v| v < s);
     if j >= n {
@@ -400,6 +400,33 @@ fn isometric(p: [f64; 3]) -> [f64; 2] {
         (p[0] + p[1]) / SQRT2,
         (2.0 * p[2] - p[0] + p[1]) / 6f64.sqrt(),
     ]
+}
+
+/// The figure of `lath plot` of any result: [`curve_figure`] of a plane one, [`space_figure`]
+/// of a spatial one.
+///
+/// ```
+/// let input = lath_io::parse(
+///     "length = 1\n[start]\npoint = [0, 0, 0]\ntangent = [1, 0, 0]\n\
+///      [end]\npoint = [0.8, 0.3, 0.2]\ntangent = [0, 1, 0]\n",
+///     lath_io::InputFormat::Toml,
+/// )
+/// .unwrap();
+/// let solution = input.solve().unwrap();
+/// let output = lath_io::Output::new(&solution, input.samples);
+/// let options = lath_io::plot::PlotOptions::default();
+/// let svg = lath_io::plot::figure(&output, options).unwrap().to_svg().unwrap();
+/// assert!(svg.starts_with("<svg"));
+/// ```
+///
+/// # Errors
+///
+/// As [`curve_figure`] and [`space_figure`].
+pub fn figure(out: &Output, options: PlotOptions) -> Result<Figure, PlotError> {
+    match out {
+        Output::Plane(o) => curve_figure(o, options),
+        Output::Space(o) => space_figure(o, options),
+    }
 }
 
 /// The figure of a spatial result: plan (`x`, `y`), elevation (`x`, `z`) and isometric views

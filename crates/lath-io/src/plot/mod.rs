@@ -32,6 +32,6 @@ mod ticks;
 #[cfg(test)]
 mod tests;
 
-pub use curve::{curve_figure, space_figure, PlotOptions};
+pub use curve::{curve_figure, figure, space_figure, PlotOptions};
 pub use error::PlotError;
 pub use figure::{Color, Figure, Line, Markers, Panel, Segments, MAX_WIDTH};

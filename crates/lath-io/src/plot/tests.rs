@@ -1,26 +1,28 @@
 //! Tests of the figures: SVG read back with an XML parser, PNG with a decoder.
 
 use super::*;
-use crate::output::{Method, Output, SpaceOutput};
+use crate::model::{Output, PlaneOutput, SpaceOutput};
 
-fn buckled() -> Output {
-    let input = crate::parse_solve(
-        include_str!("../../../../examples/buckled.toml"),
-        crate::InputFormat::Toml,
-    )
-    .unwrap();
-    let sol = lath::plane::bvp::solve(&input.problem, &input.params()).unwrap();
-    Output::new(&sol, Method::Solve, input.samples)
+/// The output of the problem file `text` as `lath solve` or `lath march` gives it.
+fn output(text: &str, kind: crate::Kind) -> Output {
+    let input = crate::parse_as(text, crate::InputFormat::Toml, kind).unwrap();
+    Output::new(&input.solve().unwrap(), input.samples)
+}
+
+fn buckled() -> PlaneOutput {
+    let text = include_str!("../../../../examples/buckled.toml");
+    let Output::Plane(out) = output(text, crate::Kind::Solve) else {
+        panic!("a plane problem")
+    };
+    out
 }
 
 fn helix() -> SpaceOutput {
-    let input = crate::parse_space_march(
-        include_str!("../../../../examples/space-helix.toml"),
-        crate::InputFormat::Toml,
-    )
-    .unwrap();
-    let sol = lath::space::march::march(&input.problem, &input.params()).unwrap();
-    SpaceOutput::new(&sol, Method::March, input.samples)
+    let text = include_str!("../../../../examples/space-helix.toml");
+    let Output::Space(out) = output(text, crate::Kind::March) else {
+        panic!("a spatial march")
+    };
+    out
 }
 
 fn comb() -> PlotOptions {
@@ -347,17 +349,17 @@ fn torsion_breaks_where_it_is_undefined() {
 #[test]
 fn results_read_back_from_json_plot_alike() {
     let out = buckled();
-    let back = crate::parse_output(&out.to_json()).unwrap();
-    assert_eq!(back, crate::AnyOutput::Plane(out.clone()));
+    let back = Output::from_json(&out.to_json()).unwrap();
+    assert_eq!(back, Output::Plane(out.clone()));
     let space = helix();
-    let back = crate::parse_output(&space.to_json()).unwrap();
-    assert_eq!(back, crate::AnyOutput::Space(space));
-    assert!(crate::looks_like_output(&out.to_json()));
-    assert!(!crate::looks_like_output("{\"length\": 1, \"start\": {}}"));
+    let back = Output::from_json(&space.to_json()).unwrap();
+    assert_eq!(back, Output::Space(space));
+    assert!(Output::looks_like_json(&out.to_json()));
+    assert!(!Output::looks_like_json("{\"length\": 1, \"start\": {}}"));
     let bad = out
         .to_json()
         .replacen("\"s\": [\n    0.0", "\"s\": [\n    \"zero\"", 1);
-    let err = crate::parse_output(&bad).unwrap_err();
+    let err = Output::from_json(&bad).unwrap_err();
     assert!(err.is_input());
     assert!(err.to_string().starts_with("s[0]: invalid type"), "{err}");
 }

@@ -1,24 +1,6 @@
-//! The outputs of a spline through pins (`lath::plane::spline`), built so that every format passes
-//! through the pins:
-//!
-//! - the samples (JSON, CSV, OBJ, DXF) are the uniform (or adaptive) ones with every pin's
-//!   arc length `pin_s[j]` merged in exactly ([`with_pins`]; a sample within `1e-12 L` of a
-//!   pin gives way to it), so the polyline through them has a vertex at each pin;
-//! - JSON carries `pin_s` and `span_forces`; CSV has a last column `pin`, the pin's index at
-//!   its rows and empty elsewhere ([`pin_rows`]; a closed curve ends back at pin 0, so its
-//!   last row is pin 0 too); OBJ says in a comment which vertices are the pins;
-//! - SVG fits the Beziers span by span between the pins ([`crate::svg::to_svg_through`]),
-//!   so the path passes exactly through the curve's point at each pin, and draws the pins as
-//!   small circles.
+//! A spline's samples through its pins.
 
-use lath::plane::spline::SplineSolution;
-use lath::PlaneCurve;
-
-use crate::cad::{to_dxf, to_obj};
-use crate::output::{Header, Method, Output};
-use crate::svg::{to_svg_through, SvgOptions};
-use crate::write::OutputFormat;
-use crate::{Error, Sampling};
+use super::PlaneOutput;
 
 /// The arc lengths `s` (increasing) with the pins' arc lengths `pin_s` merged in, in
 /// increasing order: every `pin_s[j]` appears exactly; a sample of `s` within `1e-12 * length`
@@ -48,7 +30,7 @@ pub fn with_pins(s: &[f64], pin_s: &[f64], length: f64) -> Vec<f64> {
 /// For each sample of `out`, the pin it is at: `Some(j)` where `s == pin_s[j]` exactly, and
 /// for a closed curve (its last pin before the end) `Some(0)` at `s == length`; all `None`
 /// without `pin_s`.
-pub fn pin_rows(out: &Output) -> Vec<Option<usize>> {
+pub fn pin_rows(out: &PlaneOutput) -> Vec<Option<usize>> {
     let Some(pin_s) = out.pin_s.as_deref() else {
         return vec![None; out.s.len()];
     };
@@ -64,132 +46,42 @@ pub fn pin_rows(out: &Output) -> Vec<Option<usize>> {
         .collect()
 }
 
-/// CSV of a spline: [`Output::to_csv`]'s columns and a last column `pin` (see [`pin_rows`]).
-pub fn to_csv(out: &Output) -> String {
-    let plain = out.to_csv();
-    let rows = pin_rows(out);
-    let mut csv = String::with_capacity(plain.len() + 4 * rows.len() + 8);
-    for (i, line) in plain.lines().enumerate() {
-        csv.push_str(line);
-        match i.checked_sub(1).map(|r| rows[r]) {
-            None => csv.push_str(",pin"),
-            Some(Some(j)) => {
-                csv.push(',');
-                csv.push_str(&j.to_string());
-            }
-            Some(None) => csv.push(','),
-        }
-        csv.push('\n');
-    }
-    csv
-}
-
-/// The plane output of a spline sampled at `s` with the pins merged in ([`with_pins`]), or
-/// uniformly at `samples` points with the pins when `s` is `None`; with `pin_s` and
-/// `span_forces`.
-pub fn output(solution: &SplineSolution, s: Option<&[f64]>, samples: usize) -> Output {
-    let length = solution.curve.length();
-    let uniform;
-    let s = match s {
-        Some(s) => s,
-        None => {
-            let n = samples.max(2);
-            uniform = (0..n)
-                .map(|i| length * i as f64 / (n - 1) as f64)
-                .collect::<Vec<_>>();
-            &uniform
-        }
-    };
-    let s = with_pins(s, &solution.pin_s, length);
-    // the parts of `solution.as_plane_solution()`, without its copy of the curve
-    let header = Header {
-        stiffness: solution.stiffness,
-        energy_kind: solution.energy_kind,
-        force: solution.forces[0],
-        energy: solution.energy,
-        report: &solution.report,
-    };
-    let mut out = Output::of_curve_at(&solution.curve, &header, Method::Solve, &s);
-    out.pin_s = Some(solution.pin_s.clone());
-    out.span_forces = Some(solution.forces.clone());
-    out
-}
-
-/// Renders a spline as `lath solve` does a plane curve, through the pins (see the
-/// [module docs](self)): JSON, CSV, OBJ and DXF sampled as `sampling` says with the pins
-/// merged in, SVG fitted span by span with the pins drawn (`comb` as for any SVG).
-///
-/// Refuses a result with non-finite numbers rather than write it; input errors for
-/// `chord_tolerance` and `accuracy` as [`crate::render_sampled`].
-pub fn render(
-    solution: &SplineSolution,
-    sampling: &Sampling,
-    format: OutputFormat,
-    comb: bool,
-) -> Result<String, Error> {
-    let out = if format == OutputFormat::Svg {
-        output(solution, None, sampling.samples)
-    } else {
-        output(
-            solution,
-            Some(&sampling.plane_positions(&solution.curve)?),
-            sampling.samples,
-        )
-    };
-    if !out.is_finite() {
-        return Err(Error::Output(
-            "the result has non-finite numbers; nothing written".into(),
-        ));
-    }
-    let points = || -> Vec<[f64; 3]> { out.point.iter().map(|p| [p[0], p[1], 0.0]).collect() };
-    match format {
-        OutputFormat::Json => Ok(out.to_json()),
-        OutputFormat::Csv => Ok(to_csv(&out)),
-        OutputFormat::Obj => {
-            let obj = to_obj(&out.energy_kind, out.length, &points());
-            // The vertices (1-based) of the pins, in pin order, as a comment after the first.
-            let mut vertex = vec![None; solution.pin_s.len()];
-            for (i, j) in pin_rows(&out).into_iter().enumerate() {
-                if let Some(j) = j {
-                    vertex[j].get_or_insert(i + 1);
-                }
-            }
-            let list: Vec<String> = vertex
-                .iter()
-                .map(|v| v.map_or("?".into(), |v| v.to_string()))
-                .collect();
-            let (head, rest) = obj.split_once('\n').unwrap_or((&obj, ""));
-            Ok(format!(
-                "{head}\n# pins at vertices (pin 0, 1, ...): {}\n{rest}",
-                list.join(" ")
-            ))
-        }
-        OutputFormat::Dxf => Ok(to_dxf(&points())),
-        OutputFormat::Svg => to_svg_through(
-            &solution.curve,
-            &solution.pin_s,
-            &SvgOptions {
-                comb,
-                comb_teeth: sampling.samples,
-                accuracy: sampling.accuracy,
-                ..SvgOptions::default()
-            },
-        ),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::problem::InputFormat;
-    use crate::result_file::{parse_output, AnyOutput};
     use crate::tests::{cubics_deviation, read_dxf, read_obj, svg_cubics, svg_path};
-    use lath::plane::spline::SplineProblem;
+    use crate::{Export, InputFormat, Output, OutputFormat, Sampling};
+    use lath::plane::spline::{SplineProblem, SplineSolution};
+    use lath::PlaneCurve;
 
-    const GLYPH: &str = include_str!("../../../examples/glyph.toml");
+    /// A spline rendered as `lath solve` does, sampled as `sampling` says.
+    fn render(
+        sol: &SplineSolution,
+        sampling: &Sampling,
+        format: OutputFormat,
+        comb: bool,
+    ) -> Result<String, crate::Error> {
+        let export = Export {
+            comb,
+            chord_tolerance: sampling.chord_tolerance,
+            ..Export::new(format)
+        };
+        let bytes = crate::render(&sol.clone().into(), &export, sampling.samples)?;
+        Ok(String::from_utf8(bytes).unwrap())
+    }
+
+    /// The plane output of a spline, `samples` uniform samples and the pins.
+    fn output(sol: &SplineSolution, samples: usize) -> PlaneOutput {
+        match Output::new(&sol.clone().into(), samples) {
+            Output::Plane(o) => o,
+            Output::Space(_) => panic!("a plane output"),
+        }
+    }
+
+    const GLYPH: &str = include_str!("../../../../examples/glyph.toml");
 
     fn glyph(corners: &[usize]) -> (SplineProblem, SplineSolution) {
-        let input = crate::parse_pins(GLYPH, InputFormat::Toml)
+        let input = crate::input::pins::parse_pins(GLYPH, InputFormat::Toml)
             .unwrap()
             .unwrap();
         let mut problem = input.problem.clone();
@@ -264,7 +156,7 @@ mod tests {
     fn json_samples_hit_every_pin() {
         for (problem, sol) in cases() {
             let text = render(&sol, &Sampling::uniform(7), OutputFormat::Json, false).unwrap();
-            let AnyOutput::Plane(out) = parse_output(&text).unwrap() else {
+            let Output::Plane(out) = Output::from_json(&text).unwrap() else {
                 panic!("a plane output");
             };
             let pin_s = out.pin_s.clone().unwrap();
@@ -423,7 +315,7 @@ mod tests {
     fn plot_marks_the_pins() {
         use crate::plot::{curve_figure, Color, PlotOptions};
         let (problem, sol) = glyph(&[0, 1, 7, 8]);
-        let out = output(&sol, None, 50);
+        let out = output(&sol, 50);
         let figure = curve_figure(&out, PlotOptions::default()).unwrap();
         let pins = figure.panels[0]
             .markers

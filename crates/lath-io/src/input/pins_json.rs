@@ -1,17 +1,18 @@
 //! A quick reader of the common case of a spline problem: a JSON object of plane pins with
 //! only valid keys and values, deserialised straight into its types (no `serde_json::Value`
 //! tree of the whole text, a map and a boxed value per number). It accepts exactly the texts
-//! that [`crate::pins::from_object`] reads without an error and gives the same
+//! that `pins::from_object` reads without an error and gives the same
 //! [`PinsInput`]; anything else (any error, a duplicate key, 3-vector pins, `null`, TOML) it
 //! leaves to that general reader, which also words the messages.
 
 use serde::{Deserialize, Deserializer};
 
-use crate::pins::PinsInput;
-use crate::problem::{energy_by_name, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES};
+use super::pins::PinsInput;
+use super::schema::energy_by_name;
+use super::{DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES};
 use lath::plane::spline::SplineProblem;
 
-/// The keys of [`crate::pins`]' format, each with the JSON type it must have; `null` is
+/// The keys of the pins format, each with the JSON type it must have; `null` is
 /// refused (the general reader refuses it too, by name).
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -46,7 +47,7 @@ fn present<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<Optio
     T::deserialize(d).map(Some)
 }
 
-/// A pin index as [`crate::pins`] reads one: a finite integer `>= 0`.
+/// A pin index as the pins reader reads one: a finite integer `>= 0`.
 fn index(x: f64) -> Option<usize> {
     (x.is_finite() && x >= 0.0 && x.fract() == 0.0).then_some(x as usize)
 }
@@ -101,14 +102,14 @@ pub(crate) fn read(text: &str) -> Option<PinsInput> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::problem::InputFormat;
+    use crate::InputFormat;
 
     /// The general reader of the same text (`None`: not a spline problem).
     fn general(text: &str) -> Option<Result<PinsInput, crate::Error>> {
-        let v = crate::pins::to_value(text, InputFormat::Json)?;
+        let v = crate::input::pins::to_value(text, InputFormat::Json)?;
         let obj = v.as_object()?;
         obj.get("pins")?;
-        Some(crate::pins::from_object(obj))
+        Some(crate::input::pins::from_object(obj))
     }
 
     #[test]

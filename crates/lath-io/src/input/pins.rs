@@ -1,7 +1,8 @@
-//! Spline problems through pins (`lath::plane::spline`), read from TOML or JSON:
+//! Spline problems through pins (`lath::plane::spline`, `lath::space::spline`), read from
+//! TOML or JSON. Plane pins:
 //!
 //! ```toml
-//! pins = [[0, 0], [1, 0.5], [2, 0.7]]   # at least two; [x, y] ([x, y, z]: crate::space_pins)
+//! pins = [[0, 0], [1, 0.5], [2, 0.7]]   # at least two; [x, y]
 //! closed = false                        # close the curve back to the first pin
 //! corners = [1]                         # pins where the tangent may break
 //! tangents = [[0, 0.3]]                 # [pin, angle in radians]: prescribed tangents
@@ -14,20 +15,30 @@
 //! tolerance = 1e-10
 //! ```
 //!
-//! A file is a spline problem when it has the key `pins`; the result is the plane output with
-//! `pin_s` (arc length at each pin) and `span_forces` (the constant force of each span), its
-//! samples and drawings through the pins ([`crate::pins_output`]).
+//! Spatial pins: the same keys with 3-vectors (the first pin decides):
+//!
+//! ```toml
+//! pins = [[1, 0, 0], [0, 1, 0.3], [-1, 0, 0], [0, -1, 0.3]]   # [x, y, z], at least two
+//! closed = true
+//! tangents = [[0, [0, 1, 0]]]     # [pin, [x, y, z]]: prescribed tangents (normalised)
+//! curvatures = [[0, [-1, 0, 0]]]  # [pin, [x, y, z]]: curvature vectors, with a tangent
+//! ```
+//!
+//! A file is a spline problem when it has the key `pins`; its result carries `pin_s` (arc
+//! length at each pin) and `span_forces` (the constant force of each span), and a plane
+//! spline's samples and drawings pass through the pins ([`crate::model`], [`crate::render`]).
 
-use crate::problem::{
-    energy_by_name, InputFormat, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES,
-};
+use super::schema::energy_by_name;
+use super::{InputFormat, DEFAULT_SAMPLES, DEFAULT_TOLERANCE, MAX_SAMPLES};
 use crate::Error;
-use lath::plane::spline::{Params, SplineProblem};
-use serde_json::Value;
+use lath::plane::spline::SplineProblem;
+use lath::space::spline::SpaceSplineProblem;
+use lath::space::DVec3;
+use serde_json::{Map, Value};
 
 /// A spline problem read from a file.
 #[derive(Clone, Debug, PartialEq)]
-pub struct PinsInput {
+pub(crate) struct PinsInput {
     /// The problem.
     pub problem: SplineProblem,
     /// Output samples, uniform in arc length (`>= 2`).
@@ -38,8 +49,9 @@ pub struct PinsInput {
 
 impl PinsInput {
     /// The solver parameters: the file's tolerance, the solver's defaults otherwise.
-    pub fn params(&self) -> Params {
-        Params::default().with_tolerance(self.tolerance)
+    #[cfg(test)]
+    pub(crate) fn params(&self) -> lath::plane::spline::Params {
+        lath::plane::spline::Params::default().with_tolerance(self.tolerance)
     }
 }
 
@@ -55,9 +67,10 @@ pub(crate) fn to_value(text: &str, format: InputFormat) -> Option<Value> {
 
 /// The spline problem in `text`, if it is one (has `pins`); `None` for any other problem (or
 /// text that does not parse: the other readers report that).
-pub fn parse_pins(text: &str, format: InputFormat) -> Option<Result<PinsInput, Error>> {
+#[cfg(test)]
+pub(crate) fn parse_pins(text: &str, format: InputFormat) -> Option<Result<PinsInput, Error>> {
     if format == InputFormat::Json {
-        if let Some(input) = crate::pins_json::read(text) {
+        if let Some(input) = super::pins_json::read(text) {
             return Some(Ok(input));
         }
     }
@@ -69,28 +82,28 @@ pub fn parse_pins(text: &str, format: InputFormat) -> Option<Result<PinsInput, E
 
 /// A spline problem through pins, plane or spatial.
 #[derive(Clone, Debug, PartialEq)]
-pub enum AnyPins {
+pub(crate) enum AnyPins {
     /// Pins `[x, y]`: [`lath::plane::spline`].
     Plane(PinsInput),
     /// Pins `[x, y, z]`: [`lath::space::spline`].
-    Space(crate::SpacePinsInput),
+    Space(SpacePinsInput),
 }
 
 /// The spline problem in `text` (has `pins`), plane or spatial by the coordinates of its first
 /// pin, from one reading of the text; `None` for any other problem (or text that does not
 /// parse: the other readers report that).
-pub fn parse_any_pins(text: &str, format: InputFormat) -> Option<Result<AnyPins, Error>> {
+pub(crate) fn parse_any_pins(text: &str, format: InputFormat) -> Option<Result<AnyPins, Error>> {
     // the common case (plane pins, no fault) read straight into its types
     if format == InputFormat::Json {
-        if let Some(input) = crate::pins_json::read(text) {
+        if let Some(input) = super::pins_json::read(text) {
             return Some(Ok(AnyPins::Plane(input)));
         }
     }
     let v = to_value(text, format)?;
     let obj = v.as_object()?;
     obj.get("pins")?;
-    if crate::space_pins::first_pin_in_space(obj) {
-        Some(crate::space_pins::from_object(obj).map(AnyPins::Space))
+    if first_pin_in_space(obj) {
+        Some(space_from_object(obj).map(AnyPins::Space))
     } else {
         Some(from_object(obj).map(AnyPins::Plane))
     }
@@ -116,7 +129,7 @@ pub(crate) fn index(v: &Value, key: &str) -> Result<usize, Error> {
 /// The list of `[pin, value]` pairs under `key` (empty if absent), each value read by `value`;
 /// `what` names the value in messages (`value`, `[x, y, z]`).
 pub(crate) fn pairs<T>(
-    obj: &serde_json::Map<String, Value>,
+    obj: &Map<String, Value>,
     key: &str,
     what: &str,
     value: impl Fn(&Value, &str) -> Result<T, Error>,
@@ -140,7 +153,7 @@ pub(crate) fn pairs<T>(
 }
 
 /// Refuses a key that no spline problem has.
-pub(crate) fn check_keys(obj: &serde_json::Map<String, Value>) -> Result<(), Error> {
+pub(crate) fn check_keys(obj: &Map<String, Value>) -> Result<(), Error> {
     for k in obj.keys() {
         if !KEYS.contains(&k.as_str()) {
             return Err(Error::input(
@@ -167,7 +180,7 @@ const KEYS: [&str; 12] = [
     "order",
 ];
 
-pub(crate) fn from_object(obj: &serde_json::Map<String, Value>) -> Result<PinsInput, Error> {
+pub(crate) fn from_object(obj: &Map<String, Value>) -> Result<PinsInput, Error> {
     check_keys(obj)?;
     let list = obj["pins"]
         .as_array()
@@ -205,7 +218,7 @@ pub(crate) fn from_object(obj: &serde_json::Map<String, Value>) -> Result<PinsIn
     if dims == Some(3) {
         return Err(Error::input(
             "pins",
-            "3-vector pins are a spatial spline: read them with `lath_io::parse_space_pins`",
+            "3-vector pins are a spatial spline, not a plane one",
         ));
     }
     let c = Common::read(obj)?;
@@ -241,7 +254,7 @@ pub(crate) struct Common {
 
 impl Common {
     /// Reads them from the problem's object (defaults where absent).
-    pub(crate) fn read(obj: &serde_json::Map<String, Value>) -> Result<Common, Error> {
+    pub(crate) fn read(obj: &Map<String, Value>) -> Result<Common, Error> {
         let closed = match obj.get("closed") {
             None => false,
             Some(v) => v
@@ -295,12 +308,101 @@ impl Common {
     }
 }
 
-pub use crate::pins_output::{output, render};
+/// A spatial spline problem read from a file.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct SpacePinsInput {
+    /// The problem.
+    pub problem: SpaceSplineProblem,
+    /// Output samples, uniform in arc length (`>= 2`).
+    pub samples: usize,
+    /// Target accuracy relative to the mean chord, in `(0, 1)`.
+    pub tolerance: f64,
+}
+
+impl SpacePinsInput {
+    /// The solver parameters: the file's tolerance, the solver's defaults otherwise.
+    #[cfg(test)]
+    pub(crate) fn params(&self) -> lath::space::spline::Params {
+        lath::space::spline::Params::default().with_tolerance(self.tolerance)
+    }
+}
+
+/// The spatial spline problem in `text`, if it is one (has `pins` whose first entry has three
+/// coordinates); `None` otherwise.
+#[cfg(test)]
+pub(crate) fn parse_space_pins(
+    text: &str,
+    format: InputFormat,
+) -> Option<Result<SpacePinsInput, Error>> {
+    let v = to_value(text, format)?;
+    let obj = v.as_object()?;
+    first_pin_in_space(obj).then(|| space_from_object(obj))
+}
+
+/// Whether the first of `pins` has three coordinates (a spatial spline).
+pub(crate) fn first_pin_in_space(obj: &Map<String, Value>) -> bool {
+    let first = obj
+        .get("pins")
+        .and_then(|p| p.as_array()?.first()?.as_array());
+    first.is_some_and(|p| p.len() == 3)
+}
+
+fn vector(v: &Value, key: &str) -> Result<DVec3, Error> {
+    match v.as_array().map(|a| a.as_slice()) {
+        Some([x, y, z]) => Ok(DVec3::new(num(x, key)?, num(y, key)?, num(z, key)?)),
+        _ => Err(Error::input(
+            key,
+            format!("must be a vector [x, y, z], got {v}"),
+        )),
+    }
+}
+
+pub(crate) fn space_from_object(obj: &Map<String, Value>) -> Result<SpacePinsInput, Error> {
+    check_keys(obj)?;
+    let list = obj["pins"]
+        .as_array()
+        .ok_or_else(|| Error::input("pins", "must be a list of points [x, y, z]"))?;
+    let mut pins = Vec::with_capacity(list.len());
+    for (i, p) in list.iter().enumerate() {
+        let key = format!("pins[{i}]");
+        let len = p.as_array().map(|a| a.len());
+        if len != Some(3) {
+            return Err(Error::input(
+                "pins",
+                match len {
+                    Some(n @ 2) => {
+                        format!("mixed dimensions: pin 0 has 3 coordinates, pin {i} has {n}")
+                    }
+                    Some(n) => format!("{key} must have 3 (or 2) coordinates, got {n}"),
+                    None => format!("{key} must be a point [x, y, z]"),
+                },
+            ));
+        }
+        pins.push(vector(p, &key)?);
+    }
+    let c = Common::read(obj)?;
+    let problem = SpaceSplineProblem {
+        pins,
+        closed: c.closed,
+        corners: c.corners,
+        tangents: pairs(obj, "tangents", "[x, y, z]", vector)?,
+        curvatures: pairs(obj, "curvatures", "[x, y, z]", vector)?,
+        energy: c.energy,
+        stiffness: c.stiffness,
+        tension: c.tension,
+        length: c.length,
+    };
+    Ok(SpacePinsInput {
+        problem,
+        samples: c.samples,
+        tolerance: c.tolerance,
+    })
+}
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::Output;
+    use crate::model::PlaneOutput;
 
     fn key(text: &str, format: InputFormat) -> String {
         match parse_pins(text, format) {
@@ -339,7 +441,7 @@ mod tests {
         let e = parse_pins("pins = [[0, 0, 1], [1, 0, 0]]\n", toml)
             .unwrap()
             .unwrap_err();
-        assert!(e.to_string().contains("parse_space_pins"), "{e}");
+        assert!(e.to_string().contains("spatial spline"), "{e}");
     }
 
     #[test]
@@ -347,11 +449,93 @@ mod tests {
         let t = "pins = [[0, 0], [1, 0.5], [2, 0.7], [3, 0.6]]\nsamples = 5\n";
         let p = parse_pins(t, InputFormat::Toml).unwrap().unwrap();
         let sol = lath::plane::spline::solve(&p.problem, &p.params()).unwrap();
-        let out = output(&sol, None, p.samples);
+        let crate::Output::Plane(out) = crate::Output::new(&sol.into(), p.samples) else {
+            panic!("a plane output")
+        };
         assert_eq!(out.pin_s.as_ref().map(|v| v.len()), Some(4));
         assert_eq!(out.span_forces.as_ref().map(|v| v.len()), Some(3));
-        let json = out.to_json();
-        let back: Output = serde_json::from_str(&json).unwrap();
+        let json = crate::Output::Plane(out.clone()).to_json();
+        let back: PlaneOutput = serde_json::from_str(&json).unwrap();
         assert_eq!(back.pin_s, out.pin_s);
+    }
+}
+
+#[cfg(test)]
+mod space_tests {
+    use super::*;
+    use crate::model::SpaceOutput;
+    use crate::{render, Export, OutputFormat};
+
+    fn key(text: &str) -> String {
+        match parse_space_pins(text, InputFormat::Toml) {
+            Some(Err(Error::Input { key, .. })) => key,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn reads_a_space_pins_problem_and_only_that() {
+        let t = "pins = [[0, 0, 0], [1, 0.5, 0.2], [2, 0, -0.1]]\ntangents = [[0, [0, 2, 0]]]\n\
+                 curvatures = [[0, [1, 0, 0]]]\ntension = 2\n";
+        let p = parse_space_pins(t, InputFormat::Toml).unwrap().unwrap();
+        assert_eq!(p.problem.pins[1], DVec3::new(1.0, 0.5, 0.2));
+        assert_eq!(p.problem.tangents, vec![(0, DVec3::new(0.0, 2.0, 0.0))]);
+        assert_eq!(p.problem.curvatures, vec![(0, DVec3::X)]);
+        assert_eq!(p.problem.tension, 2.0);
+        assert!(parse_space_pins("pins = [[0, 0], [1, 0]]\n", InputFormat::Toml).is_none());
+        assert!(parse_space_pins("length = 1\n", InputFormat::Toml).is_none());
+        let j = r#"{"pins": [[0, 0, 0], [1, 1, 1], [2, 0, 1]], "closed": true}"#;
+        assert!(
+            parse_space_pins(j, InputFormat::Json)
+                .unwrap()
+                .unwrap()
+                .problem
+                .closed
+        );
+    }
+
+    #[test]
+    fn bad_space_pins_files_name_the_key() {
+        assert_eq!(key("pins = [[0, 0, 1], [1, 0]]\n"), "pins");
+        let e = parse_space_pins("pins = [[0, 0, 1], [1, 0, 2], [1, 0]]\n", InputFormat::Toml)
+            .unwrap()
+            .unwrap_err();
+        assert!(e.to_string().contains("pin 2 has 2"), "{e}");
+        assert_eq!(key("pins = [[0, 0, 1], [1, 0, 0]]\nwobble = 1\n"), "wobble");
+        assert_eq!(
+            key("pins = [[0, 0, 1], [1, 0, 0]]\ntangents = [[0, [1, 0]]]\n"),
+            "tangents[0]"
+        );
+        assert_eq!(
+            key("pins = [[0, 0, 1], [1, 0, 0]]\ncorners = [0.5]\n"),
+            "corners"
+        );
+    }
+
+    #[test]
+    fn output_carries_pin_s_and_span_forces_and_reads_back() {
+        let t = "pins = [[1, 0, 0], [0, 1, 0.3], [-1, 0, 0], [0, -1, 0.3]]\nclosed = true\n\
+                 samples = 9\n";
+        let p = parse_space_pins(t, InputFormat::Toml).unwrap().unwrap();
+        let sol: lath::Solution = lath::space::spline::solve(&p.problem, &p.params())
+            .unwrap()
+            .into();
+        let output = crate::Output::new(&sol, p.samples);
+        let crate::Output::Space(out) = &output else {
+            panic!("a spatial output")
+        };
+        assert_eq!(out.pin_s.as_ref().map(|v| v.len()), Some(4));
+        assert_eq!(out.span_forces.as_ref().map(|v| v.len()), Some(4));
+        let back: SpaceOutput = serde_json::from_str(&output.to_json()).unwrap();
+        assert_eq!(&back, out);
+        for format in [
+            OutputFormat::Csv,
+            OutputFormat::Obj,
+            OutputFormat::Dxf,
+            OutputFormat::Svg,
+        ] {
+            let text = render(&sol, &Export::new(format), 9).unwrap();
+            assert!(!text.is_empty());
+        }
     }
 }
