@@ -17,7 +17,7 @@ pub const FIT_ACCURACY: f64 = 1e-4;
 /// struct is `#[non_exhaustive]`).
 ///
 /// ```
-/// let options = lath_io::SvgOptions::default().with_comb(true).with_comb_teeth(31);
+/// let options = lath_io::format::svg::SvgOptions::default().with_comb(true).with_comb_teeth(31);
 /// assert_eq!((options.comb, options.comb_teeth), (true, 31));
 /// assert_eq!(options.accuracy, lath_io::FIT_ACCURACY);
 /// ```

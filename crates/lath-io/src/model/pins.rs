@@ -71,6 +71,7 @@ mod tests {
     }
 
     /// The plane output of a spline, `samples` uniform samples and the pins.
+    #[cfg(feature = "plot")]
     fn output(sol: &SplineSolution, samples: usize) -> PlaneOutput {
         match Output::new(&sol.clone().into(), samples) {
             Output::Plane(o) => o,
