@@ -16,6 +16,11 @@
 //! `s` exerts on the part before it; tension is positive; with no distributed load `F` is constant
 //! and `M(s) = M(0) - (r(s) - r(0)) x F`. For order `n`, `M = (-1)^n beta d^(2n) kappa/ds^(2n)`.
 //!
+//! One door to them all: [`solve`] takes any [`Problem`] (plane or spatial; boundary value
+//! problem, march or spline) with one set of options ([`Params`]) and returns one
+//! [`Solution`], whose [`Curve`] evaluates in the plane or in space; the [`Method`] is chosen
+//! by the problem (the finite elements on request for a spatial boundary value problem).
+//!
 //! The solvers, by dimension and kind of problem:
 //! - [`plane::bvp`]: the plane two-point boundary value problem ([`PlaneProblem`]) by Chebyshev
 //!   spectral collocation in integral form, the unknown force and moment found in the same
@@ -41,6 +46,7 @@
 #![warn(missing_docs)]
 
 mod curve;
+mod door;
 mod energy;
 mod error;
 pub mod numerics;
@@ -50,7 +56,11 @@ mod solution;
 pub mod space;
 
 pub use curve::{PlaneCurve, PlaneState};
+pub use door::{
+    solve, solve_with, AnyPlaneCurve, AnySpaceCurve, Curve, Dimension, Method, Params, Problem,
+    Solution, Workspace,
+};
 pub use energy::Energy;
 pub use error::Error;
 pub use problem::{End, MarchProblem, PlaneProblem, MAX_ORDER, N_DERIV};
-pub use solution::{Report, Solution};
+pub use solution::Report;

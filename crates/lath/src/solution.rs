@@ -2,7 +2,7 @@
 
 use crate::{Energy, PlaneCurve};
 
-/// How a solve went. Every solver fills one in; a [`Solution`] is only returned when
+/// How a solve went. Every solver fills one in; a solution is only returned when
 /// `converged` is true and the curve meets its conditions.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Report {
@@ -22,9 +22,11 @@ pub struct Report {
     pub notes: Vec<String>,
 }
 
-/// A computed curve with its loads and energy.
+/// A computed plane curve with its loads and energy: the typed result of the plane solvers
+/// (`lath::plane::bvp::solve`, `lath::plane::march::march`), which [`crate::solve`] turns into
+/// a [`crate::Solution`].
 #[derive(Clone, Debug)]
-pub struct Solution<C> {
+pub struct PlaneSolution<C> {
     /// The curve.
     pub curve: C,
     /// The energy measure.
@@ -39,7 +41,7 @@ pub struct Solution<C> {
     pub report: Report,
 }
 
-impl<C: PlaneCurve> Solution<C> {
+impl<C: PlaneCurve> PlaneSolution<C> {
     /// The moment at the start, `M(0)`.
     pub fn moment0(&self) -> f64 {
         self.curve.eval(0.0).moment

@@ -1,7 +1,8 @@
 //! Tests of `lath::plane::march::march`: integrating the plane equilibrium equations from start data.
 
 use lath::plane::march::{march, MarchCurve, Params};
-use lath::{Energy, Error, MarchProblem, PlaneCurve, Solution, N_DERIV};
+use lath::plane::PlaneSolution as Solution;
+use lath::{Energy, Error, MarchProblem, PlaneCurve, N_DERIV};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 

@@ -6,9 +6,8 @@
 
 use lath::plane::bvp::{self, ChebCurve, Params};
 use lath::plane::march::{self, MarchCurve};
-use lath::{
-    End, Energy, Error, MarchProblem, PlaneCurve, PlaneProblem, PlaneState, Solution, N_DERIV,
-};
+use lath::plane::PlaneSolution as Solution;
+use lath::{End, Energy, Error, MarchProblem, PlaneCurve, PlaneProblem, PlaneState, N_DERIV};
 use proptest::prelude::*;
 use std::f64::consts::PI;
 

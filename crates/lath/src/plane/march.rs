@@ -50,8 +50,9 @@
 
 use crate::energy::sign;
 use crate::numerics::rk::{self, all_finite};
+use crate::plane::PlaneSolution;
 use crate::problem::{MAX_ORDER, N_DERIV};
-use crate::{Energy, Error, MarchProblem, PlaneCurve, PlaneState, Report, Solution};
+use crate::{Energy, Error, MarchProblem, PlaneCurve, PlaneState, Report};
 
 /// Storage size of the nondimensional state: `X, Y, Lambda_0..=Lambda_2n`, energy.
 const DIM: usize = 2 * MAX_ORDER + 4;
@@ -243,7 +244,7 @@ impl PlaneCurve for MarchCurve {
 /// [`Error::Input`] for invalid start data or a tolerance that is not a positive number;
 /// [`Error::Numerical`] when the state overflows (high tension makes the march grow like
 /// `exp(s (P/beta)^(1/(2n+2)))`), the step size underflows, or the step count runs out.
-pub fn march(problem: &MarchProblem, params: &Params) -> Result<Solution<MarchCurve>, Error> {
+pub fn march(problem: &MarchProblem, params: &Params) -> Result<PlaneSolution<MarchCurve>, Error> {
     problem.check()?;
     let tol = rk::tolerance(params.tolerance)?;
     let numerical = |reason: String, iterations: usize, residual: f64| Error::Numerical {
@@ -310,7 +311,7 @@ pub fn march(problem: &MarchProblem, params: &Params) -> Result<Solution<MarchCu
         nodes,
         states,
     };
-    Ok(Solution {
+    Ok(PlaneSolution {
         curve,
         energy_kind: energy,
         stiffness: beta,

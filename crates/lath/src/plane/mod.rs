@@ -4,3 +4,5 @@
 pub mod bvp;
 pub mod march;
 pub mod spline;
+
+pub use crate::solution::PlaneSolution;

@@ -37,7 +37,8 @@ pub use curve::ChebCurve;
 
 use crate::numerics::grid::Grid;
 use crate::numerics::norms::max_abs;
-use crate::{Error, PlaneProblem, Report, Solution};
+use crate::plane::PlaneSolution;
+use crate::{Error, PlaneProblem, Report};
 use newton::{newton, scaled_residual};
 use search::{attempt, regrid, tail_estimate, Counter};
 use system::{scale_conditions, System};
@@ -116,7 +117,7 @@ impl Params {
 /// Returns the curve of least potential energy among the stable equilibria found near the
 /// natural start (see the module docs), or [`Error::Numerical`] when no equilibrium meeting the
 /// conditions was found; never a curve that misses its conditions.
-pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCurve>, Error> {
+pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<PlaneSolution<ChebCurve>, Error> {
     let resolved = problem.resolve()?;
     crate::problem::check_tolerance(params.tolerance)?;
     let energy = problem.energy;
@@ -216,7 +217,7 @@ pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<Solution<ChebCur
     let beta = problem.stiffness;
     let fscale = beta / l.powi(m as i32);
     let lay = sys.layout();
-    Ok(Solution {
+    Ok(PlaneSolution {
         energy_kind: energy,
         stiffness: beta,
         force: [z[lay.fx()] * fscale, z[lay.fy()] * fscale],

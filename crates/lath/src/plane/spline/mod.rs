@@ -183,21 +183,6 @@ pub struct SplineSolution {
     pub report: Report,
 }
 
-impl SplineSolution {
-    /// The spline as a plane [`crate::Solution`] (force: that of the first span), for code
-    /// written for plane curves.
-    pub fn as_plane_solution(&self) -> crate::Solution<SplineCurve> {
-        crate::Solution {
-            curve: self.curve.clone(),
-            energy_kind: self.energy_kind,
-            stiffness: self.stiffness,
-            force: self.forces[0],
-            energy: self.energy,
-            report: self.report.clone(),
-        }
-    }
-}
-
 /// A numerical failure with its reason, iterations and residual.
 pub(crate) fn fail(reason: String, iterations: usize, residual: f64) -> Error {
     Error::Numerical {

@@ -199,22 +199,6 @@ pub struct SpaceSplineSolution {
     pub report: Report,
 }
 
-impl SpaceSplineSolution {
-    /// The spline as a [`crate::space::SpaceSolution`] (force: that of the first span; torque
-    /// 0), for code written for spatial curves.
-    pub fn as_space_solution(&self) -> crate::space::SpaceSolution<SpaceSplineCurve> {
-        crate::space::SpaceSolution {
-            curve: self.curve.clone(),
-            energy_kind: self.energy_kind,
-            stiffness: self.stiffness,
-            force: self.forces[0],
-            torque: 0.0,
-            energy: self.energy,
-            report: self.report.clone(),
-        }
-    }
-}
-
 /// Damped Newton from `it`; returns the final residual, or `None`.
 fn newton(
     sys: &System,
