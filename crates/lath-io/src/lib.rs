@@ -9,7 +9,7 @@
 //!   [`SpaceOutput`]), sampled uniformly or to a chord tolerance ([`Sampling`]), a plane
 //!   spline's samples through its pins; its JSON is the contract for other tools, and reads
 //!   back ([`Output::from_json`]).
-//! - [`format`]: the one [`render`] of a solution as an [`Export`] says: JSON, CSV, SVG
+//! - [`mod@format`]: the one [`render`] of a solution as an [`Export`] says: JSON, CSV, SVG
 //!   ([`format::svg`]), Wavefront OBJ and AutoCAD R12 DXF ([`format::cad`]).
 //! - [`plot`] (feature `plot`, on by default): figures (panels of curves and profiles, with axes and legends) as SVG or
 //!   PNG, and the figure of `lath plot` from an [`Output`] ([`plot::figure`]).
