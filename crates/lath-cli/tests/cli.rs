@@ -2478,7 +2478,8 @@ fn batch_lines_are_the_bits_of_their_lone_solves_in_any_order_and_thread_count()
             .collect();
         format!("{{\"pins\": [{}]{extra}, \"samples\": 9}}", p.join(", "))
     };
-    let few = [[0.0, 0.0], [1.0, 0.5], [2.2, 0.4], [3.0, -0.3], [3.5, 0.8]];
+    let few = [[0.0, 0.0], [1.0, 0.5], [2.2, 0.4], [3.2, -0.1], [4.3, 0.2]];
+    let ring = [[0.0, 0.0], [1.0, -0.2], [1.8, 0.5], [1.2, 1.4], [0.1, 1.0]];
     let r6 = "[1.0, 0.0, 0.3], [0.7071067811865476, 0.7071067811865476, 0.0], \
               [0.0, 1.0, -0.3], [-0.7071067811865476, 0.7071067811865476, 0.0], \
               [-1.0, 0.0, 0.3], [-0.7071067811865476, -0.7071067811865476, 0.0], \
@@ -2500,7 +2501,7 @@ fn batch_lines_are_the_bits_of_their_lone_solves_in_any_order_and_thread_count()
         (pins(&GLYPH, ", \"closed\": true"), "solve"),
         (pins(&GLYPH, ", \"closed\": true, \"corners\": [0, 1, 7, 8]"), "solve"),
         (pins(&few, ""), "solve"),
-        (pins(&few, ", \"closed\": true, \"energy\": \"order-2\""), "solve"),
+        (pins(&ring, ", \"closed\": true, \"energy\": \"order-2\""), "solve"),
         (pins(&few, ", \"tension\": 2.0"), "solve"),
         (
             format!("{{\"pins\": [{r6}], \"closed\": true, \"samples\": 9}}"),

@@ -374,9 +374,11 @@ fn fingerprint(s: &SplineSolution) -> Vec<u64> {
 }
 
 /// Problems of different sizes and patterns (smooth, corners, open and closed, orders 0 to 4,
-/// tension, given length, prescribed angles): the glyph's two, a few pins' many.
+/// tension, given length, prescribed angles): the glyph's two, a few pins' many (open along a
+/// row, closed around a ring).
 fn assorted() -> Vec<SplineProblem> {
-    let few = [[0.0, 0.0], [1.0, 0.5], [2.2, 0.4], [3.0, -0.3], [3.5, 0.8]];
+    let few = [[0.0, 0.0], [1.0, 0.5], [2.2, 0.4], [3.2, -0.1], [4.3, 0.2]];
+    let ring = [[0.0, 0.0], [1.0, -0.2], [1.8, 0.5], [1.2, 1.4], [0.1, 1.0]];
     let mut ps = vec![
         SplineProblem {
             pins: GLYPH.to_vec(),
@@ -393,7 +395,7 @@ fn assorted() -> Vec<SplineProblem> {
     for n in 0..=4 {
         for closed in [false, true] {
             ps.push(SplineProblem {
-                pins: few.to_vec(),
+                pins: if closed { ring.to_vec() } else { few.to_vec() },
                 closed,
                 corners: if closed { vec![2] } else { vec![] },
                 energy: Energy::Order(n),
@@ -403,7 +405,7 @@ fn assorted() -> Vec<SplineProblem> {
     }
     ps.push(SplineProblem {
         pins: few.to_vec(),
-        length: Some(4.6),
+        length: Some(5.0),
         ..SplineProblem::default()
     });
     ps.push(SplineProblem {
