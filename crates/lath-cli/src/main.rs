@@ -23,20 +23,19 @@
 //! format); with `--out-dir DIR` it also writes each line's curve to `DIR/line-N.FMT` (N the
 //! line number, `--format` default `json`).
 //!
-//! A problem with `pins` (`lath solve`, `lath batch`, `lath plot`) is a spline through them
-//! (`lath::plane::spline`; `lath_io::pins`): its outputs pass through the pins (samples at every
-//! `pin_s`, a CSV `pin` column, the SVG fitted span by span with the pins drawn).
-//!
-//! `lath march` takes plane (2-vector) or spatial (3-vector) problems; a spatial curve's SVG
-//! is its plan view. `lath solve` takes plane problems (the spectral solver, `lath::plane::bvp::solve`)
-//! and spatial ones (3-vectors; the torque as `[load] torque`): by default the spatial spectral
-//! solver (`lath::space::bvp`, `tolerance` as in the plane), whose result is the 3D march's
-//! output with `method = "solve"`; with `[solver] method = "fem"` B-spline finite elements
-//! (`lath::space::fem`; `degree` 3, 4 or 5, default 3; `elements`, default 32), whose result has
-//! `method = "fem"`, `max_stretch_error`, and as `error_estimate` the solver's Richardson
-//! estimate of the position error (a second solve on half the spans). Both say in the notes how
-//! they found the curve (plane start, continuation in the torque or the end data) and which
-//! gauges they fixed.
+//! Every command goes through one door: the problem file is read by `lath_io::read_as` (any
+//! kind and dimension; TOML or JSON), solved by `lath::solve` (the method chosen by the
+//! problem: spectral collocation for boundary value problems, the finite elements of
+//! `lath::space::fem` for a spatial one with `[solver] method = "fem"`, integration for a
+//! march, a spline for `pins`), and rendered by `lath_io::render` (files) or
+//! `lath_io::plot::figure` (plots) from the one `lath::Solution`. `lath solve` takes boundary
+//! value problems and pins, `lath march` start data; `lath batch` and `lath plot` take any.
+//! A spline's outputs pass through its pins (samples at every `pin_s`, a CSV `pin` column, a
+//! plane SVG fitted span by span with the pins drawn). The JSON `method` is `solve`, `march`
+//! or `fem`; the finite elements' result adds `max_stretch_error`, and as `error_estimate`
+//! their Richardson estimate (a second solve on half the spans). The notes say how a curve
+//! was found (plane start, continuation in the torque or the end data) and which gauges were
+//! fixed.
 //!
 //! `lath figures` computes the paper's Figs. 1 and 3-8 (`lath_io::figures`) and writes them to
 //! `DIR` (created if missing) as `fig1.svg`, `fig3.svg` ... `fig8.svg` (or `.png`), each file

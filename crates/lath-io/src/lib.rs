@@ -31,6 +31,22 @@
 //! assert!(csv.starts_with("s,x,y,angle,curvature,curvature_rate,moment\n"));
 //! assert_eq!(csv.lines().count(), 1 + input.samples);
 //! ```
+//!
+//! The README's example, a file through the door to SVG:
+//!
+//! ```
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! # let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/buckled.toml");
+//! let input = lath_io::read(&path)?;
+//! let solution = lath::solve(&input.problem, &input.params)?;
+//! let export = lath_io::Export::new(lath_io::OutputFormat::Svg);
+//! let svg = lath_io::render(&solution, &export, input.samples)?;
+//! assert!(svg.starts_with(b"<svg"));
+//! assert_eq!(format!("{:.7}", -solution.force.x), "5407.9201640");
+//! assert!(solution.report.converged);
+//! # Ok(())
+//! # }
+//! ```
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
