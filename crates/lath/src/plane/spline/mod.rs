@@ -274,7 +274,7 @@ impl Iterate {
 /// buffers, the start's fit. A caller that solves many splines passes one to each solve so
 /// that their memory is allocated once (a batch: one a thread); nothing numeric is carried
 /// from one solve to the next (each solve forgets the pivots its factorisations recorded
-/// before, [`linear::Lu`], and overwrites every buffer it reads), so a problem's result does
+/// before, `numerics::linear::Lu`, and overwrites every buffer it reads), so a problem's result does
 /// not depend on what the workspace solved before: it is the same bits as [`solve`]'s, alone,
 /// anywhere in a batch, with any thread count. Within a solve the factorisations replay the
 /// pivots recorded on its first Newton step (the span system's pattern does not depend on
