@@ -27,11 +27,13 @@ mod error;
 mod figure;
 mod font;
 mod render;
+mod space;
 mod ticks;
 
 #[cfg(test)]
 mod tests;
 
-pub use curve::{curve_figure, figure, space_figure, PlotOptions};
+pub use curve::{curve_figure, figure, PlotOptions};
 pub use error::PlotError;
 pub use figure::{Color, Figure, Line, Markers, Panel, Segments, MAX_WIDTH};
+pub use space::space_figure;
