@@ -486,7 +486,7 @@ fn fingerprint(s: &SpaceSplineSolution) -> Vec<u64> {
 #[test]
 fn results_do_not_depend_on_what_the_thread_solved_before() {
     let helix_pins = helix(&[0.0, 0.9, 2.0, 2.8, 4.0]);
-    let ps = vec![
+    let ps = [
         open(&helix_pins),
         closed(&saddle(7)),
         SpaceSplineProblem {

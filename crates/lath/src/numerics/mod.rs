@@ -1,8 +1,12 @@
 //! The numerical kernel the solvers share: Chebyshev series and grids ([`cheb`]), the
-//! Runge-Kutta integrators, the banded and small dense linear solves, and vector norms.
+//! forward-mode dual numbers ([`dual`]), the Runge-Kutta integrators, the banded and small
+//! dense linear solves, and vector norms.
 
 pub mod cheb;
+pub(crate) mod colloc;
+pub(crate) mod counter;
 pub(crate) mod dense;
+pub(crate) mod dual;
 pub(crate) mod grid;
 /// The sparse LU of the spline solvers, public only with the `bench-internals` feature (for the
 /// examples that time it; not part of the stable API).

@@ -10,6 +10,7 @@
 pub use glam::DVec3;
 
 pub mod bvp;
+mod check;
 pub mod fem;
 pub mod march;
 pub mod spline;

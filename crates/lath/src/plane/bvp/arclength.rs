@@ -4,8 +4,9 @@
 
 use super::max_abs;
 use super::newton::row_scales;
-use super::search::{homotopy, Counter};
+use super::search::homotopy;
 use super::system::{Cond, System};
+use crate::numerics::counter::Counter;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
 

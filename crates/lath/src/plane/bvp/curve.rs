@@ -1,6 +1,5 @@
 //! The solved curve: Chebyshev series of the angle, its derivatives and the position.
 
-use super::search::ser_nodes;
 use super::system::Layout;
 use super::variation::series;
 use crate::numerics::cheb;
@@ -29,7 +28,7 @@ impl ChebCurve {
         };
         let mut lam = series(grid, z);
         lam.truncate(grid.m);
-        let nodes = ser_nodes(grid, &lam[0]);
+        let nodes = grid.values(&lam[0]);
         let c: Vec<f64> = nodes.iter().map(|l| l.cos()).collect();
         let s: Vec<f64> = nodes.iter().map(|l| l.sin()).collect();
         let l = problem.length;

@@ -35,11 +35,12 @@ mod variation;
 
 pub use curve::ChebCurve;
 
+use crate::numerics::counter::Counter;
 use crate::numerics::grid::Grid;
 use crate::numerics::norms::max_abs;
 use crate::{Error, PlaneProblem, Report, Solution};
 use newton::{newton, scaled_residual};
-use search::{attempt, regrid, tail_estimate, Counter};
+use search::{attempt, regrid, tail_estimate};
 use system::{scale_conditions, System};
 use variation::strain_energy;
 

@@ -6,8 +6,8 @@ use super::max_abs;
 use super::newton::{newton, newton_with, Newton};
 use super::system::{Cond, Kind, Layout, System};
 use super::variation::{is_variational, potential, second_variation, series};
-use crate::numerics::cheb;
-use crate::numerics::grid::Grid;
+use crate::numerics::counter::{Converged, Counter};
+use crate::numerics::grid::{self, Grid};
 use crate::Energy;
 use std::rc::Rc;
 
@@ -78,14 +78,9 @@ pub(super) struct Candidate {
     pub(super) stable: Option<bool>,
 }
 
-/// Interpolates a state from one grid to another.
+/// Interpolates a state from one grid to another: the nodal values of `u`, then the constants.
 pub(super) fn regrid(from: &Grid, to: &Grid, z: &[f64]) -> Vec<f64> {
-    let a = from.coeffs(&z[..from.n]);
-    let mut out: Vec<f64> = to
-        .sigma
-        .iter()
-        .map(|s| cheb::eval(&a, 2.0 * s - 1.0))
-        .collect();
+    let mut out = grid::regrid(from, to, &z[..from.n]);
     out.extend_from_slice(&z[from.n..]);
     out
 }
@@ -95,27 +90,14 @@ pub(super) fn tail_estimate(grid: &Grid, z: &[f64]) -> f64 {
     let ser = series(grid, z);
     let n = grid.n;
     let lam = &ser[0];
-    let t_lam = lam[n.saturating_sub(4)..]
-        .iter()
-        .fold(0.0f64, |m, v| m.max(v.abs()));
-    let nodes = ser_nodes(grid, lam);
+    let t_lam = grid::tail(lam, n.saturating_sub(4));
+    let nodes = grid.values(lam);
     let cs: Vec<f64> = nodes.iter().map(|l| l.cos()).collect();
     let sn: Vec<f64> = nodes.iter().map(|l| l.sin()).collect();
     let tc = grid.coeffs(&cs);
     let ts = grid.coeffs(&sn);
-    let t_pos = tc[n - 3..]
-        .iter()
-        .chain(&ts[n - 3..])
-        .fold(0.0f64, |m, v| m.max(v.abs()));
+    let t_pos = grid::tail(&tc, n - 3).max(grid::tail(&ts, n - 3));
     t_lam.max(t_pos / n as f64)
-}
-
-/// A series' values at the grid's nodes.
-pub(super) fn ser_nodes(grid: &Grid, a: &[f64]) -> Vec<f64> {
-    grid.sigma
-        .iter()
-        .map(|s| cheb::eval(a, 2.0 * s - 1.0))
-        .collect()
 }
 
 /// The whole search on one grid: the force-free companion, a direct Newton solve, continuation,
@@ -332,24 +314,9 @@ fn choose(
     (ranked.swap_remove(0).z, any_stable)
 }
 
-/// Newton iterations and the best residual over all attempts.
-#[derive(Default)]
-pub(super) struct Counter {
-    pub(super) iterations: usize,
-    pub(super) best_residual: f64,
-}
-
-impl Counter {
-    pub(super) fn take(&mut self, r: Result<Newton, (usize, f64)>) -> Option<Vec<f64>> {
-        let (it, res, z) = match r {
-            Ok(nw) => (nw.iterations, nw.residual, Some(nw.z)),
-            Err((it, res)) => (it, res, None),
-        };
-        self.iterations += it;
-        if self.best_residual == 0.0 || res < self.best_residual {
-            self.best_residual = res;
-        }
-        z
+impl From<Newton> for Converged {
+    fn from(n: Newton) -> Converged {
+        Converged::new(n.iterations, n.residual, n.z)
     }
 }
 

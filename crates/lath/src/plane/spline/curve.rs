@@ -1,9 +1,9 @@
 //! The solved spline as a piecewise curve: each span's collocation polynomial, evaluated
 //! exactly (the Chebyshev series of its integrals, [`mod@super::span`]).
 
-use super::colloc::Grid;
 use super::span::{Dims, SpanParams};
 use crate::numerics::cheb;
+use crate::numerics::colloc::SpanGrid;
 use crate::{Energy, PlaneCurve, PlaneState, N_DERIV};
 
 /// Powers `0..=d` of a length (`d <= 2 MAX_ORDER + 2`).
@@ -49,7 +49,7 @@ impl Piece {
     #[allow(clippy::too_many_arguments)]
     fn new(
         dims: Dims,
-        grid: &Grid,
+        grid: &SpanGrid,
         params: SpanParams,
         w: &[f64],
         cs: &[f64],
@@ -196,7 +196,7 @@ impl SplineCurve {
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         dims: Dims,
-        grid: &Grid,
+        grid: &SpanGrid,
         spans: &[SpanParams],
         w: &[f64],
         tangents: &[(&[f64], &[f64])],

@@ -57,7 +57,6 @@
 //! (without tension a DES spline can drift towards ever longer loops), saying what the problem
 //! lacks (`tension`, a shorter `length`).
 
-mod colloc;
 mod curve;
 mod guess;
 pub(crate) mod problem;
@@ -72,10 +71,10 @@ pub use problem::SplineProblem;
 #[doc(hidden)]
 pub use span::SpanBench;
 
+use crate::numerics::colloc::SpanGrid;
 use crate::numerics::linear;
 use crate::numerics::norms::{max_abs, norm};
 use crate::{Energy, Error, Report};
-use colloc::Grid;
 use problem::PinKind;
 use span::{Dims, Eval, SpanParams, SpanWork, MAX_AUG};
 use system::{interior, open_end, Cond, System};
@@ -253,7 +252,7 @@ struct Iterate {
 }
 
 impl Iterate {
-    fn new(sys: &System, grid: &Grid, z: Vec<f64>, w: Vec<f64>) -> Iterate {
+    fn new(sys: &System, grid: &SpanGrid, z: Vec<f64>, w: Vec<f64>) -> Iterate {
         let mut it = Iterate {
             z,
             w,
@@ -265,7 +264,7 @@ impl Iterate {
     }
 
     /// Evaluates the spans and the residual at `(z, w)`.
-    fn update(&mut self, sys: &System, grid: &Grid) {
+    fn update(&mut self, sys: &System, grid: &SpanGrid) {
         let n = grid.n;
         for (j, ev) in self.evals.iter_mut().enumerate() {
             let sp = sys.span(&self.z, j);
@@ -347,7 +346,7 @@ struct Driver<'a> {
 
 impl Driver<'_> {
     /// The iterate at `(z, w)`, in the span buffers of the last solve's when there is one.
-    fn iterate(&mut self, sys: &System, grid: &Grid, z: Vec<f64>, w: Vec<f64>) -> Iterate {
+    fn iterate(&mut self, sys: &System, grid: &SpanGrid, z: Vec<f64>, w: Vec<f64>) -> Iterate {
         match self.ws.spare.take() {
             Some(mut x) => {
                 x.z = z;
@@ -366,7 +365,7 @@ impl Driver<'_> {
     fn homotopy(
         &mut self,
         sys: &System,
-        grid: &Grid,
+        grid: &SpanGrid,
         kinds: &[PinKind],
         stop: Stop,
     ) -> Option<Iterate> {
@@ -412,7 +411,13 @@ impl Driver<'_> {
     }
 
     /// Damped Newton from `x` until `stop`; returns the final residual, or `None`.
-    fn newton(&mut self, sys: &System, grid: &Grid, x: &mut Iterate, stop: Stop) -> Option<f64> {
+    fn newton(
+        &mut self,
+        sys: &System,
+        grid: &SpanGrid,
+        x: &mut Iterate,
+        stop: Stop,
+    ) -> Option<f64> {
         let params = self.params;
         let (ws, it, last) = (&mut *self.ws, &mut self.iterations, &mut self.last);
         let (p, n, m) = (sys.dims.params(), grid.n, sys.spans());
@@ -542,14 +547,14 @@ const SAFETY: f64 = 3.0;
 /// span lengths, to compare the next level's curve with: the positions from the same pins are
 /// the integrals of the interpolated tangents, as the solve integrates them.
 struct Level {
-    grid: std::rc::Rc<Grid>,
+    grid: std::rc::Rc<SpanGrid>,
     lengths: Vec<f64>,
     cs: Vec<f64>,
     sn: Vec<f64>,
 }
 
 impl Level {
-    fn new(sys: &System, grid: &std::rc::Rc<Grid>, x: &Iterate) -> Level {
+    fn new(sys: &System, grid: &std::rc::Rc<SpanGrid>, x: &Iterate) -> Level {
         Level {
             grid: grid.clone(),
             lengths: (0..sys.spans()).map(|j| sys.span(&x.z, j).l).collect(),
@@ -569,7 +574,7 @@ impl Level {
     /// The largest distance (scaled by the mean chord) between this level's curve and the one
     /// of `x` on `grid` (same pins), span by span at `grid`'s points: `L S_1 (cos, sin) lambda`
     /// there against this level's integrated tangent interpolants at the same `sigma`.
-    fn distance(&self, sys: &System, grid: &Grid, x: &Iterate) -> f64 {
+    fn distance(&self, sys: &System, grid: &SpanGrid, x: &Iterate) -> f64 {
         let (n, nc) = (grid.n, self.grid.n);
         let s1 = &grid.s1_panels;
         let integral = &self.grid.transfer(grid).integral;
@@ -593,17 +598,6 @@ impl Level {
         }
         worst.sqrt()
     }
-}
-
-/// `w` of every span carried from `from` to the points of `to` (the interpolants).
-fn regrid(from: &Grid, to: &Grid, w: &[f64]) -> Vec<f64> {
-    let m = w.len() / from.n;
-    let interp = &from.transfer(to).interp;
-    let mut out = vec![0.0; m * to.n];
-    for (o, v) in out.chunks_exact_mut(to.n).zip(w.chunks_exact(from.n)) {
-        interp.mul([v], [o]);
-    }
-    out
 }
 
 /// Solves a spline problem ([`SplineProblem`]): the curve through the pins in order that is
@@ -740,8 +734,8 @@ pub fn solve_with(
         h,
         length,
     };
-    let mut grid = Grid::get(params.min_nodes, d);
-    let zeros = |grid: &Grid| vec![0.0; m * grid.n];
+    let mut grid = SpanGrid::get(params.min_nodes, d);
+    let zeros = |grid: &SpanGrid| vec![0.0; m * grid.n];
     // the final residual, and the looser one of a coarse grid (its error is far larger),
     // reached after at least one step on the grid
     let exact = Stop {
@@ -886,7 +880,7 @@ pub fn solve_with(
                 // a coarse grid that fails: start again on the next one
                 previous = None;
                 last_diff = None;
-                grid = Grid::get(finer, d);
+                grid = SpanGrid::get(finer, d);
                 x = Iterate::new(&sys, &grid, start.clone(), zeros(&grid));
                 continue;
             }
@@ -903,8 +897,8 @@ pub fn solve_with(
             ));
         }
         previous = Some(Level::new(&sys, &grid, &x));
-        let next = Grid::get(finer, d);
-        x.w = regrid(&grid, &next, &x.w);
+        let next = SpanGrid::get(finer, d);
+        x.w = grid.regrid(&next, &x.w);
         grid = next;
         x.update(&sys, &grid);
     };

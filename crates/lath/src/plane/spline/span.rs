@@ -3,7 +3,7 @@
 //!
 //! Scaled (`beta = 1`), in `sigma = s / L in [0, 1]`, the span's parameters are
 //! `p = (lambda^(0..d-1)(0), fx, fy, L)` with `d = 2n + 2`, and the unknown is
-//! `w = lambda^(d)` at the `N` points of the [`Grid`]. With `u = L sigma`
+//! `w = lambda^(d)` at the `N` points of the [`SpanGrid`]. With `u = L sigma`
 //!
 //! ```text
 //! lambda^(k)(sigma) = sum_{m < d-k} lambda^(k+m)(0) u^m / m! + L^(d-k) (J^(d-k) w)(sigma),
@@ -26,7 +26,7 @@
 //! other `N` take the generic kernels (`eval_generic`, `linearise_generic`). Both do the same
 //! floating-point operations in the same order, so they agree bit for bit (tested).
 
-use super::colloc::Grid;
+use crate::numerics::colloc::SpanGrid;
 use crate::numerics::dense::{dense_solve, solve_blocks};
 use wide::f64x4;
 
@@ -159,7 +159,7 @@ pub(crate) fn sin_cos(x: &[f64], sn: &mut [f64], cs: &mut [f64]) {
 /// Evaluates the span with parameters `p` and collocation values `w` from the start `r0`.
 pub(crate) fn eval(
     dims: Dims,
-    grid: &Grid,
+    grid: &SpanGrid,
     p: &SpanParams,
     w: &[f64],
     r0: [f64; 2],
@@ -179,7 +179,7 @@ pub(crate) fn eval(
 #[cfg(any(test, feature = "bench-internals"))]
 pub(crate) fn eval_generic(
     dims: Dims,
-    grid: &Grid,
+    grid: &SpanGrid,
     p: &SpanParams,
     w: &[f64],
     r0: [f64; 2],
@@ -200,7 +200,7 @@ pub(crate) fn eval_generic(
 /// row sums no longer fit the registers: measured no faster).
 fn eval_n<const D: usize>(
     dims: Dims,
-    grid: &Grid,
+    grid: &SpanGrid,
     p: &SpanParams,
     w: &[f64],
     r0: [f64; 2],
@@ -244,7 +244,7 @@ fn mat_mut<const R: usize, const M: usize>(v: &mut [f64]) -> &mut [[f64; M]; R] 
 /// `S_d w` column by column from `S_d^T` (each row's sum in the same order, several rows at once).
 fn eval_nd<const D: usize, const N: usize>(
     dims: Dims,
-    grid: &Grid,
+    grid: &SpanGrid,
     p: &SpanParams,
     w: &[f64],
     r0: [f64; 2],
@@ -295,7 +295,7 @@ fn eval_nd<const D: usize, const N: usize>(
 /// [`eval`] for `d = D` (loops of known length).
 fn eval_d<const D: usize>(
     dims: Dims,
-    grid: &Grid,
+    grid: &SpanGrid,
     p: &SpanParams,
     w: &[f64],
     r0: [f64; 2],
@@ -352,7 +352,7 @@ pub(crate) struct SpanWork {
 /// is singular.
 pub(crate) fn linearise(
     dims: Dims,
-    grid: &Grid,
+    grid: &SpanGrid,
     p: &SpanParams,
     w: &[f64],
     ev: &Eval,
@@ -397,7 +397,7 @@ pub(crate) fn linearise(
 /// benches).
 pub(crate) fn linearise_generic(
     dims: Dims,
-    grid: &Grid,
+    grid: &SpanGrid,
     p: &SpanParams,
     w: &[f64],
     ev: &Eval,
@@ -419,7 +419,7 @@ pub(crate) fn linearise_generic(
 /// [`solve_blocks`] (`B` blocks of 4 a row).
 fn linearise_nd<const D: usize, const NC: usize, const N: usize, const B: usize>(
     dims: Dims,
-    grid: &Grid,
+    grid: &SpanGrid,
     p: &SpanParams,
     w: &[f64],
     ev: &Eval,
@@ -599,7 +599,7 @@ fn position_cols<const N: usize>(
 /// [`linearise`] for `d = D`, `NC = D + 4` (loops of known length).
 fn linearise_d<const D: usize, const NC: usize>(
     dims: Dims,
-    grid: &Grid,
+    grid: &SpanGrid,
     p: &SpanParams,
     w: &[f64],
     ev: &Eval,
@@ -724,7 +724,7 @@ pub(crate) fn step_w(np: usize, work: &SpanWork, dp: &[f64], dw: &mut [f64]) {
 #[derive(Debug)]
 pub struct SpanBench {
     dims: Dims,
-    grid: std::rc::Rc<Grid>,
+    grid: std::rc::Rc<SpanGrid>,
     p: SpanParams,
     w: Vec<f64>,
     ev: Eval,
@@ -737,7 +737,7 @@ impl SpanBench {
     /// The span of order `order <= MAX_ORDER` on `nodes >= 2` points.
     pub fn new(order: usize, nodes: usize) -> SpanBench {
         let dims = Dims::new(order.min(crate::MAX_ORDER));
-        let grid = Grid::get(nodes.max(2), dims.d);
+        let grid = SpanGrid::get(nodes.max(2), dims.d);
         let mut lam = [0.0; MAX_D];
         for (k, v) in lam.iter_mut().enumerate().take(dims.d) {
             *v = 0.4 * (1.3 * k as f64 + 0.2).cos();
@@ -843,7 +843,7 @@ mod tests {
     use crate::plane::spline::shoot;
 
     /// Newton on the collocation rows alone (the span as an initial value problem).
-    fn settle(dims: Dims, grid: &Grid, p: &SpanParams, r0: [f64; 2]) -> (Vec<f64>, Eval) {
+    fn settle(dims: Dims, grid: &SpanGrid, p: &SpanParams, r0: [f64; 2]) -> (Vec<f64>, Eval) {
         let n = grid.n;
         let mut w = vec![0.0; n];
         let mut ev = Eval::default();
@@ -894,7 +894,7 @@ mod tests {
         for nodes in [6, 8, 12, 18, 24, 27, 31] {
             for n in 0..=crate::MAX_ORDER {
                 let dims = Dims::new(n);
-                let grid = Grid::get(nodes, dims.d);
+                let grid = SpanGrid::get(nodes, dims.d);
                 let p = params(dims.d);
                 let r0 = [0.3, -0.2];
                 let (w, ev) = settle(dims, &grid, &p, r0);
@@ -956,7 +956,7 @@ mod tests {
         for nodes in SPECIALISED.into_iter().chain([10]) {
             for n in 0..=crate::MAX_ORDER {
                 let dims = Dims::new(n);
-                let grid = Grid::get(nodes, dims.d);
+                let grid = SpanGrid::get(nodes, dims.d);
                 let mut p = params(dims.d);
                 p.f = [1.9, 0.4];
                 p.l = 0.8;

@@ -15,6 +15,8 @@
 //! `n + 1` of two rows; with the frame gauge and the quaternion norm this closes the count.
 
 use crate::problem::curvature_key;
+use crate::space::check::check;
+pub(super) use crate::space::check::perpendiculars;
 use crate::space::{DVec3, SpaceEnd, SpaceProblem};
 use crate::{Energy, Error};
 
@@ -67,28 +69,14 @@ pub(super) struct Resolved {
     pub notes: Vec<String>,
 }
 
-/// Two unit vectors completing `t` to a right-handed orthonormal basis `(t, e1, e2)`.
-pub(super) fn perpendiculars(t: DVec3) -> [DVec3; 2] {
-    let t = t.normalize();
-    let a = if t.z.abs() < 0.9 { DVec3::Z } else { DVec3::X };
-    let e1 = a.cross(t).normalize();
-    [e1, t.cross(e1)]
-}
-
-fn finite(key: String, v: Option<DVec3>) -> Result<(), Error> {
-    match v {
-        Some(v) if !v.is_finite() => Err(Error::input(key, format!("must be finite, got {v}"))),
-        _ => Ok(()),
-    }
-}
-
-/// Relative size of the tangential part allowed in a prescribed curvature vector.
-const PERPENDICULAR: f64 = 1e-9;
-
-/// Resolves one end; `side` is -1 at the start (internal load = -applied) and +1 at the end.
+/// Resolves one end (checked by [`check_end`](crate::space::check::check_end), with the unit
+/// `tangent` it returned); `side` is -1 at the start (internal load = -applied) and +1 at the
+/// end.
+#[allow(clippy::too_many_arguments)]
 fn resolve_end(
     e: &SpaceEnd,
     name: &str,
+    tangent: Option<DVec3>,
     energy: Energy,
     l: f64,
     beta: f64,
@@ -96,43 +84,16 @@ fn resolve_end(
     at_end: bool,
 ) -> Result<Vec<Cond>, Error> {
     let n = energy.order();
-    for (k, v) in [
-        ("point", e.point),
-        ("force", e.force),
-        ("tangent", e.tangent),
-        ("moment", e.moment),
-        ("curvature", e.curvature),
-        ("curvature_rate", e.curvature_rate),
-    ] {
-        finite(format!("{name}.{k}"), v)?;
-    }
     let fscale = l.powi(2 * n as i32 + 2) / beta;
     let mscale = l.powi(2 * n as i32 + 1) / beta;
     let mut out = Vec::with_capacity(n + 2);
     let c = |kind| Cond { at_end, kind };
-    out.push(match (e.point, e.force) {
-        (Some(_), Some(_)) => {
-            return Err(Error::input(
-                format!("{name}.force"),
-                "an applied force needs a free end: remove `point` or `force`",
-            ))
-        }
-        (Some(p), None) => c(Kind::Point(p / l)),
-        (None, f) => c(Kind::Force(f.unwrap_or(DVec3::ZERO) * (side * fscale))),
+    out.push(match e.point {
+        Some(p) => c(Kind::Point(p / l)),
+        None => c(Kind::Force(
+            e.force.unwrap_or(DVec3::ZERO) * (side * fscale),
+        )),
     });
-    let tangent = match e.tangent {
-        Some(t) => {
-            let len = t.length();
-            if len.is_nan() || len <= 1e-300 {
-                return Err(Error::input(
-                    format!("{name}.tangent"),
-                    "must be a non-zero vector",
-                ));
-            }
-            Some(t / len)
-        }
-        None => None,
-    };
     let top = 2 * n + 1;
     let mut slots: Vec<Option<Kind>> = vec![None; top + 1];
     let mut keys: Vec<String> = vec![String::new(); top + 1];
@@ -169,28 +130,6 @@ fn resolve_end(
     for (j, v) in [(0usize, e.curvature), (1, e.curvature_rate)] {
         let Some(v) = v else { continue };
         let key = curvature_key(name, j);
-        match tangent {
-            Some(t) => {
-                let along = v.dot(t);
-                if along.abs() > PERPENDICULAR * (v.length() + f64::MIN_POSITIVE) {
-                    return Err(Error::input(
-                        key,
-                        format!(
-                            "must be perpendicular to the tangent: its tangential part is \
-                             {along:e} of a vector of size {:e}",
-                            v.length()
-                        ),
-                    ));
-                }
-            }
-            None if v != DVec3::ZERO => {
-                return Err(Error::input(
-                    key,
-                    "a non-zero curvature vector needs a prescribed tangent",
-                ))
-            }
-            None => {}
-        }
         let v = v * l.powi(j as i32 + 1);
         put(j + 1, Kind::Deriv(j, v), key)?;
     }
@@ -233,22 +172,9 @@ fn resolve_end(
     Ok(out)
 }
 
-/// Checks and resolves `problem` (scaled units).
+/// Checks ([`check`]) and resolves `problem` (scaled units).
 pub(super) fn resolve(problem: &SpaceProblem) -> Result<Resolved, Error> {
-    for (k, v) in [("length", problem.length), ("stiffness", problem.stiffness)] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(Error::input(
-                k,
-                format!("must be positive and finite, got {v}"),
-            ));
-        }
-    }
-    if !problem.torque.is_finite() {
-        return Err(Error::input(
-            "torque",
-            format!("must be finite, got {}", problem.torque),
-        ));
-    }
+    let [t0, t1] = check(problem)?;
     let n = problem.energy.order();
     if n > crate::MAX_ORDER {
         return Err(Error::input(
@@ -257,23 +183,9 @@ pub(super) fn resolve(problem: &SpaceProblem) -> Result<Resolved, Error> {
         ));
     }
     let (l, beta) = (problem.length, problem.stiffness);
-    if let (Some(a), Some(b)) = (problem.start.point, problem.end.point) {
-        if a.is_finite() && b.is_finite() {
-            let d = a.distance(b);
-            if d >= l * (1.0 - 1e-12) {
-                return Err(Error::input(
-                    "end.point",
-                    format!(
-                        "the end points are {d} apart, at least the length {l}: only a taut \
-                         straight segment (or none) fits; shorten the chord or lengthen the curve"
-                    ),
-                ));
-            }
-        }
-    }
     let e = problem.energy;
-    let mut start = resolve_end(&problem.start, "start", e, l, beta, -1.0, false)?;
-    let end = resolve_end(&problem.end, "end", e, l, beta, 1.0, true)?;
+    let mut start = resolve_end(&problem.start, "start", t0, e, l, beta, -1.0, false)?;
+    let end = resolve_end(&problem.end, "end", t1, e, l, beta, 1.0, true)?;
     let mut notes = Vec::new();
     // translation gauge
     let placed = [problem.start.point.is_some(), problem.end.point.is_some()];

@@ -3,7 +3,7 @@
 
 use super::quat;
 use super::system::{moment, At, Local, System};
-use crate::numerics::cheb;
+use crate::numerics::{cheb, grid};
 use crate::space::{DVec3, SpaceCurve, SpaceState};
 use crate::{Energy, N_DERIV};
 
@@ -61,11 +61,7 @@ fn q_series(sys: &System, z: &[f64]) -> [Vec<f64>; 4] {
 /// curvature relative to `1 + max |k|`.
 pub(super) fn tail_estimate(sys: &System, z: &[f64]) -> f64 {
     let n = sys.nodes();
-    let tail = |a: &[f64]| {
-        a[a.len().saturating_sub(4)..]
-            .iter()
-            .fold(0.0f64, |m, v| m.max(v.abs()))
-    };
+    let tail = |a: &[f64]| grid::tail(a, a.len().saturating_sub(4));
     let q = q_series(sys, z);
     let tq = q.iter().map(|s| tail(&s[..n])).fold(0.0, f64::max);
     let k = k_series(sys, z);

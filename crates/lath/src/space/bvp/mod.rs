@@ -83,7 +83,6 @@
 mod chord;
 mod conditions;
 mod curve;
-mod dual;
 mod newton;
 mod plane;
 mod quat;
@@ -92,13 +91,14 @@ mod system;
 
 pub use curve::SpaceChebCurve;
 
+use crate::numerics::counter::Counter;
 use crate::numerics::grid::Grid;
 use crate::space::{DVec3, SpaceProblem, SpaceSolution};
 use crate::{Error, Report};
 use chord::chord;
 use curve::{strain_integral, tail_estimate};
 use newton::scaled_residual;
-use start::{regrid, search, Counter};
+use start::{regrid, search};
 use system::System;
 
 /// Parameters of [`solve`].
@@ -241,7 +241,7 @@ pub fn solve(
              data, all failed)"
                 .into(),
             count,
-            count.best_residual,
+            count.best_failed,
         )
     };
     let mut notes = resolved.notes.clone();

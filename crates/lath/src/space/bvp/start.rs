@@ -2,41 +2,18 @@
 //! curve marched from the start data; then homotopies in the torque or in the end data.
 
 use super::conditions::{blend, perpendiculars, Resolved};
-use super::newton::newton;
+use super::newton::{newton, Newton};
 use super::plane::{plane_problem, Embedding};
 use super::quat::{self, Quat};
 use super::system::{moment, solve_top, Local, System};
-use crate::numerics::cheb;
+use crate::numerics::counter::{Converged, Counter};
+use crate::numerics::grid::regrid as regrid_nodal;
 use crate::space::{march, DVec3, SpaceCurve, SpaceMarchProblem, SpaceProblem};
 use crate::{Error, PlaneCurve, N_DERIV};
 
-/// Newton iterations and the best residual seen, over all solves of one search.
-#[derive(Clone, Copy, Debug, Default)]
-pub(super) struct Counter {
-    pub iterations: usize,
-    pub best_residual: f64,
-    pub solves: usize,
-}
-
-impl Counter {
-    pub(super) fn take(
-        &mut self,
-        r: Result<super::newton::Newton, (usize, f64)>,
-    ) -> Option<Vec<f64>> {
-        self.solves += 1;
-        match r {
-            Ok(n) => {
-                self.iterations += n.iterations;
-                Some(n.z)
-            }
-            Err((it, res)) => {
-                self.iterations += it;
-                if self.best_residual == 0.0 || res < self.best_residual {
-                    self.best_residual = res;
-                }
-                None
-            }
-        }
+impl From<Newton> for Converged {
+    fn from(n: Newton) -> Converged {
+        Converged::new(n.iterations, n.residual, n.z)
     }
 }
 
@@ -105,23 +82,16 @@ fn sample(curve: &impl SpaceCurve, sys: &System) -> Vec<Sample> {
 pub(super) fn regrid(from: &System, to: &System, z: &[f64]) -> Vec<f64> {
     let (n0, n1) = (from.nodes(), to.nodes());
     let mut out = vec![0.0; to.len()];
-    let interp = |vals: Vec<f64>| {
-        let a = from.grid.coeffs(&vals);
-        to.grid
-            .sigma
-            .iter()
-            .map(|s| cheb::eval(&a, 2.0 * s - 1.0))
-            .collect::<Vec<f64>>()
-    };
-    for a in 0..2 {
-        let v = interp(z[a * n0..(a + 1) * n0].to_vec());
-        out[a * n1..(a + 1) * n1].copy_from_slice(&v);
-    }
-    for c in 0..4 {
-        let v = interp((0..n0).map(|i| z[from.q(i, c)]).collect());
-        for (i, x) in v.into_iter().enumerate() {
-            out[to.q(i, c)] = x;
-        }
+    // `w_1, w_2` (node by node, one after the other), then the quaternion's components
+    out[..2 * n1].copy_from_slice(&regrid_nodal(&from.grid, &to.grid, &z[..2 * n0]));
+    let q: Vec<f64> = (0..4)
+        .flat_map(|c| (0..n0).map(move |i| z[from.q(i, c)]))
+        .collect();
+    for (k, x) in regrid_nodal(&from.grid, &to.grid, &q)
+        .into_iter()
+        .enumerate()
+    {
+        out[to.q(k % n1, k / n1)] = x;
     }
     let tail = from.len() - from.c(0, 0);
     out[to.c(0, 0)..].copy_from_slice(&z[from.c(0, 0)..from.c(0, 0) + tail]);

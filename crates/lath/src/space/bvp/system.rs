@@ -2,15 +2,28 @@
 //! at an end (with their gradients by dual numbers), residuals and the dense Jacobian.
 
 use super::conditions::{perpendiculars, Axis, Cond, Kind};
-use super::dual::{dot, dotc, kv, D, FV, NL, QV, V};
 use super::quat::{self, Quat};
 use crate::energy::sign;
+use crate::numerics::dual::{dot, dotc, Dual, Scalar, V3};
 use crate::numerics::grid::{taylor, Grid};
 use crate::space::DVec3;
 use crate::Energy;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatRef, Par};
 use std::rc::Rc;
+
+/// Index of `k^(j)_a` (`a = 0, 1`) among the local variables of one collocation node or one
+/// end (the natural curvature derivatives `k^(j)`, the quaternion and the force),
+/// `j <= 2 MAX_ORDER + 1`.
+pub(super) fn kv(j: usize, a: usize) -> usize {
+    2 * j + a
+}
+/// First local quaternion variable.
+pub(super) const QV: usize = 2 * (2 * crate::MAX_ORDER + 2);
+/// First local force variable.
+pub(super) const FV: usize = QV + 4;
+/// Number of local variables.
+pub(super) const NL: usize = FV + 3;
 
 /// Where local quantities are taken.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -56,10 +69,10 @@ pub(super) struct Local {
 
 /// Local quantities as duals.
 pub(super) struct LocalD<const G: usize = NL> {
-    pub k: Vec<[D<G>; 2]>,
+    pub k: Vec<[Dual<G>; 2]>,
     /// `T, M1, M2`.
-    pub fr: [V<G>; 3],
-    pub f: V<G>,
+    pub fr: [V3<Dual<G>>; 3],
+    pub f: V3<Dual<G>>,
 }
 
 impl Local {
@@ -73,13 +86,13 @@ impl Local {
             .k
             .iter()
             .enumerate()
-            .map(|(j, v)| [D::var(v[0], kv(j, 0)), D::var(v[1], kv(j, 1))])
+            .map(|(j, v)| [Dual::var(v[0], kv(j, 0)), Dual::var(v[1], kv(j, 1))])
             .collect();
         let fv = quat::frame(&self.q);
         let fg = quat::frame_grad(&self.q);
         let fr = std::array::from_fn(|v| {
             std::array::from_fn(|i| {
-                let mut d = D::<G>::c(fv[v][i]);
+                let mut d = Dual::<G>::c(fv[v][i]);
                 if let Some(gq) = d.g.get_mut(QV..QV + 4) {
                     for c in 0..4 {
                         gq[c] = fg[v][c][i];
@@ -88,7 +101,7 @@ impl Local {
                 d
             })
         });
-        let f = std::array::from_fn(|i| D::var(self.f[i], FV + i));
+        let f = std::array::from_fn(|i| Dual::var(self.f[i], FV + i));
         LocalD { k, fr, f }
     }
 }
@@ -98,18 +111,18 @@ impl Local {
 pub(super) fn moment_law<const G: usize>(
     energy: Energy,
     mu: f64,
-    k: &[[D<G>; 2]],
-) -> ([D<G>; 2], [D<G>; 2], D<G>) {
+    k: &[[Dual<G>; 2]],
+) -> ([Dual<G>; 2], [Dual<G>; 2], Dual<G>) {
     match energy {
         Energy::Order(n) => {
             let s = sign(n);
             let e = [k[2 * n][0] * s, k[2 * n][1] * s];
             let de = [k[2 * n + 1][0] * s, k[2 * n + 1][1] * s];
-            let mut w = D::<G>::c(0.0);
+            let mut w = Dual::<G>::c(0.0);
             for j in 0..2 * n {
                 w = w + k[j][0] * k[2 * n - 1 - j][1] * sign(j);
             }
-            (e, de, D::<G>::c(mu) - w * s)
+            (e, de, Dual::<G>::c(mu) - w * s)
         }
         Energy::DesAlt => {
             let kk = k[0][0] * k[0][0] + k[0][1] * k[0][1];
@@ -117,20 +130,20 @@ pub(super) fn moment_law<const G: usize>(
             let e = std::array::from_fn(|a| k[0][a] * kk * 2.0 - k[2][a]);
             let de = std::array::from_fn(|a| k[0][a] * kd * 4.0 + k[1][a] * kk * 2.0 - k[3][a]);
             let w = k[0][0] * k[1][1] - k[0][1] * k[1][0];
-            (e, de, D::<G>::c(mu) + w)
+            (e, de, Dual::<G>::c(mu) + w)
         }
     }
 }
 
 /// The moment vector `M = (M.T) T + E1 M2 - E2 M1`.
-pub(super) fn moment<const G: usize>(energy: Energy, mu: f64, l: &LocalD<G>) -> V<G> {
+pub(super) fn moment<const G: usize>(energy: Energy, mu: f64, l: &LocalD<G>) -> V3<Dual<G>> {
     let (e, _, mt) = moment_law(energy, mu, &l.k);
     let [t, m1, m2] = &l.fr;
     std::array::from_fn(|i| t[i] * mt + m2[i] * e[0] - m1[i] * e[1])
 }
 
 /// The collocation residuals `E1' + F.M1 + k2 (M.T)` and `E2' + F.M2 - k1 (M.T)`.
-pub(super) fn field<const G: usize>(energy: Energy, mu: f64, l: &LocalD<G>) -> [D<G>; 2] {
+pub(super) fn field<const G: usize>(energy: Energy, mu: f64, l: &LocalD<G>) -> [Dual<G>; 2] {
     let (_, de, mt) = moment_law(energy, mu, &l.k);
     let [_, m1, m2] = &l.fr;
     [
@@ -501,11 +514,11 @@ impl System {
 
     /// The local rows of an end condition other than a point (tangent, force, moment,
     /// curvature derivative) from the end's local quantities.
-    fn cond_local<const G: usize>(&self, kind: Kind, ld: &LocalD<G>) -> Vec<D<G>> {
+    fn cond_local<const G: usize>(&self, kind: Kind, ld: &LocalD<G>) -> Vec<Dual<G>> {
         let [t, m1, m2] = &ld.fr;
         match kind {
             Kind::Point(_) => unreachable!("point conditions are not local"),
-            Kind::Force(f) => (0..3).map(|i| ld.f[i] - D::<G>::c(f[i])).collect(),
+            Kind::Force(f) => (0..3).map(|i| ld.f[i] - Dual::<G>::c(f[i])).collect(),
             Kind::Tangent(tt) => perpendiculars(tt).iter().map(|e| dotc(t, *e)).collect(),
             Kind::Moment(a) => {
                 let (e, _, _) = moment_law(self.energy, self.mu, &ld.k);

@@ -19,8 +19,9 @@
 //! the initial guess: `K = 0` (or `X = 0`) follows as long as the tangent does not turn through a
 //! right angle from that reference.
 
-use super::dual::{cross, D2, V3};
 use super::geometry::{local, rate};
+use crate::numerics::dual::{cross, Dual2, Scalar, V3};
+pub(crate) use crate::space::check::perpendiculars;
 use crate::space::{DVec3, SpaceEnd};
 use crate::Error;
 
@@ -65,23 +66,6 @@ pub(crate) struct EndSpec {
     pub placed: bool,
 }
 
-/// Two unit vectors completing `t` to an orthonormal basis.
-pub(crate) fn perpendiculars(t: DVec3) -> [DVec3; 2] {
-    let t = t.normalize();
-    let a = if t.z.abs() < 0.9 { DVec3::Z } else { DVec3::X };
-    let e1 = a.cross(t).normalize();
-    [e1, t.cross(e1)]
-}
-
-fn finite(key: &str, v: Option<DVec3>) -> Result<(), Error> {
-    if let Some(v) = v {
-        if !v.is_finite() {
-            return Err(Error::input(key, format!("must be finite, got {v}")));
-        }
-    }
-    Ok(())
-}
-
 /// Scales of the dimensional quantities: lengths by `L`, forces by `beta / L^(2n+2)`,
 /// moments by `beta / L^(2n+1)` (`n` the energy order).
 #[derive(Clone, Copy, Debug)]
@@ -91,7 +75,8 @@ pub(crate) struct Scales {
     pub moment: f64,
 }
 
-/// Resolves one end (`u` = 0 start, 1 end); `t_ref` is the initial guess's tangent there.
+/// Resolves one end (`u` = 0 start, 1 end; checked by
+/// [`check_end`](crate::space::check::check_end)); `t_ref` is the initial guess's tangent there.
 pub(crate) fn resolve(
     end: &SpaceEnd,
     name: &str,
@@ -99,18 +84,6 @@ pub(crate) fn resolve(
     sc: Scales,
     t_ref: DVec3,
 ) -> Result<EndSpec, Error> {
-    finite(&format!("{name}.point"), end.point)?;
-    finite(&format!("{name}.force"), end.force)?;
-    finite(&format!("{name}.tangent"), end.tangent)?;
-    finite(&format!("{name}.moment"), end.moment)?;
-    finite(&format!("{name}.curvature"), end.curvature)?;
-    finite(&format!("{name}.curvature_rate"), end.curvature_rate)?;
-    if end.point.is_some() && end.force.is_some() {
-        return Err(Error::input(
-            format!("{name}.force"),
-            "an applied force needs a free end: remove `point` or `force`",
-        ));
-    }
     if end.tangent.is_some() && end.moment.is_some() {
         return Err(Error::input(
             format!("{name}.moment"),
@@ -131,9 +104,6 @@ pub(crate) fn resolve(
     }
     let basis = match end.tangent {
         Some(t) => {
-            if t.length() < 1e-300 {
-                return Err(Error::input(format!("{name}.tangent"), "must be non-zero"));
-            }
             let b = perpendiculars(t);
             for e in b {
                 items.push(var(Fun {
@@ -148,21 +118,6 @@ pub(crate) fn resolve(
     };
     if let Some(k) = end.curvature {
         let k = k * sc.length;
-        match end.tangent {
-            Some(t) if k.dot(t.normalize()).abs() > 1e-9 * (1.0 + k.length()) => {
-                return Err(Error::input(
-                    format!("{name}.curvature"),
-                    "the curvature vector must be perpendicular to the tangent",
-                ));
-            }
-            None if k != DVec3::ZERO => {
-                return Err(Error::input(
-                    format!("{name}.curvature"),
-                    "a non-zero curvature vector needs a prescribed tangent",
-                ));
-            }
-            _ => {}
-        }
         for e in basis {
             items.push(var(Fun {
                 q: Quantity::Curvature,
@@ -210,20 +165,20 @@ pub(crate) fn resolve(
 /// The end quantities from the local derivatives `d[k] = d^k r / du^k`, `k <= 3`, as
 /// hyper-dual numbers in the variables `3 k + i`.
 pub(crate) struct EndGeometry {
-    pub r: V3<NV>,
-    pub t: V3<NV>,
-    pub k: V3<NV>,
-    pub x: V3<NV>,
+    pub r: V3<Dual2<NV>>,
+    pub t: V3<Dual2<NV>>,
+    pub k: V3<Dual2<NV>>,
+    pub x: V3<Dual2<NV>>,
 }
 
 impl EndGeometry {
     pub fn new(d: &[DVec3; 4]) -> Self {
-        let v = |k: usize| -> V3<NV> {
+        let v = |k: usize| -> V3<Dual2<NV>> {
             let a = d[k].to_array();
             [
-                D2::var(a[0], 3 * k),
-                D2::var(a[1], 3 * k + 1),
-                D2::var(a[2], 3 * k + 2),
+                Dual2::var(a[0], 3 * k),
+                Dual2::var(a[1], 3 * k + 1),
+                Dual2::var(a[2], 3 * k + 2),
             ]
         };
         let l = local(&v(1), &v(2), &v(3));
@@ -237,7 +192,7 @@ impl EndGeometry {
     }
 
     /// `e . Q - target`.
-    pub fn eval(&self, f: &Fun) -> D2<NV> {
+    pub fn eval(&self, f: &Fun) -> Dual2<NV> {
         let q = match f.q {
             Quantity::Position => &self.r,
             Quantity::Tangent => &self.t,
@@ -245,7 +200,7 @@ impl EndGeometry {
             Quantity::Rate => &self.x,
         };
         let e = f.e.to_array();
-        q[0] * e[0] + q[1] * e[1] + q[2] * e[2] - D2::constant(f.target)
+        q[0] * e[0] + q[1] * e[1] + q[2] * e[2] - Dual2::c(f.target)
     }
 
     /// `T x K` as plain numbers.

@@ -13,23 +13,27 @@
 //! These hold for any parametrisation, so the discrete energy is the exact energy of the
 //! discrete curve (not an approximation that assumes `|r'| = L`).
 
-use super::dual::{add, dot, scale, D2, V3};
+use crate::numerics::dual::{add, dot, scale, Dual2, V3};
 use crate::Energy;
 
 /// Tangent, its arc-length derivatives and the speed at a point.
 pub(crate) struct Local<const N: usize> {
     /// `|r'|`.
-    pub speed: D2<N>,
+    pub speed: Dual2<N>,
     /// `T`.
-    pub t: V3<N>,
+    pub t: V3<Dual2<N>>,
     /// `T_s = K`.
-    pub ts: V3<N>,
+    pub ts: V3<Dual2<N>>,
     /// `T_ss`.
-    pub tss: V3<N>,
+    pub tss: V3<Dual2<N>>,
 }
 
 /// The local geometry from `a = r'`, `b = r''`, `c = r'''`.
-pub(crate) fn local<const N: usize>(a: &V3<N>, b: &V3<N>, c: &V3<N>) -> Local<N> {
+pub(crate) fn local<const N: usize>(
+    a: &V3<Dual2<N>>,
+    b: &V3<Dual2<N>>,
+    c: &V3<Dual2<N>>,
+) -> Local<N> {
     let v = dot(a, a).sqrt();
     let w = v.recip();
     let w2 = w * w;
@@ -51,7 +55,7 @@ pub(crate) fn local<const N: usize>(a: &V3<N>, b: &V3<N>, c: &V3<N>) -> Local<N>
 }
 
 /// `X = T_ss - (T_ss.T) T`.
-pub(crate) fn rate<const N: usize>(l: &Local<N>) -> V3<N> {
+pub(crate) fn rate<const N: usize>(l: &Local<N>) -> V3<Dual2<N>> {
     let p = dot(&l.tss, &l.t);
     [
         l.tss[0] - p * l.t[0],
@@ -62,7 +66,7 @@ pub(crate) fn rate<const N: usize>(l: &Local<N>) -> V3<N> {
 
 /// The energy density per unit parameter, `density * |r'|` (without the factor `beta/2`):
 /// elastica `|T_s|^2`, DES `|X|^2 = |T_ss|^2 - (T_ss.T)^2`, DES-alt `|T_ss|^2`.
-pub(crate) fn density<const N: usize>(energy: Energy, l: &Local<N>) -> D2<N> {
+pub(crate) fn density<const N: usize>(energy: Energy, l: &Local<N>) -> Dual2<N> {
     let d = match energy {
         Energy::Order(0) => dot(&l.ts, &l.ts),
         Energy::DesAlt => dot(&l.tss, &l.tss),

@@ -72,7 +72,6 @@
 
 mod bspline;
 mod curve;
-mod dual;
 mod ends;
 mod estimate;
 mod geometry;
@@ -235,21 +234,7 @@ fn solve_continued(problem: &SpaceProblem, params: &Params) -> Result<FemSolutio
 }
 
 fn check(problem: &SpaceProblem, params: &Params) -> Result<(), Error> {
-    let pos = |k: &str, v: f64| {
-        if v.is_finite() && v > 0.0 {
-            Ok(())
-        } else {
-            Err(Error::input(
-                k,
-                format!("must be positive and finite, got {v}"),
-            ))
-        }
-    };
-    pos("length", problem.length)?;
-    pos("stiffness", problem.stiffness)?;
-    if !problem.torque.is_finite() {
-        return Err(Error::input("torque", "must be finite"));
-    }
+    crate::space::check::check(problem)?;
     if !matches!(problem.energy, Energy::Order(0 | 1) | Energy::DesAlt) {
         return Err(Error::input(
             "energy",
@@ -271,14 +256,6 @@ fn check(problem: &SpaceProblem, params: &Params) -> Result<(), Error> {
             "start.point",
             "the finite element solver needs at least one end placed",
         ));
-    }
-    if let (Some(a), Some(b)) = (problem.start.point, problem.end.point) {
-        if a.is_finite() && b.is_finite() && a.distance(b) >= problem.length * (1.0 - 1e-12) {
-            return Err(Error::input(
-                "end.point",
-                "the end points are at least the length apart",
-            ));
-        }
     }
     Ok(())
 }

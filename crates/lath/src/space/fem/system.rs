@@ -20,9 +20,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::bspline::{gauss_legendre, Basis};
-use super::dual::{cross, D2, V3};
 use super::ends::{EndGeometry, EndSpec, NV};
 use super::geometry::{density, local};
+use crate::numerics::dual::{cross, Dual2, V3};
 use crate::space::DVec3;
 use crate::Energy;
 use faer::linalg::solvers::Solve;
@@ -112,18 +112,18 @@ impl System {
                 let w = wq * h;
                 let ders = self.basis.ders(e, u, 3);
                 let d = Self::derivs(x, e, &ders);
-                let v = |k: usize| -> V3<9> {
+                let v = |k: usize| -> V3<Dual2<9>> {
                     let a = d[k].to_array();
                     [
-                        D2::var(a[0], 3 * (k - 1)),
-                        D2::var(a[1], 3 * (k - 1) + 1),
-                        D2::var(a[2], 3 * (k - 1) + 2),
+                        Dual2::var(a[0], 3 * (k - 1)),
+                        Dual2::var(a[1], 3 * (k - 1) + 1),
+                        Dual2::var(a[2], 3 * (k - 1) + 2),
                     ]
                 };
                 let loc = local(&v(1), &v(2), &v(3));
                 let f = density(self.energy, &loc);
                 energy += 0.5 * w * f.v;
-                let q: Option<V3<9>> = (self.mu != 0.0).then(|| {
+                let q: Option<V3<Dual2<9>>> = (self.mu != 0.0).then(|| {
                     let c = cross(&loc.t, &loc.tss);
                     [
                         c[0] * loc.speed * self.mu,
@@ -235,10 +235,10 @@ impl System {
         let geo = EndGeometry::new(&d);
         let off = self.end_offset(k);
         // gradient of a local function with respect to control point (j, dd)
-        let grad = |f: &D2<NV>, j: usize, dd: usize| -> f64 {
+        let grad = |f: &Dual2<NV>, j: usize, dd: usize| -> f64 {
             (0..4).map(|kk| f.g[3 * kk + dd] * ders[kk][j]).sum()
         };
-        let hess = |f: &D2<NV>, j1: usize, d1: usize, j2: usize, d2: usize| -> f64 {
+        let hess = |f: &Dual2<NV>, j1: usize, d1: usize, j2: usize, d2: usize| -> f64 {
             let mut s = 0.0;
             for k1 in 0..4 {
                 for k2 in 0..4 {

@@ -55,7 +55,6 @@
 //! solver; in space they are only available for coplanar data.
 
 mod curve;
-mod dual;
 mod guess;
 mod problem;
 mod span;

@@ -22,8 +22,8 @@
 //! Fixed steps of the 8th order Dormand-Prince method ([`crate::numerics::rk`]); the derivatives by
 //! dual numbers carried through the same steps (forward sensitivities).
 
-use super::dual::{cross, dot, Scalar, D, V3};
 use crate::energy::sign;
+use crate::numerics::dual::{constant, cross, dot, Dual, Scalar, V3};
 use crate::numerics::rk::{A, B, STAGES};
 use crate::space::DVec3;
 use crate::MAX_ORDER;
@@ -115,10 +115,6 @@ impl SpanParams {
     }
 }
 
-fn vec3<S: Scalar>(v: DVec3) -> V3<S> {
-    [S::c(v.x), S::c(v.y), S::c(v.z)]
-}
-
 /// `M.T` of zero torque: `-s_n W_n` from `y`'s curvature derivatives.
 pub(crate) fn axial_moment<S: Scalar>(n: usize, y: &[S]) -> S {
     let mut w = S::c(0.0);
@@ -202,12 +198,12 @@ pub(crate) fn start<S: Scalar>(
     let z = S::c(0.0);
     let mut y = [z; MAX_NS];
     let fr = p.start_frame();
-    let r0 = vec3::<S>(r0);
+    let r0 = constant::<S>(r0);
     y[..3].copy_from_slice(&r0);
     // d/domega_q (R v) = e_q x v for the rotation applied after R(omega)
     let w: V3<S> = [var(0.0, 0), var(0.0, 1), var(0.0, 2)];
     for (b, v) in fr.iter().enumerate() {
-        let vv = vec3::<S>(*v);
+        let vv = constant::<S>(*v);
         let dv = cross(&w, &vv);
         for c in 0..3 {
             y[3 + 3 * b + c] = vv[c] + dv[c];
@@ -259,7 +255,7 @@ pub(crate) fn advance(dims: Dims, p: &SpanParams, y: &[f64; MAX_NS], h: f64) -> 
 pub(crate) type Sens = ([f64; MAX_NS], [[f64; MAX_P]; MAX_NS]);
 
 fn march_d<const G: usize>(dims: Dims, p: &SpanParams, r0: DVec3, steps: usize) -> Sens {
-    let (mut y, f, l) = start::<D<G>>(dims, p, r0, D::var);
+    let (mut y, f, l) = start::<Dual<G>>(dims, p, r0, Dual::var);
     let h = 1.0 / steps as f64;
     for _ in 0..steps {
         step(dims, &mut y, &f, l, h);

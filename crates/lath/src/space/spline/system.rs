@@ -17,15 +17,15 @@
 //! - open end: `k^(j) = 0`, `j = n..2n` (DES: `k' = k'' = 0`, docs/mathematics.md §5), a prescribed
 //!   tangent in place of `k^(2n) = 0`, a prescribed curvature vector in place of `k^(2n-1) = 0`.
 
-use super::dual::{cross, dot, Scalar, D, V3};
 use super::problem::PinKind;
 use super::span::{march, march_sens, start, Dims, SpanParams, KS, MAX_NS, MAX_P};
+use crate::numerics::dual::{constant, cross, dot, Dual, Scalar, V3};
 use crate::numerics::linear::Matrix;
 use crate::space::DVec3;
 
 /// Local variables of one condition: two spans, `phi`, `H`.
 const CG: usize = 2 * MAX_P + 2;
-type L = D<CG>;
+type L = Dual<CG>;
 
 /// The assembled problem in scaled form.
 #[derive(Clone, Debug)]
@@ -49,10 +49,6 @@ pub(crate) struct System {
 pub(crate) struct Iterate {
     pub z: Vec<f64>,
     pub frames: Vec<[DVec3; 3]>,
-}
-
-fn lv(v: DVec3) -> V3<L> {
-    [L::c(v.x), L::c(v.y), L::c(v.z)]
 }
 
 fn sub3(a: &V3<L>, b: &V3<L>) -> V3<L> {
@@ -101,14 +97,14 @@ impl Side {
         Side { m1, m2, k, ..self }
     }
     fn curvature_rows(&self, cv: DVec3, out: &mut Vec<L>) {
-        let c = lv(cv);
+        let c = constant::<L>(cv);
         out.push(self.k[0][0] - dot(&c, &self.m1));
         out.push(self.k[0][1] - dot(&c, &self.m2));
     }
     fn tangent_rows(&self, t: DVec3, out: &mut Vec<L>) {
-        let d = sub3(&self.t, &lv(t));
+        let d = sub3(&self.t, &constant::<L>(t));
         for e in perp(t) {
-            out.push(dot(&d, &lv(e)));
+            out.push(dot(&d, &constant::<L>(e)));
         }
     }
     /// Free or prescribed end conditions (`n + 1` pairs).
@@ -249,7 +245,7 @@ impl System {
             let t = spans[b].frame[0];
             let w = [L::var(0.0, p), L::var(0.0, p + 1), L::var(0.0, p + 2)];
             let wv = [spans[b].omega.x, spans[b].omega.y, spans[b].omega.z];
-            let mut g = dot(&w, &lv(t));
+            let mut g = dot(&w, &constant::<L>(t));
             g.v = DVec3::from(wv).dot(t);
             g
         };
@@ -317,7 +313,7 @@ impl System {
             if let Some(t) = kind.tangent {
                 left.tangent_rows(t, &mut rows);
                 right.tangent_rows(t, &mut rows);
-                rows.push(dot(&cross(&left.m1, &right.m1), &lv(t)));
+                rows.push(dot(&cross(&left.m1, &right.m1), &constant::<L>(t)));
                 skip.push(2 * n);
             } else {
                 let a = cross(&left.t, &right.t);

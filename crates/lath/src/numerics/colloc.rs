@@ -8,65 +8,54 @@
 //! the last row of `S_j` gives the span's end values.
 
 use crate::numerics::cheb;
+use crate::numerics::grid::Lobatto;
 use std::cell::RefCell;
+use std::ops::Deref;
 use std::rc::Rc;
 
 /// Points, weights and integration matrices for `N` points and up to `d`-fold integrals.
 #[derive(Debug)]
-pub(crate) struct Grid {
-    /// Number of points `N`.
-    pub n: usize,
-    /// The points `sigma_i` in `[0, 1]`, ascending (`sigma_0 = 0`, `sigma_{N-1} = 1`).
-    pub sigma: Vec<f64>,
-    /// Clenshaw-Curtis weights on `[0, 1]`.
-    pub weights: Vec<f64>,
+pub(crate) struct SpanGrid {
+    /// The points (and through them `n`, `sigma`, `weights`, `to_coeffs`; `sigma_0 = 0`,
+    /// `sigma_{N-1} = 1`).
+    pub nodes: Lobatto,
     /// `ints[j - 1]` is `S_j` (row-major `N x N`), `j = 1..=d`.
     pub ints: Vec<Vec<f64>>,
-    /// `S_d^T` (the last of `ints` column by column), for [`Grid::int_d_t`].
+    /// `S_d^T` (the last of `ints` column by column), for [`SpanGrid::int_d_t`].
     int_d_t: Vec<f64>,
-    /// Values at the points to Chebyshev coefficients (row-major, coefficient `k` in row `k`).
-    pub to_coeffs: Vec<f64>,
     /// `to_coeffs` and `S_1` as [`Panels`] (for products with vectors).
     coeffs_panels: Panels,
     pub s1_panels: Panels,
 }
 
-impl Grid {
-    fn build(n: usize, d: usize) -> Grid {
-        let t = cheb::lobatto(n);
-        let to_coeffs = cheb::values_to_coeffs(n);
-        let sigma = t.iter().map(|t| 0.5 * (t + 1.0)).collect();
-        let weights = cheb::clenshaw_curtis(n).iter().map(|w| 0.5 * w).collect();
-        let mut ints = vec![vec![0.0; n * n]; d];
-        for c in 0..n {
-            let mut a: Vec<f64> = (0..n).map(|k| to_coeffs[k * n + c]).collect();
-            for s in ints.iter_mut() {
-                a = cheb::integrate_sigma(&a);
-                for (i, ti) in t.iter().enumerate() {
-                    s[i * n + c] = cheb::eval(&a, *ti);
-                }
-            }
-        }
-        Grid {
-            n,
-            sigma,
-            weights,
+impl Deref for SpanGrid {
+    type Target = Lobatto;
+    fn deref(&self) -> &Lobatto {
+        &self.nodes
+    }
+}
+
+impl SpanGrid {
+    fn build(n: usize, d: usize) -> SpanGrid {
+        let nodes = Lobatto::new(n);
+        let ints = nodes.integrals(&cheb::lobatto(n), d);
+        SpanGrid {
             int_d_t: ints.last().map_or(Vec::new(), |s| {
                 (0..n * n).map(|k| s[(k % n) * n + k / n]).collect()
             }),
-            coeffs_panels: Panels::new(&to_coeffs, n),
+            coeffs_panels: Panels::new(&nodes.to_coeffs, n),
             s1_panels: Panels::new(&ints[0], n),
             ints,
-            to_coeffs,
+            nodes,
         }
     }
 
     /// The grid of `n` points with integrals up to `d`-fold (built once per thread).
-    pub fn get(n: usize, d: usize) -> Rc<Grid> {
+    pub fn get(n: usize, d: usize) -> Rc<SpanGrid> {
         thread_local! {
-            static CACHE: Cache<(usize, usize), Grid> = const { RefCell::new(Vec::new()) };
+            static CACHE: Cache<(usize, usize), SpanGrid> = const { RefCell::new(Vec::new()) };
         }
-        cached(&CACHE, (n, d), || Grid::build(n, d))
+        cached(&CACHE, (n, d), || SpanGrid::build(n, d))
     }
 
     /// `S_j` (`j >= 1`).
@@ -81,27 +70,29 @@ impl Grid {
 
     /// The values at the points of `to` of the interpolant of values at this grid's points
     /// and of its integral from `sigma = 0`, as matrices (built once per thread and pair).
-    pub fn transfer(&self, to: &Grid) -> Rc<Transfer> {
+    pub fn transfer(&self, to: &SpanGrid) -> Rc<Transfer> {
         thread_local! {
             static CACHE: Cache<(usize, usize), Transfer> = const { RefCell::new(Vec::new()) };
         }
         cached(&CACHE, (self.n, to.n), || {
-            let (nf, nt) = (self.n, to.n);
-            let mut interp = vec![0.0; nt * nf];
-            let mut integral = vec![0.0; nt * nf];
-            for col in 0..nf {
-                let a: Vec<f64> = (0..nf).map(|k| self.to_coeffs[k * nf + col]).collect();
-                let ia = cheb::integrate_sigma(&a);
-                for (i, s) in to.sigma.iter().enumerate() {
-                    interp[i * nf + col] = cheb::eval(&a, 2.0 * s - 1.0);
-                    integral[i * nf + col] = cheb::eval(&ia, 2.0 * s - 1.0);
-                }
-            }
+            let nf = self.n;
+            let at: Vec<f64> = to.sigma.iter().map(|s| 2.0 * s - 1.0).collect();
             Transfer {
-                interp: Panels::new(&interp, nf),
-                integral: Panels::new(&integral, nf),
+                interp: Panels::new(&self.interpolation(&at), nf),
+                integral: Panels::new(&self.integrals(&at, 1)[0], nf),
             }
         })
+    }
+
+    /// `w` of every span carried to the points of `to`: [`crate::numerics::grid::regrid`] by
+    /// the matrix of [`SpanGrid::transfer`] (`p(sigma_i') = sum_c l_c(sigma_i') w_c`).
+    pub fn regrid(&self, to: &SpanGrid, w: &[f64]) -> Vec<f64> {
+        let interp = &self.transfer(to).interp;
+        let mut out = vec![0.0; w.len() / self.n * to.n];
+        for (o, v) in out.chunks_exact_mut(to.n).zip(w.chunks_exact(self.n)) {
+            interp.mul([v], [o]);
+        }
+        out
     }
 
     /// The Chebyshev coefficients (in `t = 2 sigma - 1`) of the values `v[k]` at the points,
@@ -130,7 +121,7 @@ fn cached<K: PartialEq + Copy + 'static, V: 'static>(
     })
 }
 
-/// From one grid to another ([`Grid::transfer`]): `N_to x N_from` matrices taking
+/// From one grid to another ([`SpanGrid::transfer`]): `N_to x N_from` matrices taking
 /// values at the first grid's points to the values at the second's of their interpolant
 /// (`interp`) and of its integral from `sigma = 0` (`integral`).
 #[derive(Debug)]
@@ -218,7 +209,7 @@ mod tests {
 
     #[test]
     fn integrates_polynomials_exactly() {
-        let g = Grid::build(9, 4);
+        let g = SpanGrid::build(9, 4);
         // w = sigma^3: J^j w = 3! sigma^(3+j) / (3+j)!
         let w: Vec<f64> = g.sigma.iter().map(|s| s.powi(3)).collect();
         let fact = |k: i32| (1..=k).map(f64::from).product::<f64>();
