@@ -1,15 +1,7 @@
 //! The budget of a solver's search: Newton iterations and solves counted over every attempt,
 //! with the best residual seen, for the report of a search that fails.
 
-/// What a Newton solve returns on success.
-pub(crate) struct Converged {
-    /// The Newton iterations taken.
-    pub iterations: usize,
-    /// The final residual.
-    pub residual: f64,
-    /// The converged state.
-    pub z: Vec<f64>,
-}
+use crate::numerics::newton::Solved;
 
 /// Newton iterations and solves over all attempts of one search, and the best residuals.
 #[derive(Clone, Copy, Debug, Default)]
@@ -24,22 +16,12 @@ pub(crate) struct Counter {
     pub best_failed: f64,
 }
 
-impl Converged {
-    pub fn new(iterations: usize, residual: f64, z: Vec<f64>) -> Converged {
-        Converged {
-            iterations,
-            residual,
-            z,
-        }
-    }
-}
-
 impl Counter {
     /// Counts one solve, `Ok` converged or `Err((iterations, residual))` failed, and passes on
     /// the converged state.
-    pub fn take(&mut self, r: Result<impl Into<Converged>, (usize, f64)>) -> Option<Vec<f64>> {
+    pub fn take(&mut self, r: Result<Solved, (usize, f64)>) -> Option<Vec<f64>> {
         self.solves += 1;
-        let (it, res, z) = match r.map(Into::into) {
+        let (it, res, z) = match r {
             Ok(n) => (n.iterations, n.residual, Some(n.z)),
             Err((it, res)) => {
                 self.best_failed = smaller(self.best_failed, res);
@@ -68,14 +50,14 @@ mod tests {
     #[test]
     fn counts_solves_and_best_residuals() {
         let mut c = Counter::default();
-        let done = Converged {
+        let done = Solved {
             iterations: 3,
             residual: 1e-14,
             z: vec![1.0],
         };
-        assert_eq!(c.take(Err::<Converged, _>((5, 1e-3))), None);
+        assert_eq!(c.take(Err((5, 1e-3))), None);
         assert_eq!(c.take(Ok(done)), Some(vec![1.0]));
-        assert_eq!(c.take(Err::<Converged, _>((2, 1e-2))), None);
+        assert_eq!(c.take(Err((2, 1e-2))), None);
         assert_eq!((c.iterations, c.solves), (10, 3));
         assert_eq!((c.best_residual, c.best_failed), (1e-14, 1e-3));
     }

@@ -277,3 +277,122 @@ mod tests {
         assert!(!solve_blocks::<3, 1, 1>(&mut t, &mut [[0.0]; 3]));
     }
 }
+
+/// A dense row-major matrix, `rows x cols` (the Newton solvers' Jacobians).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct RowMajor {
+    pub rows: usize,
+    pub cols: usize,
+    /// Row `i` is `data[i * cols..(i + 1) * cols]`.
+    pub data: Vec<f64>,
+}
+
+impl RowMajor {
+    /// Multiplies row `i` by `w[i]` (divides it, with `divide`).
+    pub fn scale_rows(&mut self, w: &[f64], divide: bool) {
+        for (row, wi) in self.data.chunks_exact_mut(self.cols).zip(w) {
+            for v in row {
+                if divide {
+                    *v /= wi;
+                } else {
+                    *v *= wi;
+                }
+            }
+        }
+    }
+}
+
+/// faer's LU with partial pivoting, in place in buffers kept between factorisations (square
+/// matrices), or its QR least squares (more rows than columns).
+pub(crate) struct DenseLu {
+    a: faer::Mat<f64>,
+    perm: Vec<usize>,
+    perm_inv: Vec<usize>,
+    mem: Option<(usize, faer::dyn_stack::MemBuffer)>,
+    qr: Option<faer::linalg::solvers::Qr<f64>>,
+}
+
+impl Default for DenseLu {
+    fn default() -> DenseLu {
+        DenseLu {
+            a: faer::Mat::new(),
+            perm: Vec::new(),
+            perm_inv: Vec::new(),
+            mem: None,
+            qr: None,
+        }
+    }
+}
+
+impl crate::numerics::newton::LinearSolve for DenseLu {
+    type Matrix = RowMajor;
+
+    fn factor(&mut self, m: &RowMajor) -> bool {
+        use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+        use faer::linalg::lu::partial_pivoting::{factor, solve};
+        use faer::Par;
+        if m.data.iter().any(|v| !v.is_finite()) {
+            return false;
+        }
+        let (nr, n) = (m.rows, m.cols);
+        if nr != n {
+            let a = faer::Mat::<f64>::from_fn(nr, n, |i, j| m.data[i * n + j]);
+            self.qr = Some(a.qr());
+            return true;
+        }
+        self.qr = None;
+        self.a.resize_with(n, n, |_, _| 0.0);
+        for j in 0..n {
+            for (i, a) in self.a.col_as_slice_mut(j).iter_mut().enumerate() {
+                *a = m.data[i * n + j];
+            }
+        }
+        self.perm.resize(n, 0);
+        self.perm_inv.resize(n, 0);
+        if self.mem.as_ref().is_none_or(|(k, _)| *k != n) {
+            let req = StackReq::any_of(&[
+                factor::lu_in_place_scratch::<usize, f64>(n, n, Par::Seq, Default::default()),
+                solve::solve_in_place_scratch::<usize, f64>(n, 1, Par::Seq),
+            ]);
+            self.mem = Some((n, MemBuffer::new(req)));
+        }
+        let stack = MemStack::new(&mut self.mem.as_mut().expect("allocated above").1);
+        factor::lu_in_place(
+            self.a.as_mut(),
+            &mut self.perm,
+            &mut self.perm_inv,
+            Par::Seq,
+            stack,
+            Default::default(),
+        );
+        true
+    }
+
+    fn solve_in_place(&mut self, b: &mut [f64]) {
+        use faer::linalg::lu::partial_pivoting::solve;
+        use faer::linalg::solvers::SolveLstsq;
+        use faer::{Conj, MatMut, Par};
+        if let Some(qr) = &self.qr {
+            let rhs = faer::Mat::<f64>::from_fn(b.len(), 1, |i, _| b[i]);
+            let x = qr.solve_lstsq(&rhs);
+            let n = x.nrows();
+            for (i, v) in b[..n].iter_mut().enumerate() {
+                *v = x[(i, 0)];
+            }
+            return;
+        }
+        let n = self.perm.len();
+        let perm = faer::perm::PermRef::new_checked(&self.perm, &self.perm_inv, n);
+        let stack = faer::dyn_stack::MemStack::new(&mut self.mem.as_mut().expect("factored").1);
+        let rhs = MatMut::from_column_major_slice_mut(&mut b[..n], n, 1);
+        solve::solve_in_place_with_conj(
+            self.a.as_ref(),
+            self.a.as_ref(),
+            perm,
+            Conj::No,
+            rhs,
+            Par::Seq,
+            stack,
+        );
+    }
+}

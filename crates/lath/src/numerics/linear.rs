@@ -966,17 +966,36 @@ use crate::numerics::dense::dense_solve;
 
 /// Solves `a x = b` in place (`b` becomes `x`) with the factors in `lu`. Returns `false` if a
 /// pivot vanishes (the matrix is singular to working precision).
+#[cfg(test)]
 pub fn solve(lu: &mut Lu, a: &Matrix, b: &mut [f64]) -> bool {
+    if !factor(lu, a) {
+        return false;
+    }
+    lu.solve(b);
+    true
+}
+
+/// Factors `a` into `lu` ([`Lu::refactor`], the matrix recorded for [`capture`]). Returns
+/// `false` if a pivot vanishes.
+pub fn factor(lu: &mut Lu, a: &Matrix) -> bool {
     CAPTURE.with(|c| {
         if let Some(v) = c.borrow_mut().as_mut() {
             v.push(a.clone());
         }
     });
-    if !lu.refactor(a) {
-        return false;
+    lu.refactor(a)
+}
+
+impl crate::numerics::newton::LinearSolve for Lu {
+    type Matrix = Matrix;
+
+    fn factor(&mut self, a: &Matrix) -> bool {
+        factor(self, a)
     }
-    lu.solve(b);
-    true
+
+    fn solve_in_place(&mut self, b: &mut [f64]) {
+        self.solve(b);
+    }
 }
 
 use std::cell::RefCell;

@@ -1,9 +1,11 @@
-//! The numerical kernel the solvers share: Chebyshev series and grids ([`cheb`]), the
-//! forward-mode dual numbers ([`dual`]), the Runge-Kutta integrators, the banded and small
-//! dense linear solves, and vector norms.
+//! The numerical kernel the solvers share: Chebyshev series and grids ([`cheb`]), the one
+//! damped Newton (`newton`, its linear solve behind a small trait) and continuation driver
+//! (`continuation`), the forward-mode dual numbers (`dual`), the Runge-Kutta integrators, the
+//! banded and small dense linear solves, and vector norms.
 
 pub mod cheb;
 pub(crate) mod colloc;
+pub(crate) mod continuation;
 pub(crate) mod counter;
 pub(crate) mod dense;
 pub(crate) mod dual;
@@ -15,5 +17,6 @@ pub(crate) mod grid;
 pub mod linear;
 #[cfg(not(feature = "bench-internals"))]
 pub(crate) mod linear;
+pub(crate) mod newton;
 pub(crate) mod norms;
 pub(crate) mod rk;

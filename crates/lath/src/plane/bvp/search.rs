@@ -3,10 +3,11 @@
 
 use super::arclength::arclength;
 use super::max_abs;
-use super::newton::{newton, newton_with, Newton};
+use super::newton::{newton, newton_with};
 use super::system::{Cond, Kind, Layout, System};
 use super::variation::{is_variational, potential, second_variation, series};
-use crate::numerics::counter::{Converged, Counter};
+use crate::numerics::continuation::{self, Steps};
+use crate::numerics::counter::Counter;
 use crate::numerics::grid::{self, Grid};
 use crate::Energy;
 use std::rc::Rc;
@@ -314,12 +315,6 @@ fn choose(
     (ranked.swap_remove(0).z, any_stable)
 }
 
-impl From<Newton> for Converged {
-    fn from(n: Newton) -> Converged {
-        Converged::new(n.iterations, n.residual, n.z)
-    }
-}
-
 /// Sets the condition values along the path from `q0` (`t = 0`) to the targets (`t = 1`):
 /// linear in `t`, except
 /// - large force changes, which grow geometrically, `((1 + |d|)^t - 1) / |d|`, so that the
@@ -405,6 +400,14 @@ pub(super) fn position_rows(sys: &System) -> Option<(usize, usize)> {
     start_placed.then_some((ix, iy))
 }
 
+/// The steps of the condition path: from `1/4` (or what is left, at least `1e-3`) growing by
+/// half up to `1/8`, halving down to `1/4096`, at most 24 failures (the path passes boundary
+/// layers under tension, where steps must be short).
+const PATH_STEPS: Steps = Steps {
+    max_failures: 24,
+    ..Steps::new(0.25, 1.5, 0.125, 1.0 / 4096.0)
+};
+
 /// Natural-parameter continuation of `sys` from `t0` (where `z` meets the conditions at
 /// [`homotopy`] parameter `t0`) to `t = 1`, with secant prediction and step halving. The grid
 /// grows (up to `max_nodes`) where the path develops features it cannot resolve (boundary
@@ -419,15 +422,12 @@ pub(super) fn continuation(
     count: &mut Counter,
 ) -> Option<(Rc<Grid>, Vec<f64>)> {
     let mut grid = Grid::get(sys.grid.n, sys.grid.m);
-    let mut t = t0;
-    let mut dt = (0.25f64).min(1.0 - t0).max(1e-3);
     let mut prev: Option<(Vec<f64>, f64)> = None;
-    let mut failures = 0;
-    while t < 1.0 {
-        if dt < 1.0 / 4096.0 || failures > 24 {
-            return None;
-        }
-        let t1 = (t + dt).min(1.0);
+    let rule = Steps {
+        start: (0.25f64).min(1.0 - t0).max(1e-3),
+        ..PATH_STEPS
+    };
+    continuation::run(&rule, t0, |t, t1| {
         let mut conds = sys.conds.clone();
         homotopy(&mut conds, q0, t1);
         let s = System {
@@ -435,23 +435,13 @@ pub(super) fn continuation(
             energy: sys.energy,
             conds: conds.clone(),
         };
-        let guess = match &prev {
-            Some((zp, h)) => z
-                .iter()
-                .zip(zp)
-                .map(|(a, b)| a + (t1 - t) / h * (a - b))
-                .collect(),
-            None => z.clone(),
-        };
+        let guess = continuation::secant(&z, prev.as_ref().map(|(zp, h)| (&zp[..], *h)), t1 - t);
         let found = count.take(newton(&s, guess, max_it.min(25)));
         drop(s);
         let Some(mut zn) = found else {
-            dt *= 0.5;
-            failures += 1;
-            continue;
+            return false;
         };
         // keep the path resolved
-        let mut resolved = true;
         while tail_estimate(&grid, &zn) > 1e-9 && grid.n < max_nodes {
             let finer = Grid::get(((grid.n * 3).div_ceil(2)).min(max_nodes), grid.m);
             let s2 = System {
@@ -471,30 +461,20 @@ pub(super) fn continuation(
                         .collect::<Vec<_>>(),
                 ) < 1e-2
             };
-            match count
+            let Some(zf) = count
                 .take(newton(&s2, zc.clone(), max_it.min(25)))
                 .filter(close)
-            {
-                Some(zf) => {
-                    z = regrid(&grid, &finer, &z);
-                    prev = prev.map(|(zp, h)| (regrid(&grid, &finer, &zp), h));
-                    zn = zf;
-                    grid = finer;
-                }
-                None => {
-                    resolved = false;
-                    break;
-                }
-            }
-        }
-        if !resolved {
-            dt *= 0.5;
-            failures += 1;
-            continue;
+            else {
+                return false;
+            };
+            z = regrid(&grid, &finer, &z);
+            prev = prev.take().map(|(zp, h)| (regrid(&grid, &finer, &zp), h));
+            zn = zf;
+            grid = finer;
         }
         prev = Some((std::mem::replace(&mut z, zn), t1 - t));
-        t = t1;
-        dt = (1.5 * dt).min(0.125);
-    }
+        true
+    })
+    .ok()?;
     Some((grid, z))
 }

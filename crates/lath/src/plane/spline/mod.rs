@@ -72,8 +72,9 @@ pub use problem::SplineProblem;
 pub use span::SpanBench;
 
 use crate::numerics::colloc::SpanGrid;
+use crate::numerics::continuation::{self, Steps};
 use crate::numerics::linear;
-use crate::numerics::norms::{max_abs, norm};
+use crate::numerics::newton;
 use crate::{Energy, Error, Report};
 use problem::PinKind;
 use span::{Dims, Eval, SpanParams, SpanWork, MAX_AUG};
@@ -299,7 +300,7 @@ pub struct Workspace {
     lu: linear::Lu,
     spans: Vec<SpanWork>,
     ends: Vec<[f64; MAX_AUG]>,
-    dz: Vec<f64>,
+    newton: newton::Buffers,
     dw: Vec<f64>,
     trial: Option<Iterate>,
     /// The iterate of the last solve, for its span buffers (their values are overwritten).
@@ -389,28 +390,23 @@ impl Driver<'_> {
         .z;
         let mut x = Iterate::new(&first, grid, z, vec![0.0; sys.spans() * grid.n]);
         self.newton(&first, grid, &mut x, stop)?;
-        let (mut t, mut step) = (0.0f64, 0.25f64);
-        while t < 1.0 {
-            let next = (t + step).min(1.0);
+        continuation::run(&PIN_STEPS, 0.0, |_, next| {
             let s = at(next);
             let mut trial = x.clone();
             trial.update(&s, grid);
-            if self.newton(&s, grid, &mut trial, stop).is_some() {
+            let done = self.newton(&s, grid, &mut trial, stop).is_some();
+            if done {
                 x = trial;
-                t = next;
-                step *= 1.5;
-            } else {
-                step *= 0.5;
-                if step < 1.0 / 64.0 {
-                    return None;
-                }
             }
-        }
+            done
+        })
+        .ok()?;
         x.update(sys, grid);
         Some(x)
     }
 
-    /// Damped Newton from `x` until `stop`; returns the final residual, or `None`.
+    /// Damped Newton from `x` until `stop` ([`newton::solve`] with [`SPLINE_NEWTON`]);
+    /// returns the final residual, or `None`.
     fn newton(
         &mut self,
         sys: &System,
@@ -418,96 +414,163 @@ impl Driver<'_> {
         x: &mut Iterate,
         stop: Stop,
     ) -> Option<f64> {
-        let params = self.params;
-        let (ws, it, last) = (&mut *self.ws, &mut self.iterations, &mut self.last);
-        let (p, n, m) = (sys.dims.params(), grid.n, sys.spans());
-        let l_of = |z: &[f64], j: usize| z[j * p + sys.dims.d + 2];
+        let ws = &mut self.ws;
+        let m = sys.spans();
         ws.spans.resize_with(m, SpanWork::default);
         ws.ends.resize(m, [0.0; MAX_AUG]);
-        ws.dw.resize(m * n, 0.0);
+        ws.dw.resize(m * grid.n, 0.0);
         let mut trial = match ws.trial.take() {
             Some(t) if t.evals.len() == m => t,
             _ => x.clone(),
         };
-        let mut stall = Stall::new();
-        for k in 0..=params.max_iterations {
-            let res = max_abs(&x.residual);
-            *last = res;
-            if res <= stop.target && k >= stop.min_iterations {
-                ws.trial = Some(trial);
-                return Some(res);
-            }
-            if k == params.max_iterations {
-                return None;
-            }
-            *it += 1;
-            for j in 0..m {
-                let sp = sys.span(&x.z, j);
-                let w = &x.w[j * n..(j + 1) * n];
-                let (ev, work, out) = (&x.evals[j], &mut ws.spans[j], &mut ws.ends[j]);
-                if !span::linearise(sys.dims, grid, &sp, w, ev, work, out) {
-                    return None;
-                }
-            }
-            sys.eval(&x.z, &ws.ends, Some(&mut ws.jac), &mut ws.dz);
-            for v in ws.dz.iter_mut() {
-                *v = -*v;
-            }
-            if !linear::solve(&mut ws.lu, &ws.jac, &mut ws.dz) {
-                return None;
-            }
-            // at the round-off floor (large residual scales, e.g. strong tension): the step is
-            // below the last digits of the unknowns while the residual is near its target
-            if res <= (1e3 * stop.target).max(1e-11)
-                && k >= stop.min_iterations
-                && max_abs(&ws.dz) <= 1e-14 * (1.0 + max_abs(&x.z))
-            {
-                ws.trial = Some(trial);
-                return Some(res);
-            }
-            for j in 0..m {
-                let dp = &ws.dz[j * p..(j + 1) * p];
-                span::step_w(p, &ws.spans[j], dp, &mut ws.dw[j * n..(j + 1) * n]);
-            }
-            let now = norm(&x.residual);
-            if stall.stalls(k, now) {
-                return None;
-            }
-            let mut t = 1.0;
-            loop {
-                trial.z.clear();
-                trial
-                    .z
-                    .extend(x.z.iter().zip(&ws.dz).map(|(a, b)| a + t * b));
-                if (0..m).all(|j| l_of(&trial.z, j) > 0.0) {
-                    trial.w.clear();
-                    trial
-                        .w
-                        .extend(x.w.iter().zip(&ws.dw).map(|(a, b)| a + t * b));
-                    trial.update(sys, grid);
-                    let nt = norm(&trial.residual);
-                    if nt.is_finite() && (nt < now || t < 1e-3) {
-                        std::mem::swap(x, &mut trial);
-                        break;
-                    }
-                }
-                t *= 0.5;
-                if t < 1e-4 {
-                    return None;
-                }
-            }
-            // a span that runs away: stop early
-            if (0..m).any(|j| {
-                let a = sys.pins[j];
-                let b = sys.pins[(j + 1) % sys.pins.len()];
-                l_of(&x.z, j) > 4.0 * params.max_stretch * (a[0] - b[0]).hypot(a[1] - b[1])
-            }) {
+        let mut problem = Spline {
+            sys,
+            grid,
+            spans: &mut ws.spans,
+            ends: &mut ws.ends,
+            jac: &mut ws.jac,
+            dw: &mut ws.dw,
+            max_stretch: self.params.max_stretch,
+        };
+        let rules = newton::Params {
+            max_iterations: self.params.max_iterations,
+            min_iterations: stop.min_iterations,
+            target: stop.target,
+            step_floor: (1e3 * stop.target).max(1e-11),
+            ..SPLINE_NEWTON
+        };
+        let report = newton::solve(
+            &mut problem,
+            &mut ws.lu,
+            x,
+            &mut trial,
+            &mut ws.newton,
+            &rules,
+        );
+        ws.trial = Some(trial);
+        self.iterations += report.iterations;
+        self.last = report.residual;
+        report.converged().then_some(report.residual)
+    }
+}
+
+/// The spline's system for [`newton::solve`]: each span's collocation block eliminated
+/// ([`span::linearise`]), the step solved for the span parameters and expanded to the
+/// collocation values ([`span::step_w`]).
+struct Spline<'a> {
+    sys: &'a System,
+    grid: &'a SpanGrid,
+    spans: &'a mut Vec<SpanWork>,
+    ends: &'a mut Vec<[f64; MAX_AUG]>,
+    jac: &'a mut linear::Matrix,
+    /// The step of the collocation values.
+    dw: &'a mut Vec<f64>,
+    max_stretch: f64,
+}
+
+impl Spline<'_> {
+    fn length(&self, z: &[f64], j: usize) -> f64 {
+        z[j * self.sys.dims.params() + self.sys.dims.d + 2]
+    }
+}
+
+impl newton::Problem for Spline<'_> {
+    type Iterate = Iterate;
+    type Matrix = linear::Matrix;
+
+    fn residual<'a>(&self, x: &'a Iterate) -> &'a [f64] {
+        &x.residual
+    }
+
+    fn unknowns<'a>(&self, x: &'a Iterate) -> &'a [f64] {
+        &x.z
+    }
+
+    fn linearise(&mut self, x: &Iterate, b: &mut Vec<f64>) -> Option<&linear::Matrix> {
+        let (sys, grid, n) = (self.sys, self.grid, self.grid.n);
+        for j in 0..sys.spans() {
+            let sp = sys.span(&x.z, j);
+            let w = &x.w[j * n..(j + 1) * n];
+            let (ev, work, out) = (&x.evals[j], &mut self.spans[j], &mut self.ends[j]);
+            if !span::linearise(sys.dims, grid, &sp, w, ev, work, out) {
                 return None;
             }
         }
-        None
+        sys.eval(&x.z, self.ends, Some(self.jac), b);
+        for v in b.iter_mut() {
+            *v = -*v;
+        }
+        Some(self.jac)
+    }
+
+    fn solved(&mut self, _x: &Iterate, dz: &[f64]) {
+        let (p, n) = (self.sys.dims.params(), self.grid.n);
+        for j in 0..self.sys.spans() {
+            let dp = &dz[j * p..(j + 1) * p];
+            span::step_w(p, &self.spans[j], dp, &mut self.dw[j * n..(j + 1) * n]);
+        }
+    }
+
+    /// Admissible with every length positive.
+    fn trial(&mut self, x: &Iterate, dz: &[f64], t: f64, out: &mut Iterate) -> bool {
+        out.z.clear();
+        out.z.extend(x.z.iter().zip(dz).map(|(a, b)| a + t * b));
+        if !(0..self.sys.spans()).all(|j| self.length(&out.z, j) > 0.0) {
+            return false;
+        }
+        out.w.clear();
+        out.w
+            .extend(x.w.iter().zip(self.dw.iter()).map(|(a, b)| a + t * b));
+        out.update(self.sys, self.grid);
+        true
+    }
+
+    /// A span longer than `4 max_stretch` times its chord runs away: stop early.
+    fn accepted(&mut self, x: &mut Iterate) -> bool {
+        let pins = &self.sys.pins;
+        !(0..self.sys.spans()).any(|j| {
+            let (a, b) = (pins[j], pins[(j + 1) % pins.len()]);
+            self.length(&x.z, j) > 4.0 * self.max_stretch * (a[0] - b[0]).hypot(a[1] - b[1])
+        })
     }
 }
+
+/// The rules of the spline solvers' Newton ([`newton::solve`]): residuals in their own units,
+/// so descent is plain decrease of the residual norm, and a step of at most `1e-3` is taken
+/// regardless (down to `1e-4` for admissible lengths: a span's residual can grow while the
+/// spline as a whole converges); a run that does not halve its residual norm in
+/// [`STALL`] steps is abandoned (the homotopy and the finer grids then try, sooner); at the
+/// round-off floor (large residual scales, e.g. strong tension) a step below `1e-14` of the
+/// unknowns ends the run. The target and that floor are the caller's.
+pub(crate) const SPLINE_NEWTON: newton::Params = newton::Params {
+    max_iterations: 60,
+    min_iterations: 0,
+    target: 0.0,
+    full_target: f64::NEG_INFINITY,
+    max_step: f64::INFINITY,
+    step_tol: 1e-14,
+    step_floor: f64::NEG_INFINITY,
+    round_off: newton::RoundOff::Stay,
+    decrease: 0.0,
+    or_equal: false,
+    forced: 1e-3,
+    min_step: 1e-4,
+    natural: false,
+    stall: Some(newton::Stall {
+        window: STALL,
+        floor: f64::NEG_INFINITY,
+        by_max: false,
+        fails: true,
+        after_solve: true,
+    }),
+};
+
+/// The steps of the pins' homotopy: from `1/4`, growing by half, halving down to `1/64`.
+const PIN_STEPS: Steps = Steps::new(0.25, 1.5, f64::INFINITY, 1.0 / 64.0);
+
+/// The steps of the length's continuation from the free-length spline: 8 equal steps, none
+/// halved (a failed step leaves the start at the free-length spline).
+const LENGTH_STEPS: Steps = Steps::new(1.0 / 8.0, 1.0, 1.0 / 8.0, 1.0 / 8.0);
 
 /// The fewest collocation points a span of a grid after the first has: the coarse first grid
 /// (6 points) is followed by 12, 18, 27, ... points, as the estimate's grids were when the
@@ -516,24 +579,6 @@ const SECOND_GRID: usize = 12;
 
 /// Newton steps over which a run must at least halve its residual norm, or stop.
 const STALL: usize = 10;
-
-/// The residual norms of a Newton run's last [`STALL`] steps, to stop a run that stagnates
-/// (it does not converge; the homotopy and the finer grids try instead, sooner).
-pub(crate) struct Stall([f64; STALL]);
-
-impl Stall {
-    pub fn new() -> Stall {
-        Stall([f64::INFINITY; STALL])
-    }
-
-    /// Whether the norm `now` at step `k` is more than half that of `STALL` steps before.
-    pub fn stalls(&mut self, k: usize, now: f64) -> bool {
-        let slot = k % STALL;
-        let stalled = k >= STALL && now > 0.5 * self.0[slot];
-        self.0[slot] = now;
-        stalled
-    }
-}
 
 /// The smallest error estimate claimed, per mean chord of the curve's length: positions are
 /// known to round-off only, which accumulates along the spans.
@@ -760,18 +805,12 @@ pub fn solve_with(
             let l0: f64 = (0..m).map(|j| x0.z[j * p + d + 2]).sum();
             free_length = Some(l0 * ell);
             x0.z.push(0.0);
-            let mut ok = true;
-            let parts = 8;
-            for k in 1..=parts {
-                sys.length = Some(l0 + (target - l0) * k as f64 / parts as f64);
+            let ok = continuation::run(&LENGTH_STEPS, 0.0, |_, t| {
+                sys.length = Some(l0 + (target - l0) * t);
                 x0.update(&sys, &grid);
-                let run = driver.newton(&sys, &grid, &mut x0, exact);
-                if run.is_none() {
-                    ok = false;
-                    break;
-                }
-            }
-            if ok {
+                driver.newton(&sys, &grid, &mut x0, exact).is_some()
+            });
+            if ok.is_ok() {
                 z = x0.z;
                 w0 = Some(x0.w);
             }

@@ -2,20 +2,15 @@
 //! curve marched from the start data; then homotopies in the torque or in the end data.
 
 use super::conditions::{blend, perpendiculars, Resolved};
-use super::newton::{newton, Newton};
+use super::newton::newton;
 use super::plane::{plane_problem, Embedding};
 use super::quat::{self, Quat};
 use super::system::{moment, solve_top, Local, System};
-use crate::numerics::counter::{Converged, Counter};
+use crate::numerics::continuation::{self, Steps};
+use crate::numerics::counter::Counter;
 use crate::numerics::grid::regrid as regrid_nodal;
 use crate::space::{march, DVec3, SpaceCurve, SpaceMarchProblem, SpaceProblem};
 use crate::{Error, PlaneCurve, N_DERIV};
-
-impl From<Newton> for Converged {
-    fn from(n: Newton) -> Converged {
-        Converged::new(n.iterations, n.residual, n.z)
-    }
-}
 
 /// One sample of a known curve, scaled: `k[j] = k^(j)`, `j < m`, the frame, the point.
 pub(super) struct Sample {
@@ -223,57 +218,49 @@ pub(super) fn march_start(problem: &SpaceProblem, sys: &System) -> Result<Vec<f6
     Ok(state_from(sys, &samples, DVec3::ZERO))
 }
 
-/// Natural continuation in `t` from `z0` (a solution of `make(0)`) to `make(1)`: steps from 1
-/// halved on failure (to 1/1024) and doubled on success, each Newton from the secant
-/// prediction of the last two solutions. The number of steps taken, or `None`.
+/// The steps of [`continuation`]: from 1, doubling, halving down to `1/1024`, at most 400.
+const PATH_STEPS: Steps = Steps {
+    max_steps: 400,
+    tried: true,
+    ..Steps::new(1.0, 2.0, 1.0, 1.0 / 1024.0)
+};
+
+/// Natural continuation in `t` from `z0` (a solution of `make(0)`) to `make(1)`
+/// ([`PATH_STEPS`]), each Newton from the secant prediction of the last two solutions. Where
+/// the step falls below its floor (a fold of the path), a jump to the target from the curves
+/// passed, latest first. The number of steps taken, or `None`.
 pub(super) fn continuation(
     make: &dyn Fn(f64) -> System,
     z0: Vec<f64>,
     max_it: usize,
     count: &mut Counter,
 ) -> Option<(Vec<f64>, usize)> {
-    let (mut t, mut h) = (0.0f64, 1.0f64);
     let mut z = z0;
     let mut prev: Option<(f64, Vec<f64>)> = None;
-    let mut steps = 0;
     let mut history: Vec<Vec<f64>> = Vec::new();
-    while t < 1.0 {
-        if steps > 400 {
-            return None;
-        }
-        let next = (t + h).min(1.0);
-        let guess = match &prev {
-            Some((tp, zp)) if t > *tp => {
-                let r = (next - t) / (t - tp);
-                z.iter().zip(zp).map(|(a, b)| a + (a - b) * r).collect()
-            }
-            _ => z.clone(),
-        };
+    let run = continuation::run(&PATH_STEPS, 0.0, |t, next| {
+        let last = prev.as_ref().map(|(tp, zp)| (&zp[..], t - tp));
+        let guess = continuation::secant(&z, last, next - t);
         match count.take(newton(&make(next), guess, max_it)) {
             Some(zn) => {
                 history.push(z.clone());
                 prev = Some((t, std::mem::replace(&mut z, zn)));
-                t = next;
-                h = (2.0 * h).min(1.0 - t);
-                steps += 1;
+                true
             }
-            None => {
-                h = 0.5 * (next - t);
-                if h < 1.0 / 1024.0 {
-                    // stalled (a fold of the path): a jump to the target from the curves
-                    // passed, latest first
-                    history.push(z);
-                    for z in history.iter().rev() {
-                        if let Some(z) = count.take(newton(&make(1.0), z.clone(), max_it)) {
-                            return Some((z, steps + 1));
-                        }
-                    }
-                    return None;
-                }
-            }
+            None => false,
         }
+    });
+    match run {
+        Ok(steps) => Some((z, steps)),
+        Err(stalled) if stalled.steps <= PATH_STEPS.max_steps => {
+            history.push(z);
+            history.iter().rev().find_map(|z| {
+                let z = count.take(newton(&make(1.0), z.clone(), max_it))?;
+                Some((z, stalled.steps + 1))
+            })
+        }
+        Err(_) => None,
     }
-    Some((z, steps))
 }
 
 /// A search on one grid: exact start, then continuation; notes say how.

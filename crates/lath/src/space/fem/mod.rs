@@ -80,6 +80,7 @@ mod system;
 pub use curve::FemCurve;
 pub use estimate::position_order;
 
+use crate::numerics::continuation::{self, Steps};
 use crate::space::{DVec3, SpaceProblem};
 use crate::{Energy, Error, Report};
 use bspline::{gauss_legendre, Basis};
@@ -198,6 +199,9 @@ pub fn solve(problem: &SpaceProblem, params: &Params) -> Result<FemSolution, Err
     Ok(estimate::with_estimate(problem, params, sol))
 }
 
+/// The torque continuation's steps: 8 equal steps, halving a step that fails down to `1/256`.
+const TORQUE_STEPS: Steps = Steps::new(1.0 / 8.0, 1.0, 1.0 / 8.0, 1.0 / 256.0);
+
 fn solve_continued(problem: &SpaceProblem, params: &Params) -> Result<FemSolution, Error> {
     check(problem, params)?;
     let direct = match solve_raw(problem, params, &default_guess(problem)) {
@@ -212,20 +216,28 @@ fn solve_continued(problem: &SpaceProblem, params: &Params) -> Result<FemSolutio
     let Ok(mut sol) = solve_raw(&at(0.0), params, &default_guess(problem)) else {
         return Err(direct);
     };
-    let (mut done, mut step, mut steps) = (0.0f64, 1.0 / 8.0, 0usize);
-    while done < 1.0 {
-        let next = (done + step).min(1.0);
+    // the error of the last failed step; one that is not numerical ends the continuation
+    let mut last: Option<Error> = None;
+    let steps = continuation::run(&TORQUE_STEPS, 0.0, |_, t| {
+        if last
+            .as_ref()
+            .is_some_and(|e| !matches!(e, Error::Numerical { .. }))
+        {
+            return false;
+        }
         let prev = sol.curve.clone();
-        match solve_raw(&at(mu * next), params, &|u| prev.point_at(u)) {
+        match solve_raw(&at(mu * t), params, &|u| prev.point_at(u)) {
             Ok(s) => {
                 sol = s;
-                done = next;
-                steps += 1;
+                true
             }
-            Err(Error::Numerical { .. }) if step > 1.5 / 256.0 => step *= 0.5,
-            Err(e) => return Err(e),
+            Err(e) => {
+                last = Some(e);
+                false
+            }
         }
-    }
+    })
+    .map_err(|_| last.take().expect("a step failed"))?;
     sol.report.notes.push(format!(
         "continuation in the torque from 0 in {steps} steps (Newton from the default guess did \
          not converge at torque {mu})"

@@ -22,11 +22,11 @@
 use super::bspline::{gauss_legendre, Basis};
 use super::ends::{EndGeometry, EndSpec, NV};
 use super::geometry::{density, local};
+use crate::numerics::dense::{DenseLu, RowMajor};
 use crate::numerics::dual::{cross, Dual2, V3};
+use crate::numerics::newton::{self, DenseSystem};
 use crate::space::DVec3;
 use crate::Energy;
-use faer::linalg::solvers::Solve;
-use faer::Mat;
 
 /// The assembled discrete problem.
 pub(crate) struct System {
@@ -340,19 +340,44 @@ impl System {
     }
 }
 
-/// Row-scaled residual: `max_i |R_i| / max_j |J_ij|`.
-fn scaled(r: &[f64], scales: &[f64]) -> f64 {
-    r.iter()
-        .zip(scales)
-        .fold(0.0f64, |m, (r, s)| m.max(r.abs() / s))
-}
+impl DenseSystem for System {
+    fn eval(&self, x: &[f64], jac: Option<&mut Vec<f64>>) -> Vec<f64> {
+        let n = self.size();
+        let jac = jac.map(|j| {
+            j.resize(n * n, 0.0);
+            &mut j[..]
+        });
+        System::eval(self, x, jac).r
+    }
 
-fn norm_scaled(r: &[f64], scales: &[f64]) -> f64 {
-    r.iter()
-        .zip(scales)
-        .map(|(r, s)| (r / s) * (r / s))
-        .sum::<f64>()
-        .sqrt()
+    /// Rows divided by `max_j |J_ij| + sum_j |J_ij x_j|` (the size of the terms that make up
+    /// the row, so the weighted residual is a backward error).
+    const DIVIDE: bool = true;
+
+    /// Without `jac` (the residual at the end of a run), the Jacobian at `x` is evaluated.
+    fn weights(&self, x: &[f64], jac: Option<&RowMajor>, w: &mut Vec<f64>) {
+        let own;
+        let jac = match jac {
+            Some(j) => j,
+            None => {
+                let n = self.size();
+                let mut data = vec![0.0; n * n];
+                System::eval(self, x, Some(&mut data));
+                own = RowMajor {
+                    rows: n,
+                    cols: n,
+                    data,
+                };
+                &own
+            }
+        };
+        w.clear();
+        w.extend(jac.data.chunks_exact(jac.cols).map(|row| {
+            let big = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let sum: f64 = row.iter().zip(x).map(|(j, x)| (j * x).abs()).sum();
+            (big + sum).max(1e-300)
+        }));
+    }
 }
 
 /// Outcome of a Newton solve.
@@ -363,81 +388,52 @@ pub(crate) struct Outcome {
     pub energy: f64,
 }
 
-/// Damped Newton on the KKT system from `x` (updated in place): full steps while the
-/// row-scaled residual norm decreases, halving the step otherwise (down to 1/64).
-/// Rows are scaled by `max_j |J_ij| + sum_j |J_ij x_j|` (the size of the terms that make up
-/// the row, so the scaled residual is a backward error). Converged when the scaled residual is
-/// at most `tol`, or when it is at most `1e3 tol` and an iteration no longer halves it (the
-/// round-off floor of the `h^-6`-conditioned matrix), or when a full step changes the unknowns
-/// by less than `1e3 eps` relative with the residual at most `1e3 tol`.
+/// Damped Newton on the KKT system from `x` (updated in place; [`newton::solve_dense`]), rows
+/// weighted by [`DenseSystem::weights`]. Converged when the weighted residual is at most
+/// `tol`, or when it is at most `1e3 tol` and a step no longer halves its norm (the round-off
+/// floor of the `h^-6`-conditioned matrix), or when a step changes the unknowns by less than
+/// `1e3 eps` relative with the residual at most `1e3 tol`. The line search halves the step
+/// while the residual norm does not decrease, and takes the step of `1/64` regardless: the
+/// KKT residual is a poor merit far from the solution, where the short step still progresses.
 pub(crate) fn newton(sys: &System, x: &mut [f64], tol: f64, max_it: usize) -> Outcome {
-    let n = sys.size();
-    let mut jac = vec![0.0; n * n];
-    let mut best = f64::INFINITY;
-    let mut prev = f64::INFINITY;
-    for it in 0..=max_it {
-        let ev = sys.eval(x, Some(&mut jac));
-        let scales: Vec<f64> = (0..n)
-            .map(|i| {
-                let row = &jac[i * n..(i + 1) * n];
-                let big = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                let sum: f64 = row.iter().zip(x.iter()).map(|(j, x)| (j * x).abs()).sum();
-                (big + sum).max(1e-300)
-            })
-            .collect();
-        let res = scaled(&ev.r, &scales);
-        if !res.is_finite() {
-            break;
-        }
-        best = best.min(res);
-        // the round-off floor: no progress while already near the tolerance
-        let floor = it >= 2 && res <= 1e3 * tol && res >= 0.5 * prev;
-        prev = res;
-        if res <= tol || floor || it == max_it {
-            return Outcome {
-                converged: res <= tol || floor,
-                iterations: it,
-                residual: res,
-                energy: ev.energy,
-            };
-        }
-        let a = Mat::<f64>::from_fn(n, n, |i, j| jac[i * n + j] / scales[i]);
-        let b = Mat::<f64>::from_fn(n, 1, |i, _| -ev.r[i] / scales[i]);
-        let dx = a.partial_piv_lu().solve(&b);
-        let dx: Vec<f64> = (0..n).map(|i| dx[(i, 0)]).collect();
-        if dx.iter().any(|v| !v.is_finite()) {
-            break;
-        }
-        let xnorm = 1.0 + x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let step = dx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let r0 = norm_scaled(&ev.r, &scales);
-        let mut alpha = 1.0;
-        loop {
-            let trial: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + alpha * d).collect();
-            let rt = sys.eval(&trial, None);
-            let rn = norm_scaled(&rt.r, &scales);
-            if (rn.is_finite() && rn < r0) || alpha <= 1.0 / 64.0 {
-                if rn.is_finite() {
-                    x.copy_from_slice(&trial);
-                }
-                break;
-            }
-            alpha *= 0.5;
-        }
-        if step <= 1e3 * f64::EPSILON * xnorm && res <= 1e3 * tol {
-            let ev = sys.eval(x, Some(&mut jac));
-            return Outcome {
+    let params = newton::Params {
+        max_iterations: max_it,
+        min_iterations: 0,
+        target: tol,
+        full_target: f64::NEG_INFINITY,
+        max_step: f64::INFINITY,
+        step_tol: 1e3 * f64::EPSILON,
+        step_floor: 1e3 * tol,
+        round_off: newton::RoundOff::Late,
+        decrease: 0.0,
+        or_equal: false,
+        forced: 1.0 / 64.0,
+        min_step: 1.0 / 64.0,
+        natural: false,
+        stall: Some(newton::Stall {
+            window: 1,
+            floor: 1e3 * tol,
+            by_max: true,
+            fails: false,
+            after_solve: false,
+        }),
+    };
+    let out = newton::solve_dense(sys, x.to_vec(), &mut DenseLu::default(), &params);
+    match out {
+        Ok(s) => {
+            x.copy_from_slice(&s.z);
+            Outcome {
                 converged: true,
-                iterations: it + 1,
-                residual: scaled(&ev.r, &scales),
-                energy: ev.energy,
-            };
+                iterations: s.iterations,
+                residual: s.residual,
+                energy: System::eval(sys, x, None).energy,
+            }
         }
-    }
-    Outcome {
-        converged: false,
-        iterations: max_it,
-        residual: best,
-        energy: f64::NAN,
+        Err((iterations, residual)) => Outcome {
+            converged: false,
+            iterations,
+            residual,
+            energy: f64::NAN,
+        },
     }
 }

@@ -64,9 +64,11 @@ mod system;
 pub use curve::SpaceSplineCurve;
 pub use problem::SpaceSplineProblem;
 
+use crate::numerics::continuation::{self, Steps};
 use crate::numerics::linear;
+use crate::numerics::newton;
 use crate::numerics::norms::max_abs;
-use crate::plane::spline::{fail, span_shape, suggest, Stall};
+use crate::plane::spline::{fail, span_shape, suggest, SPLINE_NEWTON};
 use crate::space::DVec3;
 use crate::{Energy, Error, Report};
 use problem::PinKind;
@@ -214,7 +216,83 @@ impl SpaceSplineSolution {
     }
 }
 
-/// Damped Newton from `it`; returns the final residual, or `None`.
+/// An iterate of [`Spans`] with its residual.
+struct Point {
+    it: Iterate,
+    r: Vec<f64>,
+}
+
+/// The spline's system for [`newton::solve`]: the Jacobian (at folded iterates) and the
+/// lengths a span may reach.
+struct Spans<'a> {
+    sys: &'a System,
+    chords: &'a [f64],
+    max_stretch: f64,
+    tolerance: f64,
+    jac: linear::Matrix,
+    /// The smallest residual at the start of a step.
+    best: f64,
+}
+
+impl newton::Problem for Spans<'_> {
+    type Matrix = linear::Matrix;
+    type Iterate = Point;
+
+    fn unknowns<'a>(&self, x: &'a Point) -> &'a [f64] {
+        &x.it.z
+    }
+
+    fn residual<'a>(&self, x: &'a Point) -> &'a [f64] {
+        &x.r
+    }
+
+    /// Folds the rotations into the frames (the Jacobian is exact at zero rotations).
+    fn evaluate(&mut self, x: &mut Point, jacobian: bool) {
+        if jacobian {
+            self.sys.fold(&mut x.it);
+        }
+        x.r = self.sys.eval(&x.it, jacobian.then_some(&mut self.jac));
+        if jacobian {
+            self.best = self.best.min(max_abs(&x.r));
+        }
+    }
+
+    fn linearise(&mut self, x: &Point, b: &mut Vec<f64>) -> Option<&linear::Matrix> {
+        b.clear();
+        b.extend(x.r.iter().map(|v| -v));
+        Some(&self.jac)
+    }
+
+    /// Admissible with every length positive.
+    fn trial(&mut self, x: &Point, dz: &[f64], t: f64, out: &mut Point) -> bool {
+        let (p, pl) = (self.sys.dims.params(), self.sys.dims.pl());
+        out.it.z.clear();
+        out.it
+            .z
+            .extend(x.it.z.iter().zip(dz).map(|(a, b)| a + t * b));
+        if !(0..self.sys.spans()).all(|j| out.it.z[j * p + pl] > 0.0) {
+            return false;
+        }
+        out.it.frames.clone_from(&x.it.frames);
+        out.r = self.sys.eval(&out.it, None);
+        true
+    }
+
+    /// A span longer than `4 max_stretch` times its chord runs away.
+    fn accepted(&mut self, x: &mut Point) -> bool {
+        let (p, pl) = (self.sys.dims.params(), self.sys.dims.pl());
+        !(0..self.sys.spans()).any(|j| x.it.z[j * p + pl] > 4.0 * self.max_stretch * self.chords[j])
+    }
+
+    /// The rounding floor near the target: a tenth of the tolerance.
+    fn search_floor(&self, _x: &Point) -> f64 {
+        0.1 * self.tolerance
+    }
+}
+
+/// Damped Newton from `it` to the residual `1e-3 tolerance` ([`newton::solve`]; the line
+/// search and stall rules of the plane spline, [`SPLINE_NEWTON`]); returns the final residual,
+/// or `None`. `iters` counts the steps, `best` keeps the smallest final residual.
 fn newton(
     sys: &System,
     it: &mut Iterate,
@@ -223,62 +301,48 @@ fn newton(
     iters: &mut usize,
     best: &mut f64,
 ) -> Option<f64> {
-    let (p, pl) = (sys.dims.params(), sys.dims.pl());
-    let m = sys.spans();
-    let mut jac = linear::Matrix::default();
-    let mut lu = linear::Lu::default();
-    sys.fold(it);
-    let mut r = sys.eval(it, Some(&mut jac));
-    let target = 1e-3 * params.tolerance;
-    let mut norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
-    let mut stall = Stall::new();
-    for k in 0..params.max_iterations {
-        let res = max_abs(&r);
-        *best = best.min(res);
-        if res <= target {
-            return Some(res);
-        }
-        if stall.stalls(k, norm) {
-            return None;
-        }
-        *iters += 1;
-        let mut dz: Vec<f64> = r.iter().map(|v| -v).collect();
-        if !linear::solve(&mut lu, &jac, &mut dz) {
-            return None;
-        }
-        let mut t = 1.0;
-        loop {
-            let trial = Iterate {
-                z: it.z.iter().zip(&dz).map(|(a, b)| a + t * b).collect(),
-                frames: it.frames.clone(),
-            };
-            if (0..m).all(|j| trial.z[j * p + pl] > 0.0) {
-                let rt = sys.eval(&trial, None);
-                let nt = rt.iter().map(|v| v * v).sum::<f64>().sqrt();
-                if nt.is_finite() && (nt < norm || t < 1e-3) {
-                    *it = trial;
-                    break;
-                }
-            }
-            t *= 0.5;
-            if t < 1e-4 {
-                // rounding floor near the target
-                return (res <= 0.1 * params.tolerance).then_some(res);
-            }
-        }
-        sys.fold(it);
-        r = sys.eval(it, Some(&mut jac));
-        norm = r.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if !norm.is_finite() {
-            return None;
-        }
-        if (0..m).any(|j| it.z[j * p + pl] > 4.0 * params.max_stretch * chords[j]) {
-            return None;
-        }
-    }
-    let res = max_abs(&r);
-    *best = best.min(res);
-    (res <= target).then_some(res)
+    let mut problem = Spans {
+        sys,
+        chords,
+        max_stretch: params.max_stretch,
+        tolerance: params.tolerance,
+        jac: linear::Matrix::default(),
+        best: *best,
+    };
+    let start = Iterate {
+        z: Vec::new(),
+        frames: Vec::new(),
+    };
+    let mut x = Point {
+        it: std::mem::replace(it, start),
+        r: Vec::new(),
+    };
+    let mut trial = Point {
+        it: x.it.clone(),
+        r: Vec::new(),
+    };
+    let rules = newton::Params {
+        max_iterations: params.max_iterations,
+        target: 1e-3 * params.tolerance,
+        step_floor: f64::NEG_INFINITY,
+        stall: SPLINE_NEWTON.stall.map(|st| newton::Stall {
+            after_solve: false,
+            ..st
+        }),
+        ..SPLINE_NEWTON
+    };
+    let report = newton::solve(
+        &mut problem,
+        &mut linear::Lu::default(),
+        &mut x,
+        &mut trial,
+        &mut newton::Buffers::default(),
+        &rules,
+    );
+    *it = x.it;
+    *iters += report.iterations;
+    *best = problem.best;
+    report.converged().then_some(report.residual)
 }
 
 /// Solves a spatial spline problem ([`SpaceSplineProblem`]): the curve through the pins in
@@ -488,52 +552,48 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
                         .collect();
                     (pins, ks)
                 };
-                let mut t = 0.0;
-                let mut dt = 0.25f64;
-                let mut stages = 0;
-                while t < 1.0 {
-                    let t1 = (t + dt).min(1.0);
+                let rule = Steps::new(0.25, 2.0, 0.5, params.min_continuation_step);
+                let loose = Params {
+                    tolerance: params.tolerance.max(1e-8),
+                    max_iterations: 25,
+                    ..*params
+                };
+                let run = continuation::run(&rule, 0.0, |_, t1| {
                     let (pins, ks) = stage(t1);
                     let mut trial_sys = sys.clone();
                     trial_sys.pins = pins;
                     trial_sys.kinds = ks;
                     let mut trial = it.clone();
-                    let loose = Params {
-                        tolerance: params.tolerance.max(1e-8),
-                        max_iterations: 25,
-                        ..*params
-                    };
                     let p = if t1 < 1.0 { &loose } else { params };
-                    if newton(
+                    let done = newton(
                         &trial_sys,
                         &mut trial,
                         &sc_chords,
                         p,
                         &mut iterations,
                         &mut best,
-                    )
-                    .is_some()
-                    {
+                    );
+                    if done.is_some() {
                         sys = trial_sys;
                         it = trial;
-                        t = t1;
-                        stages += 1;
-                        dt = (dt * 2.0).min(0.5);
-                    } else {
-                        dt *= 0.5;
-                        if dt < params.min_continuation_step {
-                            break 'plane Err(fail(
-                                format!(
-                            "no spatial spline through the pins was found: the continuation from \
-                             the projected pins stopped at {t:.4} of the way; {}",
-                    suggest(problem.length.is_some(), problem.tension)
-                        ),
-                                iterations,
-                                best,
-                            ));
-                        }
                     }
-                }
+                    done.is_some()
+                });
+                let stages = match run {
+                    Ok(stages) => stages,
+                    Err(stalled) => {
+                        let t = stalled.t;
+                        break 'plane Err(fail(
+                            format!(
+                                "no spatial spline through the pins was found: the continuation \
+                                 from the projected pins stopped at {t:.4} of the way; {}",
+                                suggest(problem.length.is_some(), problem.tension)
+                            ),
+                            iterations,
+                            best,
+                        ));
+                    }
+                };
                 notes.push(format!(
                     "continuation from the projected pins in {stages} stages"
                 ));
