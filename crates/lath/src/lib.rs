@@ -40,6 +40,34 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
+/// `impl Default for $ty` with the fields' defaults, and the builder setters
+/// `setter(self, field) -> Self` of the fields, each documented with its default.
+macro_rules! params {
+    ($ty:ident { $($field:ident: $t:ty = $default:expr, $setter:ident;)* }) => {
+        impl Default for $ty {
+            fn default() -> Self {
+                $ty {
+                    $($field: $default,)*
+                }
+            }
+        }
+
+        impl $ty {
+            $(
+                #[doc = concat!(
+                    "Sets [`", stringify!($field), "`](Self::", stringify!($field),
+                    ") (default `", stringify!($default), "`)."
+                )]
+                #[must_use]
+                pub fn $setter(mut self, $field: $t) -> Self {
+                    self.$field = $field;
+                    self
+                }
+            )*
+        }
+    };
+}
+
 mod curve;
 mod energy;
 mod error;

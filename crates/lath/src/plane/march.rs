@@ -79,20 +79,9 @@ pub struct Params {
     pub tolerance: f64,
 }
 
-impl Default for Params {
-    fn default() -> Self {
-        Params { tolerance: 1e-10 }
-    }
-}
-
-impl Params {
-    /// Sets [`tolerance`](Self::tolerance) (default `1e-10`).
-    #[must_use]
-    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = tolerance;
-        self
-    }
-}
+params!(Params {
+    tolerance: f64 = 1e-10, with_tolerance;
+});
 
 /// The nondimensional equations (see the module documentation).
 #[derive(Clone, Copy, Debug)]

@@ -111,54 +111,13 @@ pub struct Params {
     pub max_stretch: f64,
 }
 
-impl Default for Params {
-    fn default() -> Self {
-        Params {
-            tolerance: 1e-10,
-            min_nodes: 6,
-            max_nodes: 64,
-            max_iterations: 60,
-            max_stretch: 4.0,
-        }
-    }
-}
-
-impl Params {
-    /// Sets [`tolerance`](Self::tolerance) (default `1e-10`).
-    #[must_use]
-    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = tolerance;
-        self
-    }
-
-    /// Sets [`min_nodes`](Self::min_nodes) (default `6`).
-    #[must_use]
-    pub fn with_min_nodes(mut self, min_nodes: usize) -> Self {
-        self.min_nodes = min_nodes;
-        self
-    }
-
-    /// Sets [`max_nodes`](Self::max_nodes) (default `64`).
-    #[must_use]
-    pub fn with_max_nodes(mut self, max_nodes: usize) -> Self {
-        self.max_nodes = max_nodes;
-        self
-    }
-
-    /// Sets [`max_iterations`](Self::max_iterations) (default `60`).
-    #[must_use]
-    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
-        self.max_iterations = max_iterations;
-        self
-    }
-
-    /// Sets [`max_stretch`](Self::max_stretch) (default `4`).
-    #[must_use]
-    pub fn with_max_stretch(mut self, max_stretch: f64) -> Self {
-        self.max_stretch = max_stretch;
-        self
-    }
-}
+params!(Params {
+    tolerance: f64 = 1e-10, with_tolerance;
+    min_nodes: usize = 6, with_min_nodes;
+    max_nodes: usize = 64, with_max_nodes;
+    max_iterations: usize = 60, with_max_iterations;
+    max_stretch: f64 = 4.0, with_max_stretch;
+});
 
 /// A solved spline.
 #[derive(Clone, Debug)]

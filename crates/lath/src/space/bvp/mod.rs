@@ -134,54 +134,13 @@ pub struct Params {
     pub search_nodes: usize,
 }
 
-impl Default for Params {
-    fn default() -> Self {
-        Params {
-            tolerance: 1e-10,
-            min_nodes: 24,
-            max_nodes: 200,
-            max_iterations: 40,
-            search_nodes: 10,
-        }
-    }
-}
-
-impl Params {
-    /// Sets [`tolerance`](Self::tolerance) (default `1e-10`).
-    #[must_use]
-    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = tolerance;
-        self
-    }
-
-    /// Sets [`min_nodes`](Self::min_nodes) (default `24`).
-    #[must_use]
-    pub fn with_min_nodes(mut self, min_nodes: usize) -> Self {
-        self.min_nodes = min_nodes;
-        self
-    }
-
-    /// Sets [`max_nodes`](Self::max_nodes) (default `200`).
-    #[must_use]
-    pub fn with_max_nodes(mut self, max_nodes: usize) -> Self {
-        self.max_nodes = max_nodes;
-        self
-    }
-
-    /// Sets [`max_iterations`](Self::max_iterations) (default `40`).
-    #[must_use]
-    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
-        self.max_iterations = max_iterations;
-        self
-    }
-
-    /// Sets [`search_nodes`](Self::search_nodes) (default `10`).
-    #[must_use]
-    pub fn with_search_nodes(mut self, search_nodes: usize) -> Self {
-        self.search_nodes = search_nodes;
-        self
-    }
-}
+params!(Params {
+    tolerance: f64 = 1e-10, with_tolerance;
+    min_nodes: usize = 24, with_min_nodes;
+    max_nodes: usize = 200, with_max_nodes;
+    max_iterations: usize = 40, with_max_iterations;
+    search_nodes: usize = 10, with_search_nodes;
+});
 
 /// Solves a spatial boundary value problem ([`SpaceProblem`]) to `params.tolerance`.
 ///

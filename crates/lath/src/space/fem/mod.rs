@@ -121,54 +121,13 @@ pub struct Params {
     pub error_estimate: bool,
 }
 
-impl Default for Params {
-    fn default() -> Self {
-        Params {
-            degree: 3,
-            elements: 32,
-            tolerance: 1e-12,
-            max_iterations: 50,
-            error_estimate: true,
-        }
-    }
-}
-
-impl Params {
-    /// Sets [`degree`](Self::degree) (default `3`).
-    #[must_use]
-    pub fn with_degree(mut self, degree: usize) -> Self {
-        self.degree = degree;
-        self
-    }
-
-    /// Sets [`elements`](Self::elements) (default `32`).
-    #[must_use]
-    pub fn with_elements(mut self, elements: usize) -> Self {
-        self.elements = elements;
-        self
-    }
-
-    /// Sets [`tolerance`](Self::tolerance) (default `1e-12`).
-    #[must_use]
-    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = tolerance;
-        self
-    }
-
-    /// Sets [`max_iterations`](Self::max_iterations) (default `50`).
-    #[must_use]
-    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
-        self.max_iterations = max_iterations;
-        self
-    }
-
-    /// Sets [`error_estimate`](Self::error_estimate) (default `true`).
-    #[must_use]
-    pub fn with_error_estimate(mut self, error_estimate: bool) -> Self {
-        self.error_estimate = error_estimate;
-        self
-    }
-}
+params!(Params {
+    degree: usize = 3, with_degree;
+    elements: usize = 32, with_elements;
+    tolerance: f64 = 1e-12, with_tolerance;
+    max_iterations: usize = 50, with_max_iterations;
+    error_estimate: bool = true, with_error_estimate;
+});
 
 /// A finite element solution.
 #[derive(Clone, Debug)]

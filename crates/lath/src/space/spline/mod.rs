@@ -109,70 +109,15 @@ pub struct Params {
     pub circle_start: bool,
 }
 
-impl Default for Params {
-    fn default() -> Self {
-        Params {
-            tolerance: 1e-10,
-            min_steps: 4,
-            max_steps: 256,
-            max_iterations: 60,
-            max_stretch: 4.0,
-            min_continuation_step: 1.0 / 256.0,
-            circle_start: true,
-        }
-    }
-}
-
-impl Params {
-    /// Sets [`tolerance`](Self::tolerance) (default `1e-10`).
-    #[must_use]
-    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = tolerance;
-        self
-    }
-
-    /// Sets [`min_steps`](Self::min_steps) (default `4`).
-    #[must_use]
-    pub fn with_min_steps(mut self, min_steps: usize) -> Self {
-        self.min_steps = min_steps;
-        self
-    }
-
-    /// Sets [`max_steps`](Self::max_steps) (default `256`).
-    #[must_use]
-    pub fn with_max_steps(mut self, max_steps: usize) -> Self {
-        self.max_steps = max_steps;
-        self
-    }
-
-    /// Sets [`max_iterations`](Self::max_iterations) (default `60`).
-    #[must_use]
-    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
-        self.max_iterations = max_iterations;
-        self
-    }
-
-    /// Sets [`max_stretch`](Self::max_stretch) (default `4`).
-    #[must_use]
-    pub fn with_max_stretch(mut self, max_stretch: f64) -> Self {
-        self.max_stretch = max_stretch;
-        self
-    }
-
-    /// Sets [`min_continuation_step`](Self::min_continuation_step) (default `1/256`).
-    #[must_use]
-    pub fn with_min_continuation_step(mut self, min_continuation_step: f64) -> Self {
-        self.min_continuation_step = min_continuation_step;
-        self
-    }
-
-    /// Sets [`circle_start`](Self::circle_start) (default `true`).
-    #[must_use]
-    pub fn with_circle_start(mut self, circle_start: bool) -> Self {
-        self.circle_start = circle_start;
-        self
-    }
-}
+params!(Params {
+    tolerance: f64 = 1e-10, with_tolerance;
+    min_steps: usize = 4, with_min_steps;
+    max_steps: usize = 256, with_max_steps;
+    max_iterations: usize = 60, with_max_iterations;
+    max_stretch: f64 = 4.0, with_max_stretch;
+    min_continuation_step: f64 = 1.0 / 256.0, with_min_continuation_step;
+    circle_start: bool = true, with_circle_start;
+});
 
 /// A solved spatial spline.
 #[derive(Clone, Debug)]
