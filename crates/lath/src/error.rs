@@ -25,6 +25,15 @@ pub enum Error {
 }
 
 impl Error {
+    /// A numerical failure: why, the iterations spent and the smallest residual reached.
+    pub(crate) fn numerical(reason: impl Into<String>, iterations: usize, residual: f64) -> Self {
+        Error::Numerical {
+            reason: reason.into(),
+            iterations,
+            residual,
+        }
+    }
+
     /// An input error for `key`.
     pub fn input(key: impl Into<String>, reason: impl Into<String>) -> Self {
         Error::Input {

@@ -333,6 +333,103 @@ fn moment_of(c: &[Condition]) -> Option<(usize, f64)> {
     })
 }
 
+/// The conditions on one end's rotational chain: slot `i <= 2n` for `d^i lambda / ds^i` (in
+/// space: the tangent and the derivatives of the curvature vector), slot `2n + 1` for the
+/// moment, conjugate in pairs `(i, 2n + 1 - i)`, `i <= n`; each with the input key that gave it.
+pub(crate) struct Slots<C> {
+    n: usize,
+    slots: Vec<Option<C>>,
+    keys: Vec<String>,
+}
+
+impl<C> Slots<C> {
+    /// No conditions yet, for order `n`.
+    pub fn new(n: usize) -> Slots<C> {
+        Slots {
+            n,
+            slots: (0..2 * n + 2).map(|_| None).collect(),
+            keys: vec![String::new(); 2 * n + 2],
+        }
+    }
+
+    /// The moment's slot, `2n + 1`.
+    pub fn top(&self) -> usize {
+        2 * self.n + 1
+    }
+
+    /// Puts `c` (given by `key`) in `slot`: an input error beyond the chain or where the slot
+    /// is taken (over-determined).
+    pub fn put(&mut self, slot: usize, c: C, key: String) -> Result<(), Error> {
+        if slot > self.top() {
+            return Err(Error::input(
+                key,
+                format!(
+                    "order {} takes curvature derivatives below {} only",
+                    self.n,
+                    2 * self.n
+                ),
+            ));
+        }
+        if self.slots[slot].is_some() {
+            return Err(Error::input(
+                key,
+                format!(
+                    "over-determined: {} and this give the same condition",
+                    self.keys[slot]
+                ),
+            ));
+        }
+        self.slots[slot] = Some(c);
+        self.keys[slot] = key;
+        Ok(())
+    }
+
+    /// The end `name`'s `n + 1` conditions in slot order: an input error for more than
+    /// `n + 1` given (`first` names slot 0's quantity); else each pair with both quantities
+    /// free, beyond as many pairs as are given twice, gets `natural(i)` in slot `2n + 1 - i`.
+    pub fn complete(
+        mut self,
+        name: &str,
+        first: &str,
+        natural: impl Fn(usize) -> C,
+    ) -> Result<impl Iterator<Item = C>, Error> {
+        let (n, top) = (self.n, self.top());
+        let given = self.slots.iter().filter(|s| s.is_some()).count();
+        if given > n + 1 {
+            return Err(Error::input(
+                name,
+                format!(
+                    "over-determined: {given} of {first}, moment and curvature derivatives are \
+                     given, order {n} takes at most {} at each end (given: {})",
+                    n + 1,
+                    self.keys
+                        .iter()
+                        .filter(|k| !k.is_empty())
+                        .cloned()
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        }
+        let slots = &mut self.slots;
+        let doubled = (0..=n)
+            .filter(|&i| slots[i].is_some() && slots[top - i].is_some())
+            .count();
+        let mut release = doubled;
+        for i in 0..=n {
+            if slots[i].is_some() || slots[top - i].is_some() {
+                continue;
+            }
+            if release > 0 {
+                release -= 1;
+                continue;
+            }
+            slots[top - i] = Some(natural(i));
+        }
+        Ok(self.slots.into_iter().flatten())
+    }
+}
+
 /// Resolves one end. `side` is -1 at the start (applied load = -internal) and +1 at the end.
 fn resolve_end(
     e: &End,
@@ -351,75 +448,32 @@ fn resolve_end(
     });
     // The rotational chain: slot i <= 2n is d^i lambda/ds^i, slot 2n+1 is the moment; pairs
     // (i, 2n+1-i) for i <= n. The elastica's curvature is its moment / beta.
-    let top = 2 * n + 1;
-    let mut slots: Vec<Option<Condition>> = vec![None; top + 1];
-    let mut keys: Vec<String> = vec![String::new(); top + 1];
-    let mut put = |slot: usize, c: Condition, key: String| -> Result<(), Error> {
-        if slots[slot].is_some() {
-            return Err(Error::input(
-                key,
-                format!(
-                    "over-determined: {} and this give the same condition",
-                    keys[slot]
-                ),
-            ));
-        }
-        slots[slot] = Some(c);
-        keys[slot] = key;
-        Ok(())
-    };
+    let mut slots = Slots::new(n);
+    let top = slots.top();
     if let Some(a) = e.angle {
-        put(0, Condition::Deriv(0, a), format!("{name}.angle"))?;
+        slots.put(0, Condition::Deriv(0, a), format!("{name}.angle"))?;
     }
     if let Some(m) = e.moment {
-        put(top, Condition::Moment(side * m), format!("{name}.moment"))?;
+        slots.put(top, Condition::Moment(side * m), format!("{name}.moment"))?;
     }
     for (j, c) in e.curvature.iter().enumerate() {
         if let Some(v) = c {
             let key = curvature_key(name, j);
             if n == 0 {
-                put(top, Condition::Moment(beta * v), key)?;
+                slots.put(top, Condition::Moment(beta * v), key)?;
             } else {
-                put(j + 1, Condition::Deriv(j + 1, *v), key)?;
+                slots.put(j + 1, Condition::Deriv(j + 1, *v), key)?;
             }
         }
     }
-    let given = slots.iter().filter(|s| s.is_some()).count();
-    if given > n + 1 {
-        return Err(Error::input(
-            name,
-            format!(
-                "over-determined: {given} of angle, moment and curvature derivatives are given, \
-                 order {n} takes at most {} at each end (given: {})",
-                n + 1,
-                keys.iter()
-                    .filter(|k| !k.is_empty())
-                    .cloned()
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        ));
-    }
-    let doubled = (0..=n)
-        .filter(|&i| slots[i].is_some() && slots[top - i].is_some())
-        .count();
-    let mut release = doubled;
-    for i in 0..=n {
-        if slots[i].is_some() || slots[top - i].is_some() {
-            continue;
-        }
-        if release > 0 {
-            release -= 1;
-            continue;
-        }
-        // Natural condition: the conjugate of the free quantity vanishes.
-        slots[top - i] = Some(if i == 0 {
+    // Natural conditions: the conjugate of a free quantity vanishes.
+    out.extend(slots.complete(name, "angle", |i| {
+        if i == 0 {
             Condition::Moment(0.0)
         } else {
             Condition::Deriv(top - i, 0.0)
-        });
-    }
-    out.extend(slots.into_iter().flatten());
+        }
+    })?);
     debug_assert_eq!(out.len(), n + 2, "one vector and n + 1 scalar conditions");
     Ok(out)
 }

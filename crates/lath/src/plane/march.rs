@@ -235,11 +235,6 @@ impl PlaneCurve for MarchCurve {
 pub fn march(problem: &MarchProblem, params: &Params) -> Result<Solution<MarchCurve>, Error> {
     problem.check()?;
     let tol = rk::tolerance(params.tolerance)?;
-    let numerical = |reason: String, iterations: usize, residual: f64| Error::Numerical {
-        reason,
-        iterations,
-        residual,
-    };
 
     let energy = problem.energy;
     let n = energy.order();
@@ -266,8 +261,8 @@ pub fn march(problem: &MarchProblem, params: &Params) -> Result<Solution<MarchCu
         y[3 + j] = scaled(problem.curvature[j], l.powi(j as i32 + 1));
     }
     if !(all_finite(&y) && sys.m0.is_finite() && sys.f.iter().all(|v| v.is_finite())) {
-        return Err(numerical(
-            "the start data overflow when made nondimensional with the length".into(),
+        return Err(Error::numerical(
+            "the start data overflow when made nondimensional with the length",
             0,
             0.0,
         ));
@@ -277,7 +272,7 @@ pub fn march(problem: &MarchProblem, params: &Params) -> Result<Solution<MarchCu
         let reason = stop
             .failure
             .describe(l, n, problem.energy == Energy::DesAlt);
-        numerical(reason, stop.accepted, stop.error_sum)
+        Error::numerical(reason, stop.accepted, stop.error_sum)
     })?;
     let rk::Path {
         nodes,

@@ -506,11 +506,6 @@ pub fn march(
 ) -> Result<SpaceSolution<SpaceMarchCurve>, Error> {
     problem.check()?;
     let tol = rk::tolerance(params.tolerance)?;
-    let numerical = |reason: String, iterations: usize, residual: f64| Error::Numerical {
-        reason,
-        iterations,
-        residual,
-    };
 
     let energy = problem.energy;
     let n = order(energy);
@@ -545,8 +540,8 @@ pub fn march(
         y[KAPPA + 2 * j + 1] = b;
     }
     if !(rk::all_finite(&y) && rk::all_finite(&sys.m0.to_array()) && sys.f.is_finite()) {
-        return Err(numerical(
-            "the start data overflow when made nondimensional with the length".into(),
+        return Err(Error::numerical(
+            "the start data overflow when made nondimensional with the length",
             0,
             0.0,
         ));
@@ -558,7 +553,7 @@ pub fn march(
 
     let path = rk::integrate(&sys, y, tol, &[0, 1, 2]).map_err(|stop| {
         let reason = stop.failure.describe(l, n, energy == Energy::DesAlt);
-        numerical(reason, stop.accepted, stop.error_sum)
+        Error::numerical(reason, stop.accepted, stop.error_sum)
     })?;
     let drift = path.states.iter().map(frame_drift).fold(0.0, f64::max);
     let e = path.states[path.states.len() - 1][sys.dim - 1];

@@ -14,7 +14,7 @@
 //! Each end therefore carries one vector condition of three rows (position or force) and
 //! `n + 1` of two rows; with the frame gauge and the quaternion norm this closes the count.
 
-use crate::problem::curvature_key;
+use crate::problem::{curvature_key, Slots};
 use crate::space::check::check;
 pub(super) use crate::space::check::perpendiculars;
 use crate::space::{DVec3, SpaceEnd, SpaceProblem};
@@ -94,34 +94,13 @@ fn resolve_end(
             e.force.unwrap_or(DVec3::ZERO) * (side * fscale),
         )),
     });
-    let top = 2 * n + 1;
-    let mut slots: Vec<Option<Kind>> = vec![None; top + 1];
-    let mut keys: Vec<String> = vec![String::new(); top + 1];
-    let mut put = |slot: usize, k: Kind, key: String| -> Result<(), Error> {
-        if slot > top {
-            return Err(Error::input(
-                key,
-                format!("order {n} takes curvature derivatives below {} only", 2 * n),
-            ));
-        }
-        if slots[slot].is_some() {
-            return Err(Error::input(
-                key,
-                format!(
-                    "over-determined: {} and this give the same condition",
-                    keys[slot]
-                ),
-            ));
-        }
-        slots[slot] = Some(k);
-        keys[slot] = key;
-        Ok(())
-    };
+    let mut slots = Slots::new(n);
+    let top = slots.top();
     if let Some(t) = tangent {
-        put(0, Kind::Tangent(t), format!("{name}.tangent"))?;
+        slots.put(0, Kind::Tangent(t), format!("{name}.tangent"))?;
     }
     if let Some(m) = e.moment {
-        put(
+        slots.put(
             top,
             Kind::Moment(m * (side * mscale)),
             format!("{name}.moment"),
@@ -131,43 +110,16 @@ fn resolve_end(
         let Some(v) = v else { continue };
         let key = curvature_key(name, j);
         let v = v * l.powi(j as i32 + 1);
-        put(j + 1, Kind::Deriv(j, v), key)?;
+        slots.put(j + 1, Kind::Deriv(j, v), key)?;
     }
-    let given = slots.iter().filter(|s| s.is_some()).count();
-    if given > n + 1 {
-        return Err(Error::input(
-            name,
-            format!(
-                "over-determined: {given} of tangent, moment and curvature derivatives are \
-                 given, order {n} takes at most {} at each end (given: {})",
-                n + 1,
-                keys.iter()
-                    .filter(|k| !k.is_empty())
-                    .cloned()
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
-        ));
-    }
-    let doubled = (0..=n)
-        .filter(|&i| slots[i].is_some() && slots[top - i].is_some())
-        .count();
-    let mut release = doubled;
-    for i in 0..=n {
-        if slots[i].is_some() || slots[top - i].is_some() {
-            continue;
-        }
-        if release > 0 {
-            release -= 1;
-            continue;
-        }
-        slots[top - i] = Some(if i == 0 {
+    let natural = |i| {
+        if i == 0 {
             Kind::Moment(DVec3::ZERO)
         } else {
             Kind::Deriv(top - i - 1, DVec3::ZERO)
-        });
-    }
-    out.extend(slots.into_iter().flatten().map(c));
+        }
+    };
+    out.extend(slots.complete(name, "tangent", natural)?.map(c));
     debug_assert_eq!(out.len(), n + 2);
     Ok(out)
 }
