@@ -80,20 +80,9 @@ pub struct Params {
     pub tolerance: f64,
 }
 
-impl Default for Params {
-    fn default() -> Self {
-        Params { tolerance: 1e-10 }
-    }
-}
-
-impl Params {
-    /// Sets [`tolerance`](Self::tolerance) (default `1e-10`).
-    #[must_use]
-    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = tolerance;
-        self
-    }
-}
+params!(Params {
+    tolerance: f64 = 1e-10, with_tolerance;
+});
 
 /// The nondimensional equations (see the module documentation).
 #[derive(Clone, Copy, Debug)]
@@ -247,11 +236,6 @@ impl PlaneCurve for MarchCurve {
 pub fn march(problem: &MarchProblem, params: &Params) -> Result<PlaneSolution<MarchCurve>, Error> {
     problem.check()?;
     let tol = rk::tolerance(params.tolerance)?;
-    let numerical = |reason: String, iterations: usize, residual: f64| Error::Numerical {
-        reason,
-        iterations,
-        residual,
-    };
 
     let energy = problem.energy;
     let n = energy.order();
@@ -278,8 +262,8 @@ pub fn march(problem: &MarchProblem, params: &Params) -> Result<PlaneSolution<Ma
         y[3 + j] = scaled(problem.curvature[j], l.powi(j as i32 + 1));
     }
     if !(all_finite(&y) && sys.m0.is_finite() && sys.f.iter().all(|v| v.is_finite())) {
-        return Err(numerical(
-            "the start data overflow when made nondimensional with the length".into(),
+        return Err(Error::numerical(
+            "the start data overflow when made nondimensional with the length",
             0,
             0.0,
         ));
@@ -289,7 +273,7 @@ pub fn march(problem: &MarchProblem, params: &Params) -> Result<PlaneSolution<Ma
         let reason = stop
             .failure
             .describe(l, n, problem.energy == Energy::DesAlt);
-        numerical(reason, stop.accepted, stop.error_sum)
+        Error::numerical(reason, stop.accepted, stop.error_sum)
     })?;
     let rk::Path {
         nodes,

@@ -57,7 +57,6 @@
 //! (without tension a DES spline can drift towards ever longer loops), saying what the problem
 //! lacks (`tension`, a shorter `length`).
 
-mod colloc;
 mod curve;
 mod guess;
 pub(crate) mod problem;
@@ -72,10 +71,11 @@ pub use problem::SplineProblem;
 #[doc(hidden)]
 pub use span::SpanBench;
 
+use crate::numerics::colloc::SpanGrid;
+use crate::numerics::continuation::{self, Steps};
 use crate::numerics::linear;
-use crate::numerics::norms::{max_abs, norm};
+use crate::numerics::newton;
 use crate::{Energy, Error, Report};
-use colloc::Grid;
 use problem::PinKind;
 use span::{Dims, Eval, SpanParams, SpanWork, MAX_AUG};
 use system::{interior, open_end, Cond, System};
@@ -111,54 +111,13 @@ pub struct Params {
     pub max_stretch: f64,
 }
 
-impl Default for Params {
-    fn default() -> Self {
-        Params {
-            tolerance: 1e-10,
-            min_nodes: 6,
-            max_nodes: 64,
-            max_iterations: 60,
-            max_stretch: 4.0,
-        }
-    }
-}
-
-impl Params {
-    /// Sets [`tolerance`](Self::tolerance) (default `1e-10`).
-    #[must_use]
-    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = tolerance;
-        self
-    }
-
-    /// Sets [`min_nodes`](Self::min_nodes) (default `6`).
-    #[must_use]
-    pub fn with_min_nodes(mut self, min_nodes: usize) -> Self {
-        self.min_nodes = min_nodes;
-        self
-    }
-
-    /// Sets [`max_nodes`](Self::max_nodes) (default `64`).
-    #[must_use]
-    pub fn with_max_nodes(mut self, max_nodes: usize) -> Self {
-        self.max_nodes = max_nodes;
-        self
-    }
-
-    /// Sets [`max_iterations`](Self::max_iterations) (default `60`).
-    #[must_use]
-    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
-        self.max_iterations = max_iterations;
-        self
-    }
-
-    /// Sets [`max_stretch`](Self::max_stretch) (default `4`).
-    #[must_use]
-    pub fn with_max_stretch(mut self, max_stretch: f64) -> Self {
-        self.max_stretch = max_stretch;
-        self
-    }
-}
+params!(Params {
+    tolerance: f64 = 1e-10, with_tolerance;
+    min_nodes: usize = 6, with_min_nodes;
+    max_nodes: usize = 64, with_max_nodes;
+    max_iterations: usize = 60, with_max_iterations;
+    max_stretch: f64 = 4.0, with_max_stretch;
+});
 
 /// A solved spline.
 #[derive(Clone, Debug)]
@@ -238,7 +197,7 @@ struct Iterate {
 }
 
 impl Iterate {
-    fn new(sys: &System, grid: &Grid, z: Vec<f64>, w: Vec<f64>) -> Iterate {
+    fn new(sys: &System, grid: &SpanGrid, z: Vec<f64>, w: Vec<f64>) -> Iterate {
         let mut it = Iterate {
             z,
             w,
@@ -250,7 +209,7 @@ impl Iterate {
     }
 
     /// Evaluates the spans and the residual at `(z, w)`.
-    fn update(&mut self, sys: &System, grid: &Grid) {
+    fn update(&mut self, sys: &System, grid: &SpanGrid) {
         let n = grid.n;
         for (j, ev) in self.evals.iter_mut().enumerate() {
             let sp = sys.span(&self.z, j);
@@ -285,7 +244,7 @@ pub struct Workspace {
     lu: linear::Lu,
     spans: Vec<SpanWork>,
     ends: Vec<[f64; MAX_AUG]>,
-    dz: Vec<f64>,
+    newton: newton::Buffers,
     dw: Vec<f64>,
     trial: Option<Iterate>,
     /// The iterate of the last solve, for its span buffers (their values are overwritten).
@@ -332,7 +291,7 @@ struct Driver<'a> {
 
 impl Driver<'_> {
     /// The iterate at `(z, w)`, in the span buffers of the last solve's when there is one.
-    fn iterate(&mut self, sys: &System, grid: &Grid, z: Vec<f64>, w: Vec<f64>) -> Iterate {
+    fn iterate(&mut self, sys: &System, grid: &SpanGrid, z: Vec<f64>, w: Vec<f64>) -> Iterate {
         match self.ws.spare.take() {
             Some(mut x) => {
                 x.z = z;
@@ -351,7 +310,7 @@ impl Driver<'_> {
     fn homotopy(
         &mut self,
         sys: &System,
-        grid: &Grid,
+        grid: &SpanGrid,
         kinds: &[PinKind],
         stop: Stop,
     ) -> Option<Iterate> {
@@ -375,119 +334,187 @@ impl Driver<'_> {
         .z;
         let mut x = Iterate::new(&first, grid, z, vec![0.0; sys.spans() * grid.n]);
         self.newton(&first, grid, &mut x, stop)?;
-        let (mut t, mut step) = (0.0f64, 0.25f64);
-        while t < 1.0 {
-            let next = (t + step).min(1.0);
+        continuation::run(&PIN_STEPS, 0.0, |_, next| {
             let s = at(next);
             let mut trial = x.clone();
             trial.update(&s, grid);
-            if self.newton(&s, grid, &mut trial, stop).is_some() {
+            let done = self.newton(&s, grid, &mut trial, stop).is_some();
+            if done {
                 x = trial;
-                t = next;
-                step *= 1.5;
-            } else {
-                step *= 0.5;
-                if step < 1.0 / 64.0 {
-                    return None;
-                }
             }
-        }
+            done
+        })
+        .ok()?;
         x.update(sys, grid);
         Some(x)
     }
 
-    /// Damped Newton from `x` until `stop`; returns the final residual, or `None`.
-    fn newton(&mut self, sys: &System, grid: &Grid, x: &mut Iterate, stop: Stop) -> Option<f64> {
-        let params = self.params;
-        let (ws, it, last) = (&mut *self.ws, &mut self.iterations, &mut self.last);
-        let (p, n, m) = (sys.dims.params(), grid.n, sys.spans());
-        let l_of = |z: &[f64], j: usize| z[j * p + sys.dims.d + 2];
+    /// Damped Newton from `x` until `stop` ([`newton::solve`] with [`SPLINE_NEWTON`]);
+    /// returns the final residual, or `None`.
+    fn newton(
+        &mut self,
+        sys: &System,
+        grid: &SpanGrid,
+        x: &mut Iterate,
+        stop: Stop,
+    ) -> Option<f64> {
+        let ws = &mut self.ws;
+        let m = sys.spans();
         ws.spans.resize_with(m, SpanWork::default);
         ws.ends.resize(m, [0.0; MAX_AUG]);
-        ws.dw.resize(m * n, 0.0);
+        ws.dw.resize(m * grid.n, 0.0);
         let mut trial = match ws.trial.take() {
             Some(t) if t.evals.len() == m => t,
             _ => x.clone(),
         };
-        let mut stall = Stall::new();
-        for k in 0..=params.max_iterations {
-            let res = max_abs(&x.residual);
-            *last = res;
-            if res <= stop.target && k >= stop.min_iterations {
-                ws.trial = Some(trial);
-                return Some(res);
-            }
-            if k == params.max_iterations {
-                return None;
-            }
-            *it += 1;
-            for j in 0..m {
-                let sp = sys.span(&x.z, j);
-                let w = &x.w[j * n..(j + 1) * n];
-                let (ev, work, out) = (&x.evals[j], &mut ws.spans[j], &mut ws.ends[j]);
-                if !span::linearise(sys.dims, grid, &sp, w, ev, work, out) {
-                    return None;
-                }
-            }
-            sys.eval(&x.z, &ws.ends, Some(&mut ws.jac), &mut ws.dz);
-            for v in ws.dz.iter_mut() {
-                *v = -*v;
-            }
-            if !linear::solve(&mut ws.lu, &ws.jac, &mut ws.dz) {
-                return None;
-            }
-            // at the round-off floor (large residual scales, e.g. strong tension): the step is
-            // below the last digits of the unknowns while the residual is near its target
-            if res <= (1e3 * stop.target).max(1e-11)
-                && k >= stop.min_iterations
-                && max_abs(&ws.dz) <= 1e-14 * (1.0 + max_abs(&x.z))
-            {
-                ws.trial = Some(trial);
-                return Some(res);
-            }
-            for j in 0..m {
-                let dp = &ws.dz[j * p..(j + 1) * p];
-                span::step_w(p, &ws.spans[j], dp, &mut ws.dw[j * n..(j + 1) * n]);
-            }
-            let now = norm(&x.residual);
-            if stall.stalls(k, now) {
-                return None;
-            }
-            let mut t = 1.0;
-            loop {
-                trial.z.clear();
-                trial
-                    .z
-                    .extend(x.z.iter().zip(&ws.dz).map(|(a, b)| a + t * b));
-                if (0..m).all(|j| l_of(&trial.z, j) > 0.0) {
-                    trial.w.clear();
-                    trial
-                        .w
-                        .extend(x.w.iter().zip(&ws.dw).map(|(a, b)| a + t * b));
-                    trial.update(sys, grid);
-                    let nt = norm(&trial.residual);
-                    if nt.is_finite() && (nt < now || t < 1e-3) {
-                        std::mem::swap(x, &mut trial);
-                        break;
-                    }
-                }
-                t *= 0.5;
-                if t < 1e-4 {
-                    return None;
-                }
-            }
-            // a span that runs away: stop early
-            if (0..m).any(|j| {
-                let a = sys.pins[j];
-                let b = sys.pins[(j + 1) % sys.pins.len()];
-                l_of(&x.z, j) > 4.0 * params.max_stretch * (a[0] - b[0]).hypot(a[1] - b[1])
-            }) {
+        let mut problem = Spline {
+            sys,
+            grid,
+            spans: &mut ws.spans,
+            ends: &mut ws.ends,
+            jac: &mut ws.jac,
+            dw: &mut ws.dw,
+            max_stretch: self.params.max_stretch,
+        };
+        let rules = newton::Params {
+            max_iterations: self.params.max_iterations,
+            min_iterations: stop.min_iterations,
+            target: stop.target,
+            step_floor: (1e3 * stop.target).max(1e-11),
+            ..SPLINE_NEWTON
+        };
+        let report = newton::solve(
+            &mut problem,
+            &mut ws.lu,
+            x,
+            &mut trial,
+            &mut ws.newton,
+            &rules,
+        );
+        ws.trial = Some(trial);
+        self.iterations += report.iterations;
+        self.last = report.residual;
+        report.converged().then_some(report.residual)
+    }
+}
+
+/// The spline's system for [`newton::solve`]: each span's collocation block eliminated
+/// ([`span::linearise`]), the step solved for the span parameters and expanded to the
+/// collocation values ([`span::step_w`]).
+struct Spline<'a> {
+    sys: &'a System,
+    grid: &'a SpanGrid,
+    spans: &'a mut Vec<SpanWork>,
+    ends: &'a mut Vec<[f64; MAX_AUG]>,
+    jac: &'a mut linear::Matrix,
+    /// The step of the collocation values.
+    dw: &'a mut Vec<f64>,
+    max_stretch: f64,
+}
+
+impl Spline<'_> {
+    fn length(&self, z: &[f64], j: usize) -> f64 {
+        z[j * self.sys.dims.params() + self.sys.dims.d + 2]
+    }
+}
+
+impl newton::Problem for Spline<'_> {
+    type Iterate = Iterate;
+    type Matrix = linear::Matrix;
+
+    fn residual<'a>(&self, x: &'a Iterate) -> &'a [f64] {
+        &x.residual
+    }
+
+    fn unknowns<'a>(&self, x: &'a Iterate) -> &'a [f64] {
+        &x.z
+    }
+
+    fn linearise(&mut self, x: &Iterate, b: &mut Vec<f64>) -> Option<&linear::Matrix> {
+        let (sys, grid, n) = (self.sys, self.grid, self.grid.n);
+        for j in 0..sys.spans() {
+            let sp = sys.span(&x.z, j);
+            let w = &x.w[j * n..(j + 1) * n];
+            let (ev, work, out) = (&x.evals[j], &mut self.spans[j], &mut self.ends[j]);
+            if !span::linearise(sys.dims, grid, &sp, w, ev, work, out) {
                 return None;
             }
         }
-        None
+        sys.eval(&x.z, self.ends, Some(self.jac), b);
+        for v in b.iter_mut() {
+            *v = -*v;
+        }
+        Some(self.jac)
+    }
+
+    fn solved(&mut self, _x: &Iterate, dz: &[f64]) {
+        let (p, n) = (self.sys.dims.params(), self.grid.n);
+        for j in 0..self.sys.spans() {
+            let dp = &dz[j * p..(j + 1) * p];
+            span::step_w(p, &self.spans[j], dp, &mut self.dw[j * n..(j + 1) * n]);
+        }
+    }
+
+    /// Admissible with every length positive.
+    fn trial(&mut self, x: &Iterate, dz: &[f64], t: f64, out: &mut Iterate) -> bool {
+        out.z.clear();
+        out.z.extend(x.z.iter().zip(dz).map(|(a, b)| a + t * b));
+        if !(0..self.sys.spans()).all(|j| self.length(&out.z, j) > 0.0) {
+            return false;
+        }
+        out.w.clear();
+        out.w
+            .extend(x.w.iter().zip(self.dw.iter()).map(|(a, b)| a + t * b));
+        out.update(self.sys, self.grid);
+        true
+    }
+
+    /// A span longer than `4 max_stretch` times its chord runs away: stop early.
+    fn accepted(&mut self, x: &mut Iterate) -> bool {
+        let pins = &self.sys.pins;
+        !(0..self.sys.spans()).any(|j| {
+            let (a, b) = (pins[j], pins[(j + 1) % pins.len()]);
+            self.length(&x.z, j) > 4.0 * self.max_stretch * (a[0] - b[0]).hypot(a[1] - b[1])
+        })
     }
 }
+
+/// The rules of the spline solvers' Newton ([`newton::solve`]): residuals in their own units,
+/// so descent is plain decrease of the residual norm, and a step of at most `1e-3` is taken
+/// regardless (down to `1e-4` for admissible lengths: a span's residual can grow while the
+/// spline as a whole converges); a run that does not halve its residual norm in
+/// [`STALL`] steps is abandoned (the homotopy and the finer grids then try, sooner); at the
+/// round-off floor (large residual scales, e.g. strong tension) a step below `1e-14` of the
+/// unknowns ends the run. The target and that floor are the caller's.
+pub(crate) const SPLINE_NEWTON: newton::Params = newton::Params {
+    max_iterations: 60,
+    min_iterations: 0,
+    target: 0.0,
+    full_target: f64::NEG_INFINITY,
+    max_step: f64::INFINITY,
+    step_tol: 1e-14,
+    step_floor: f64::NEG_INFINITY,
+    round_off: newton::RoundOff::Stay,
+    decrease: 0.0,
+    or_equal: false,
+    forced: 1e-3,
+    min_step: 1e-4,
+    natural: false,
+    stall: Some(newton::Stall {
+        window: STALL,
+        floor: f64::NEG_INFINITY,
+        by_max: false,
+        fails: true,
+        after_solve: true,
+    }),
+};
+
+/// The steps of the pins' homotopy: from `1/4`, growing by half, halving down to `1/64`.
+const PIN_STEPS: Steps = Steps::new(0.25, 1.5, f64::INFINITY, 1.0 / 64.0);
+
+/// The steps of the length's continuation from the free-length spline: 8 equal steps, none
+/// halved (a failed step leaves the start at the free-length spline).
+const LENGTH_STEPS: Steps = Steps::new(1.0 / 8.0, 1.0, 1.0 / 8.0, 1.0 / 8.0);
 
 /// The fewest collocation points a span of a grid after the first has: the coarse first grid
 /// (6 points) is followed by 12, 18, 27, ... points, as the estimate's grids were when the
@@ -496,24 +523,6 @@ const SECOND_GRID: usize = 12;
 
 /// Newton steps over which a run must at least halve its residual norm, or stop.
 const STALL: usize = 10;
-
-/// The residual norms of a Newton run's last [`STALL`] steps, to stop a run that stagnates
-/// (it does not converge; the homotopy and the finer grids try instead, sooner).
-pub(crate) struct Stall([f64; STALL]);
-
-impl Stall {
-    pub fn new() -> Stall {
-        Stall([f64::INFINITY; STALL])
-    }
-
-    /// Whether the norm `now` at step `k` is more than half that of `STALL` steps before.
-    pub fn stalls(&mut self, k: usize, now: f64) -> bool {
-        let slot = k % STALL;
-        let stalled = k >= STALL && now > 0.5 * self.0[slot];
-        self.0[slot] = now;
-        stalled
-    }
-}
 
 /// The smallest error estimate claimed, per mean chord of the curve's length: positions are
 /// known to round-off only, which accumulates along the spans.
@@ -527,14 +536,14 @@ const SAFETY: f64 = 3.0;
 /// span lengths, to compare the next level's curve with: the positions from the same pins are
 /// the integrals of the interpolated tangents, as the solve integrates them.
 struct Level {
-    grid: std::rc::Rc<Grid>,
+    grid: std::rc::Rc<SpanGrid>,
     lengths: Vec<f64>,
     cs: Vec<f64>,
     sn: Vec<f64>,
 }
 
 impl Level {
-    fn new(sys: &System, grid: &std::rc::Rc<Grid>, x: &Iterate) -> Level {
+    fn new(sys: &System, grid: &std::rc::Rc<SpanGrid>, x: &Iterate) -> Level {
         Level {
             grid: grid.clone(),
             lengths: (0..sys.spans()).map(|j| sys.span(&x.z, j).l).collect(),
@@ -554,7 +563,7 @@ impl Level {
     /// The largest distance (scaled by the mean chord) between this level's curve and the one
     /// of `x` on `grid` (same pins), span by span at `grid`'s points: `L S_1 (cos, sin) lambda`
     /// there against this level's integrated tangent interpolants at the same `sigma`.
-    fn distance(&self, sys: &System, grid: &Grid, x: &Iterate) -> f64 {
+    fn distance(&self, sys: &System, grid: &SpanGrid, x: &Iterate) -> f64 {
         let (n, nc) = (grid.n, self.grid.n);
         let s1 = &grid.s1_panels;
         let integral = &self.grid.transfer(grid).integral;
@@ -578,17 +587,6 @@ impl Level {
         }
         worst.sqrt()
     }
-}
-
-/// `w` of every span carried from `from` to the points of `to` (the interpolants).
-fn regrid(from: &Grid, to: &Grid, w: &[f64]) -> Vec<f64> {
-    let m = w.len() / from.n;
-    let interp = &from.transfer(to).interp;
-    let mut out = vec![0.0; m * to.n];
-    for (o, v) in out.chunks_exact_mut(to.n).zip(w.chunks_exact(from.n)) {
-        interp.mul([v], [o]);
-    }
-    out
 }
 
 /// Solves a spline problem ([`SplineProblem`]): the curve through the pins in order that is
@@ -725,8 +723,8 @@ pub fn solve_with(
         h,
         length,
     };
-    let mut grid = Grid::get(params.min_nodes, d);
-    let zeros = |grid: &Grid| vec![0.0; m * grid.n];
+    let mut grid = SpanGrid::get(params.min_nodes, d);
+    let zeros = |grid: &SpanGrid| vec![0.0; m * grid.n];
     // the final residual, and the looser one of a coarse grid (its error is far larger),
     // reached after at least one step on the grid
     let exact = Stop {
@@ -751,18 +749,12 @@ pub fn solve_with(
             let l0: f64 = (0..m).map(|j| x0.z[j * p + d + 2]).sum();
             free_length = Some(l0 * ell);
             x0.z.push(0.0);
-            let mut ok = true;
-            let parts = 8;
-            for k in 1..=parts {
-                sys.length = Some(l0 + (target - l0) * k as f64 / parts as f64);
+            let ok = continuation::run(&LENGTH_STEPS, 0.0, |_, t| {
+                sys.length = Some(l0 + (target - l0) * t);
                 x0.update(&sys, &grid);
-                let run = driver.newton(&sys, &grid, &mut x0, exact);
-                if run.is_none() {
-                    ok = false;
-                    break;
-                }
-            }
-            if ok {
+                driver.newton(&sys, &grid, &mut x0, exact).is_some()
+            });
+            if ok.is_ok() {
                 z = x0.z;
                 w0 = Some(x0.w);
             }
@@ -871,7 +863,7 @@ pub fn solve_with(
                 // a coarse grid that fails: start again on the next one
                 previous = None;
                 last_diff = None;
-                grid = Grid::get(finer, d);
+                grid = SpanGrid::get(finer, d);
                 x = Iterate::new(&sys, &grid, start.clone(), zeros(&grid));
                 continue;
             }
@@ -888,8 +880,8 @@ pub fn solve_with(
             ));
         }
         previous = Some(Level::new(&sys, &grid, &x));
-        let next = Grid::get(finer, d);
-        x.w = regrid(&grid, &next, &x.w);
+        let next = SpanGrid::get(finer, d);
+        x.w = grid.regrid(&next, &x.w);
         grid = next;
         x.update(&sys, &grid);
     };

@@ -72,7 +72,6 @@
 
 mod bspline;
 mod curve;
-mod dual;
 mod ends;
 mod estimate;
 mod geometry;
@@ -81,6 +80,7 @@ mod system;
 pub use curve::FemCurve;
 pub use estimate::position_order;
 
+use crate::numerics::continuation::{self, Steps};
 use crate::space::{DVec3, SpaceProblem};
 use crate::{Energy, Error, Report};
 use bspline::{gauss_legendre, Basis};
@@ -121,54 +121,13 @@ pub struct Params {
     pub error_estimate: bool,
 }
 
-impl Default for Params {
-    fn default() -> Self {
-        Params {
-            degree: 3,
-            elements: 32,
-            tolerance: 1e-12,
-            max_iterations: 50,
-            error_estimate: true,
-        }
-    }
-}
-
-impl Params {
-    /// Sets [`degree`](Self::degree) (default `3`).
-    #[must_use]
-    pub fn with_degree(mut self, degree: usize) -> Self {
-        self.degree = degree;
-        self
-    }
-
-    /// Sets [`elements`](Self::elements) (default `32`).
-    #[must_use]
-    pub fn with_elements(mut self, elements: usize) -> Self {
-        self.elements = elements;
-        self
-    }
-
-    /// Sets [`tolerance`](Self::tolerance) (default `1e-12`).
-    #[must_use]
-    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = tolerance;
-        self
-    }
-
-    /// Sets [`max_iterations`](Self::max_iterations) (default `50`).
-    #[must_use]
-    pub fn with_max_iterations(mut self, max_iterations: usize) -> Self {
-        self.max_iterations = max_iterations;
-        self
-    }
-
-    /// Sets [`error_estimate`](Self::error_estimate) (default `true`).
-    #[must_use]
-    pub fn with_error_estimate(mut self, error_estimate: bool) -> Self {
-        self.error_estimate = error_estimate;
-        self
-    }
-}
+params!(Params {
+    degree: usize = 3, with_degree;
+    elements: usize = 32, with_elements;
+    tolerance: f64 = 1e-12, with_tolerance;
+    max_iterations: usize = 50, with_max_iterations;
+    error_estimate: bool = true, with_error_estimate;
+});
 
 /// A finite element solution.
 #[derive(Clone, Debug)]
@@ -199,6 +158,9 @@ pub fn solve(problem: &SpaceProblem, params: &Params) -> Result<FemSolution, Err
     Ok(estimate::with_estimate(problem, params, sol))
 }
 
+/// The torque continuation's steps: 8 equal steps, halving a step that fails down to `1/256`.
+const TORQUE_STEPS: Steps = Steps::new(1.0 / 8.0, 1.0, 1.0 / 8.0, 1.0 / 256.0);
+
 fn solve_continued(problem: &SpaceProblem, params: &Params) -> Result<FemSolution, Error> {
     check(problem, params)?;
     let direct = match solve_raw(problem, params, &default_guess(problem)) {
@@ -213,20 +175,28 @@ fn solve_continued(problem: &SpaceProblem, params: &Params) -> Result<FemSolutio
     let Ok(mut sol) = solve_raw(&at(0.0), params, &default_guess(problem)) else {
         return Err(direct);
     };
-    let (mut done, mut step, mut steps) = (0.0f64, 1.0 / 8.0, 0usize);
-    while done < 1.0 {
-        let next = (done + step).min(1.0);
+    // the error of the last failed step; one that is not numerical ends the continuation
+    let mut last: Option<Error> = None;
+    let steps = continuation::run(&TORQUE_STEPS, 0.0, |_, t| {
+        if last
+            .as_ref()
+            .is_some_and(|e| !matches!(e, Error::Numerical { .. }))
+        {
+            return false;
+        }
         let prev = sol.curve.clone();
-        match solve_raw(&at(mu * next), params, &|u| prev.point_at(u)) {
+        match solve_raw(&at(mu * t), params, &|u| prev.point_at(u)) {
             Ok(s) => {
                 sol = s;
-                done = next;
-                steps += 1;
+                true
             }
-            Err(Error::Numerical { .. }) if step > 1.5 / 256.0 => step *= 0.5,
-            Err(e) => return Err(e),
+            Err(e) => {
+                last = Some(e);
+                false
+            }
         }
-    }
+    })
+    .map_err(|_| last.take().expect("a step failed"))?;
     sol.report.notes.push(format!(
         "continuation in the torque from 0 in {steps} steps (Newton from the default guess did \
          not converge at torque {mu})"
@@ -235,21 +205,7 @@ fn solve_continued(problem: &SpaceProblem, params: &Params) -> Result<FemSolutio
 }
 
 fn check(problem: &SpaceProblem, params: &Params) -> Result<(), Error> {
-    let pos = |k: &str, v: f64| {
-        if v.is_finite() && v > 0.0 {
-            Ok(())
-        } else {
-            Err(Error::input(
-                k,
-                format!("must be positive and finite, got {v}"),
-            ))
-        }
-    };
-    pos("length", problem.length)?;
-    pos("stiffness", problem.stiffness)?;
-    if !problem.torque.is_finite() {
-        return Err(Error::input("torque", "must be finite"));
-    }
+    crate::space::check::check(problem)?;
     if !matches!(problem.energy, Energy::Order(0 | 1) | Energy::DesAlt) {
         return Err(Error::input(
             "energy",
@@ -271,14 +227,6 @@ fn check(problem: &SpaceProblem, params: &Params) -> Result<(), Error> {
             "start.point",
             "the finite element solver needs at least one end placed",
         ));
-    }
-    if let (Some(a), Some(b)) = (problem.start.point, problem.end.point) {
-        if a.is_finite() && b.is_finite() && a.distance(b) >= problem.length * (1.0 - 1e-12) {
-            return Err(Error::input(
-                "end.point",
-                "the end points are at least the length apart",
-            ));
-        }
     }
     Ok(())
 }
