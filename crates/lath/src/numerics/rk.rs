@@ -182,6 +182,23 @@ pub(crate) const E5: [f64; STAGES] = [
     -0.2235530786388629525884427845e-1,
 ];
 
+/// The state at `sigma` of a march stored as the `states` at `nodes` (ascending from 0): one
+/// step ([`step`]) from the last node at or before `sigma`, the node's own state at a node.
+pub(crate) fn state_at<const D: usize, S: System<D>>(
+    sys: &S,
+    nodes: &[f64],
+    states: &[[f64; D]],
+    sigma: f64,
+) -> [f64; D] {
+    let i = nodes.partition_point(|&t| t <= sigma).max(1) - 1;
+    let y = &states[i];
+    let h = sigma - nodes[i];
+    if h <= 0.0 {
+        return *y;
+    }
+    step(sys, y, &sys.rhs(y), h).y
+}
+
 /// One trial step: the 8th order result and the two error estimators (without the factor `h`).
 pub(crate) struct Trial<const D: usize> {
     /// The 8th order solution at the step end.

@@ -141,11 +141,6 @@ impl rk::System<DIM> for System {
     }
 }
 
-/// One Dormand-Prince 8 step of size `h` from `y` with `k1 = rhs(y)`.
-fn rk_step(sys: &System, y: &State, k1: &State, h: f64) -> rk::Trial<DIM> {
-    rk::step(sys, y, k1, h)
-}
-
 /// A marched curve: the integrator's accepted steps with dense output.
 ///
 /// [`PlaneCurve::eval`] clamps `s` to `[0, L]` (NaN to 0), finds the stored step that starts at
@@ -174,13 +169,7 @@ pub struct MarchCurve {
 impl MarchCurve {
     /// The nondimensional state at `sigma` in `[0, 1]`.
     fn state_at(&self, sigma: f64) -> State {
-        let i = self.nodes.partition_point(|&t| t <= sigma).max(1) - 1;
-        let y = &self.states[i];
-        let h = sigma - self.nodes[i];
-        if h <= 0.0 {
-            return *y;
-        }
-        rk_step(&self.sys, y, &self.sys.rhs(y), h).y
+        rk::state_at(&self.sys, &self.nodes, &self.states, sigma)
     }
 }
 
@@ -332,7 +321,7 @@ mod tests {
             let mut y = [0.0; DIM];
             let h = 1.0 / steps as f64;
             for _ in 0..steps {
-                y = rk_step(&sys, &y, &sys.rhs(&y), h).y;
+                y = rk::step(&sys, &y, &sys.rhs(&y), h).y;
             }
             y
         };

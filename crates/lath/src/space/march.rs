@@ -407,14 +407,7 @@ pub struct SpaceMarchCurve {
 impl SpaceMarchCurve {
     /// The nondimensional state at `sigma` in `[0, 1]`.
     fn state_at(&self, sigma: f64) -> State {
-        let i = self.nodes.partition_point(|&t| t <= sigma).max(1) - 1;
-        let y = &self.states[i];
-        let h = sigma - self.nodes[i];
-        if h <= 0.0 {
-            return *y;
-        }
-        let k1 = rk::System::rhs(&self.sys, y);
-        rk::step(&self.sys, y, &k1, h).y
+        rk::state_at(&self.sys, &self.nodes, &self.states, sigma)
     }
 
     /// The largest departure of the integrated (not yet orthonormalised) frame from
