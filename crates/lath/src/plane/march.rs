@@ -239,6 +239,29 @@ impl PlaneCurve for MarchCurve {
 /// The report gives the number of accepted steps (`iterations` and `nodes`) and, as `residual`
 /// and `error_estimate`, the sum of the local position error estimates relative to `L`.
 ///
+/// R1 of docs/mathematics.md §9: with no force and no moment DES gives `kappa'' = 0`, so from
+/// `kappa = 0.5`, `kappa' = 3` the march traces the Euler spiral `lambda = 0.1 + 0.5 s +
+/// 1.5 s^2` to its tabulated end point, with energy `beta/2 * 3^2 * L = 4.5`.
+///
+/// ```
+/// # fn main() -> Result<(), lath::Error> {
+/// use lath::{Energy, MarchProblem, PlaneCurve, N_DERIV};
+/// let mut curvature = [0.0; N_DERIV];
+/// curvature[..2].copy_from_slice(&[0.5, 3.0]); // kappa(0), kappa'(0)
+/// let problem = MarchProblem {
+///     length: 1.0, stiffness: 1.0, energy: Energy::DES, point: [0.0, 0.0], angle: 0.1,
+///     curvature, force: [0.0, 0.0], moment: 0.0,
+/// };
+/// let sol = lath::plane::march::march(&problem, &lath::plane::march::Params::default())?;
+/// let end = sol.curve.eval(1.0);
+/// assert!((end.point[0] - 0.5639404407930605).abs() < 1e-10);
+/// assert!((end.point[1] - 0.6183675279793057).abs() < 1e-10);
+/// assert!((end.angle - 2.1).abs() < 1e-10 && (end.curvature[0] - 3.5).abs() < 1e-10);
+/// assert!((sol.energy - 4.5).abs() < 1e-10);
+/// # Ok(())
+/// # }
+/// ```
+///
 /// # Errors
 ///
 /// [`Error::Input`] for invalid start data or a tolerance that is not a positive number;

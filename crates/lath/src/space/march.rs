@@ -500,6 +500,28 @@ impl SpaceCurve for SpaceMarchCurve {
 /// not a positive number; [`Error::Numerical`] when the state overflows (under high tension the
 /// march grows like `exp(s (P/beta)^(1/(2n+2)))`), the step size underflows, or the step count
 /// runs out.
+///
+/// R6 of docs/mathematics.md §9: the natural curvature `k1 = 0.5 + 1.5 s`, `k2 = -0.3 + 0.8 s`
+/// (`L = 2`, `T = x`, `M1 = y`, `M2 = z` at the start) is an equilibrium with `F = 0` and
+/// `M = 0` under the torque `mu = -0.85`, with energy `beta/2 (1.5^2 + 0.8^2) L = 2.89`; it
+/// ends at `(0.28111919, 0.80339854, 0.21063946)`.
+///
+/// ```
+/// # fn main() -> Result<(), lath::Error> {
+/// use lath::space::march::{march, SpaceMarchProblem};
+/// use lath::space::{DVec3, SpaceCurve};
+/// let mut curvature = [DVec3::ZERO; lath::N_DERIV];
+/// curvature[0] = DVec3::new(0.0, 0.5, -0.3); // k1 M1 + k2 M2
+/// curvature[1] = DVec3::new(0.0, 1.5, 0.8); // k1' M1 + k2' M2
+/// let (frame, torque) = (Some(DVec3::Y), Some(-0.85));
+/// let problem = SpaceMarchProblem { length: 2.0, frame, curvature, torque, ..Default::default() };
+/// let sol = march(&problem, &lath::plane::march::Params::default())?;
+/// let end = sol.curve.eval(2.0).point;
+/// assert!((end - DVec3::new(0.28111919, 0.80339854, 0.21063946)).abs().max_element() < 1e-8);
+/// assert!((sol.energy - 2.89).abs() < 1e-9 && (sol.torque + 0.85).abs() < 1e-12);
+/// # Ok(())
+/// # }
+/// ```
 pub fn march(
     problem: &SpaceMarchProblem,
     params: &Params,

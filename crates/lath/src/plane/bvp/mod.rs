@@ -117,6 +117,31 @@ impl Params {
 /// Returns the curve of least potential energy among the stable equilibria found near the
 /// natural start (see the module docs), or [`Error::Numerical`] when no equilibrium meeting the
 /// conditions was found; never a curve that misses its conditions.
+///
+/// R1 of docs/mathematics.md §9: the Euler spiral `lambda = 0.1 + 0.5 s + 1.5 s^2` clamped to
+/// its own end data is free of force and moment, with energy `beta/2 * 3^2 * L = 4.5`.
+///
+/// ```
+/// # fn main() -> Result<(), lath::Error> {
+/// use lath::{End, PlaneCurve, PlaneProblem, N_DERIV};
+/// let clamp = |point: [f64; 2], angle: f64, kappa: f64| {
+///     let mut curvature = [None; N_DERIV];
+///     curvature[0] = Some(kappa);
+///     End { point: Some(point), angle: Some(angle), curvature, ..End::default() }
+/// };
+/// let problem = PlaneProblem {
+///     start: clamp([0.0, 0.0], 0.1, 0.5),
+///     end: clamp([0.5639404407930605, 0.6183675279793057], 2.1, 3.5),
+///     ..PlaneProblem::default() // DES, L = beta = 1
+/// };
+/// let sol = lath::plane::bvp::solve(&problem, &lath::plane::bvp::Params::default())?;
+/// assert!((sol.energy - 4.5).abs() < 1e-10);
+/// assert!(sol.force[0].abs() < 1e-10 && sol.force[1].abs() < 1e-10);
+/// assert!(sol.moment0().abs() < 1e-10);
+/// assert!((sol.curve.eval(0.5).angle - (0.1 + 0.25 + 0.375)).abs() < 1e-10);
+/// # Ok(())
+/// # }
+/// ```
 pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<PlaneSolution<ChebCurve>, Error> {
     let resolved = problem.resolve()?;
     crate::problem::check_tolerance(params.tolerance)?;

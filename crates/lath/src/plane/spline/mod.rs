@@ -596,12 +596,50 @@ fn regrid(from: &Grid, to: &Grid, w: &[f64]) -> Vec<f64> {
 ///
 /// Returns [`Error::Input`] for a bad problem and [`Error::Numerical`] (with a suggestion)
 /// when no such curve was found near the natural start; never a curve that misses the pins.
+///
+/// DES vanishes on circles, so three pins on a circle (here of radius 2, spanning 2.3
+/// radians) give its arc: curvature `1/2`, length `2 * 2.3`, energy 0.
+///
+/// ```
+/// # fn main() -> Result<(), lath::Error> {
+/// use lath::plane::spline::{solve, Params, SplineProblem};
+/// use lath::PlaneCurve;
+/// let on = |t: f64| [2.0 * t.cos(), 2.0 * t.sin()];
+/// let problem = SplineProblem { pins: vec![on(-0.4), on(0.5), on(1.9)], ..Default::default() };
+/// let sol = solve(&problem, &Params::default())?;
+/// assert!((sol.length - 2.0 * 2.3).abs() < 1e-9);
+/// assert!((sol.pin_s[1] - 2.0 * 0.9).abs() < 1e-9); // the middle pin, 0.9 rad along
+/// assert!((sol.curve.eval(1.0).curvature[0] - 0.5).abs() < 1e-8);
+/// assert!(sol.energy.abs() < 1e-14);
+/// # Ok(())
+/// # }
+/// ```
 pub fn solve(problem: &SplineProblem, params: &Params) -> Result<SplineSolution, Error> {
     solve_with(problem, params, &mut Workspace::new())
 }
 
 /// [`solve`] in the buffers of `ws` (allocated by the first solve, reused by the next): the
 /// same result, whatever `ws` solved before ([`Workspace`]).
+///
+/// Collinear pins give the straight line through them (length the distance from the first
+/// to the last, energy 0), to the same bits in a workspace that solved another spline first:
+///
+/// ```
+/// # fn main() -> Result<(), lath::Error> {
+/// use lath::plane::spline::{solve, solve_with, Params, SplineProblem, Workspace};
+/// let pins = |pins: Vec<[f64; 2]>| SplineProblem { pins, ..Default::default() };
+/// let arch = pins(vec![[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]]);
+/// let line = pins(vec![[0.0, 0.0], [1.0, 0.5], [3.0, 1.5]]);
+/// let mut ws = Workspace::new();
+/// solve_with(&arch, &Params::default(), &mut ws)?;
+/// let a = solve_with(&line, &Params::default(), &mut ws)?;
+/// assert!((a.length - 3.0f64.hypot(1.5)).abs() < 1e-9 && a.energy.abs() < 1e-14);
+/// let b = solve(&line, &Params::default())?;
+/// assert_eq!(a.length.to_bits(), b.length.to_bits());
+/// assert_eq!(a.energy.to_bits(), b.energy.to_bits());
+/// # Ok(())
+/// # }
+/// ```
 #[allow(clippy::needless_range_loop)]
 pub fn solve_with(
     problem: &SplineProblem,

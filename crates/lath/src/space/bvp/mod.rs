@@ -197,6 +197,33 @@ impl Params {
 /// end points at least the length apart, an undetermined orientation, bad parameters);
 /// [`Error::Numerical`] when no equilibrium meeting the conditions was found or the curve needs
 /// more than `max_nodes` nodes.
+///
+/// R5 of docs/mathematics.md §9: the helix `kappa = 2`, `tau = 0.7`, `L = 3` clamped to its own
+/// end data with no torque is its own solution, with energy `beta/2 kappa^2 tau^2 L = 2.94`
+/// and the axial force `F = w beta tau (kappa^2 - tau^2) = 5.206289658672479`.
+///
+/// ```
+/// # fn main() -> Result<(), lath::Error> {
+/// use lath::space::{DVec3, SpaceEnd, SpaceProblem};
+/// let (kappa, tau, l) = (2.0f64, 0.7, 3.0);
+/// let w = kappa.hypot(tau); // r(s) = (R cos ws, R sin ws, h w s), R = kappa/w^2, h = tau/w^2
+/// let at = |s: f64| {
+///     let (sn, cs) = (w * s).sin_cos();
+///     SpaceEnd {
+///         point: Some(DVec3::new(kappa * cs, kappa * sn, tau * w * s) / (w * w)),
+///         tangent: Some(DVec3::new(-kappa * sn, kappa * cs, tau) / w),
+///         curvature: Some(-kappa * DVec3::new(cs, sn, 0.0)),
+///         ..SpaceEnd::default()
+///     }
+/// };
+/// let (start, end, energy) = (at(0.0), at(l), lath::Energy::DES);
+/// let problem = SpaceProblem { length: l, stiffness: 1.0, energy, start, end, torque: 0.0 };
+/// let sol = lath::space::bvp::solve(&problem, &lath::space::bvp::Params::default())?;
+/// assert!((sol.energy - 2.94).abs() < 1e-9);
+/// assert!((sol.force - 5.206289658672479 * DVec3::Z).length() < 1e-8);
+/// # Ok(())
+/// # }
+/// ```
 pub fn solve(
     problem: &SpaceProblem,
     params: &Params,

@@ -194,6 +194,31 @@ pub struct FemSolution {
 /// torque-free curve), each step starting from the previous curve, in 8 equal steps, halving a
 /// step that fails (down to `mu / 256`). The notes say when continuation was used. The error
 /// estimate (if [`Params::error_estimate`]) is computed once, for the final curve.
+///
+/// R3 of docs/mathematics.md §9: a strip clamped straight at both ends (`lambda = kappa = 0`)
+/// with its ends pushed to `d = 0.9` of its length apart buckles into the arch with
+/// `P = 4032.6524074` and mid deflection `0.1854378071` (`beta = L = 1`), here to about
+/// `1e-6` with 16 elements of degree 5:
+///
+/// ```
+/// # fn main() -> Result<(), lath::Error> {
+/// use lath::space::fem::{solve, Params};
+/// use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
+/// let clamp = |x: f64| SpaceEnd {
+///     point: Some(DVec3::new(x, 0.0, 0.0)),
+///     tangent: Some(DVec3::X),
+///     curvature: Some(DVec3::ZERO),
+///     ..SpaceEnd::default()
+/// };
+/// let (start, end, energy) = (clamp(0.0), clamp(0.9), lath::Energy::DES);
+/// let problem = SpaceProblem { length: 1.0, stiffness: 1.0, energy, start, end, torque: 0.0 };
+/// let sol = solve(&problem, &Params::default().with_degree(5).with_elements(16))?;
+/// let mid = sol.curve.eval(0.5).point;
+/// assert!((mid.y.abs() - 0.1854378071).abs() < 1e-6 && mid.z.abs() < 1e-12);
+/// assert!((-sol.force.x / 4032.6524074 - 1.0).abs() < 1e-3);
+/// # Ok(())
+/// # }
+/// ```
 pub fn solve(problem: &SpaceProblem, params: &Params) -> Result<FemSolution, Error> {
     let sol = solve_continued(problem, params)?;
     Ok(estimate::with_estimate(problem, params, sol))

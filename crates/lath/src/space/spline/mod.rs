@@ -272,6 +272,26 @@ fn newton(
 ///
 /// Returns [`Error::Input`] for a bad problem and [`Error::Numerical`] (with a suggestion)
 /// when no such curve was found near the start; never a curve that misses the pins.
+///
+/// DES vanishes on circles, so three pins on a circle (here of radius 1.5 in a tilted plane,
+/// spanning 2.3 radians) give its arc: curvature `1/1.5`, length `1.5 * 2.3`, energy 0.
+///
+/// ```
+/// # fn main() -> Result<(), lath::Error> {
+/// use lath::space::spline::{solve, Params, SpaceSplineProblem};
+/// use lath::space::{DVec3, SpaceCurve};
+/// let (u, v) = (DVec3::X, DVec3::new(0.0, 1.0, 1.0).normalize());
+/// let on = |t: f64| 1.5 * (t.cos() * u + t.sin() * v);
+/// let pins = vec![on(-0.4), on(0.5), on(1.9)];
+/// let problem = SpaceSplineProblem { pins, ..Default::default() };
+/// let sol = solve(&problem, &Params::default())?;
+/// assert!((sol.length - 1.5 * 2.3).abs() < 1e-9);
+/// assert!((sol.curve.eval(1.0).curvature() - 1.0 / 1.5).abs() < 1e-8);
+/// assert!(sol.curve.samples(9).iter().all(|st| (st.point.length() - 1.5).abs() < 1e-9));
+/// assert!(sol.energy.abs() < 1e-14);
+/// # Ok(())
+/// # }
+/// ```
 pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplineSolution, Error> {
     let kinds = problem.check()?;
     crate::problem::check_tolerance(params.tolerance)?;
