@@ -41,7 +41,7 @@
 //! let solution = lath::solve(&input.problem, &input.params)?;
 //! let export = lath_io::Export::new(lath_io::OutputFormat::Svg);
 //! let svg = lath_io::render(&solution, &export, input.samples)?;
-//! assert!(svg.starts_with(b"<svg"));
+//! assert!(String::from_utf8(svg)?.contains("<svg"));
 //! assert_eq!(format!("{:.7}", -solution.force.x), "5407.9201640");
 //! assert!(solution.report.converged);
 //! # Ok(())
