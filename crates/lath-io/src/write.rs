@@ -8,6 +8,22 @@ use crate::Error;
 /// Writes `contents` to `path` atomically: into a temporary file in the same directory,
 /// which is then renamed over `path`. On any error the temporary file is removed and `path`
 /// is left as it was.
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let dir = std::env::temp_dir().join(format!("lath-write-atomic-{}", std::process::id()));
+/// std::fs::create_dir_all(&dir)?;
+/// let path = dir.join("curve.csv");
+/// lath_io::write_atomic(&path, b"s,x,y\n")?;
+/// lath_io::write_atomic(&path, b"s,x,y\n0,0,0\n")?; // replaces the file whole
+/// assert_eq!(std::fs::read(&path)?, b"s,x,y\n0,0,0\n");
+/// assert_eq!(std::fs::read_dir(&dir)?.count(), 1); // no temporary file left beside it
+/// std::fs::remove_dir_all(&dir)?;
+/// assert!(lath_io::write_atomic(&path, b"").is_err()); // no directory: nothing written
+/// assert!(!path.exists());
+/// # Ok(())
+/// # }
+/// ```
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), Error> {
     let mut file = AtomicFile::create(path)?;
     file.write_all(contents)?;

@@ -171,6 +171,17 @@ pub enum FigureError {
 }
 
 /// Computes the figure `name` (one of [`NAMES`]) with its default parameters.
+///
+/// ```
+/// let figure = lath_io::figures::build("fig3").unwrap();
+/// assert!(figure.title.as_deref().unwrap().starts_with("Fig. 3. Deformed Euler spirals"));
+/// assert_eq!(figure.panels[0].lines.len(), 7); // the circle and six curves, three each way
+/// let err = lath_io::figures::build("fig2").unwrap_err();
+/// assert_eq!(
+///     err.to_string(),
+///     "unknown figure `fig2`: expected one of fig1, fig3, fig4, fig5, fig6, fig7, fig8"
+/// );
+/// ```
 pub fn build(name: &str) -> Result<Figure, FigureError> {
     let compute = |e: Error| FigureError::Compute {
         name: name.into(),
@@ -203,11 +214,29 @@ pub fn build(name: &str) -> Result<Figure, FigureError> {
 }
 
 /// Every figure of [`NAMES`], computed with its default parameters.
+///
+/// ```
+/// let figures = lath_io::figures::all().unwrap();
+/// let names: Vec<&str> = figures.iter().map(|(name, _)| *name).collect();
+/// assert_eq!(names, lath_io::figures::NAMES);
+/// assert!(figures.iter().all(|(_, figure)| figure.title.is_some()));
+/// ```
 pub fn all() -> Result<Vec<(&'static str, Figure)>, FigureError> {
     NAMES.iter().map(|&n| build(n).map(|f| (n, f))).collect()
 }
 
 /// Draws the figure `name` as SVG (`png == false`) or PNG.
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let figure = lath_io::figures::build("fig3")?;
+/// let svg = lath_io::figures::render("fig3", &figure, false)?;
+/// assert!(svg.starts_with(b"<svg"));
+/// let png = lath_io::figures::render("fig3", &figure, true)?;
+/// assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"));
+/// # Ok(())
+/// # }
+/// ```
 pub fn render(name: &str, figure: &Figure, png: bool) -> Result<Vec<u8>, FigureError> {
     let plot = |e: PlotError| FigureError::Plot {
         name: name.into(),

@@ -8,6 +8,14 @@ use std::fmt::Write as _;
 
 /// Wavefront OBJ: a comment with the energy kind, length and sample count, one `v x y z` line
 /// per point, then one `l 1 2 ... n` line (the polyline through them, 1-based).
+///
+/// ```
+/// let obj = lath_io::format::cad::to_obj("des", 1.5, &[[0.0, 0.0, 0.0], [1.0, 0.5, 1e-7]]);
+/// assert_eq!(
+///     obj,
+///     "# lath curve: energy des, length 1.5, 2 samples\nv 0.0 0.0 0.0\nv 1.0 0.5 1e-7\nl 1 2\n"
+/// );
+/// ```
 pub fn to_obj(energy_kind: &str, length: f64, points: &[[f64; 3]]) -> String {
     let mut out = format!(
         "# lath curve: energy {energy_kind}, length {length:?}, {} samples\n",
@@ -30,6 +38,15 @@ pub fn to_obj(energy_kind: &str, length: f64, points: &[[f64; 3]]) -> String {
 /// points) and an ENTITIES section with one 3D `POLYLINE` on layer `0` (group 66 = 1,
 /// group 70 = 8), one `VERTEX` per point (group 70 = 32, with 10/20/30 coordinates), then
 /// `SEQEND`; then `EOF`. Group codes are right-aligned in 3 columns, as AutoCAD writes them.
+///
+/// ```
+/// let dxf = lath_io::format::cad::to_dxf(&[[0.0, 0.0, 0.0], [1.0, 0.5, 0.1]]);
+/// assert!(dxf.starts_with("  0\nSECTION\n  2\nHEADER\n  9\n$ACADVER\n  1\nAC1009\n"));
+/// assert!(dxf.contains("  9\n$EXTMAX\n 10\n1.0\n 20\n0.5\n 30\n0.1\n"));
+/// assert!(dxf.contains("  0\nVERTEX\n  8\n0\n 10\n1.0\n 20\n0.5\n 30\n0.1\n 70\n32\n"));
+/// assert_eq!(dxf.matches("VERTEX").count(), 2);
+/// assert!(dxf.ends_with("  0\nSEQEND\n  8\n0\n  0\nENDSEC\n  0\nEOF\n"));
+/// ```
 pub fn to_dxf(points: &[[f64; 3]]) -> String {
     let mut out = String::new();
     let mut pair = |code: i32, value: &str| {

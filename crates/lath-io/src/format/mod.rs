@@ -173,6 +173,28 @@ impl Export {
 /// tolerance that is not positive or needs too many vertices (`chord_tolerance`) and for a
 /// fit accuracy out of range (`accuracy`); [`Error::Output`] for a result with non-finite
 /// numbers, which is refused rather than written.
+///
+/// `examples/march-spiral.toml` (R1 of docs/mathematics.md §9, marched) as JSON with 11
+/// samples, read back: energy 4.5, the last sample at the tabulated end point.
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// use lath_io::{render, Export, Output, OutputFormat};
+/// let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+/// let solution = lath_io::read(&examples.join("march-spiral.toml"))?.solve()?;
+/// let json = render(&solution, &Export::new(OutputFormat::Json), 11)?;
+/// let Output::Plane(out) = Output::from_json(std::str::from_utf8(&json)?)? else { panic!() };
+/// assert_eq!((out.s.len(), out.s[10]), (11, 1.0));
+/// assert!((out.energy - 4.5).abs() < 1e-10);
+/// let end = out.point[10];
+/// assert!((end[0] - 0.5639404407930605).abs() < 1e-10);
+/// assert!((end[1] - 0.6183675279793057).abs() < 1e-10);
+/// let csv = Export::new(OutputFormat::Csv).with_comb(true); // a comb is SVG's alone
+/// let err = render(&solution, &csv, 11).unwrap_err();
+/// assert_eq!(err.to_string(), "comb: only SVG output has a curvature comb");
+/// # Ok(())
+/// # }
+/// ```
 pub fn render(solution: &Solution, export: &Export, samples: usize) -> Result<Vec<u8>, Error> {
     let header = Header::of(solution);
     match &solution.curve {

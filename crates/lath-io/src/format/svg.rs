@@ -295,6 +295,29 @@ impl Num {
 /// Draws `curve` as SVG. The drawing is in the curve's coordinates with the y axis pointing
 /// up (a `scale(1,-1)` group), so it looks as the mathematics says; the view box has a margin
 /// of 5% of the larger side, and the stroke width is relative to that side.
+///
+/// A whole unit circle about the origin (DES from `kappa = 1`, `kappa' = 0`, no load, marched
+/// for `2 pi`): the view box is `[-1, 1]^2` with a margin of 5% of 2, y flipped.
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// use lath_io::format::svg::{to_svg, SvgOptions};
+/// let mut curvature = [0.0; lath::N_DERIV];
+/// curvature[0] = 1.0;
+/// let problem = lath::MarchProblem {
+///     length: std::f64::consts::TAU, stiffness: 1.0, energy: lath::Energy::DES,
+///     point: [0.0, -1.0], angle: 0.0, curvature, force: [0.0, 0.0], moment: 0.0,
+/// };
+/// let circle = lath::plane::march::march(&problem, &Default::default())?.curve;
+/// let svg = to_svg(&circle, &SvgOptions::default())?;
+/// let view = svg.split("viewBox=\"").nth(1).and_then(|v| v.split('"').next()).unwrap();
+/// let view: Vec<f64> = view.split(' ').map(str::parse).collect::<Result<_, _>>()?;
+/// for (got, want) in view.iter().zip([-1.1, -1.1, 2.2, 2.2]) {
+///     assert!((got - want).abs() < 1e-3, "view box {view:?}");
+/// }
+/// # Ok(())
+/// # }
+/// ```
 pub fn to_svg<C: PlaneCurve>(curve: &C, options: &SvgOptions) -> Result<String, Error> {
     to_svg_through(curve, &[], options)
 }
@@ -303,6 +326,21 @@ pub fn to_svg<C: PlaneCurve>(curve: &C, options: &SvgOptions) -> Result<String, 
 /// the arc lengths `pins` ([`fit_curve_through`]), so the path passes exactly through the
 /// curve's point at each, and each pin is drawn as a small filled circle (group `pins`, one
 /// `circle` per pin, in order, radius 1% of the drawing's larger side).
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// use lath::plane::spline::{solve, SplineProblem};
+/// use lath_io::format::svg::{to_svg_through, SvgOptions};
+/// let pins = vec![[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]];
+/// let spline = solve(&SplineProblem { pins, ..Default::default() }, &Default::default())?;
+/// let svg = to_svg_through(&spline.curve, &spline.pin_s, &SvgOptions::default())?;
+/// let number = |t: &str| t.split('"').next().unwrap().parse::<f64>().unwrap();
+/// let cx: Vec<f64> = svg.split("<circle cx=\"").skip(1).map(number).collect();
+/// assert_eq!(cx.len(), 3); // one circle a pin, in order, at the pin
+/// assert!(cx.iter().zip([0.0, 1.0, 2.0]).all(|(got, want)| (got - want).abs() < 1e-9));
+/// # Ok(())
+/// # }
+/// ```
 pub fn to_svg_through<C: PlaneCurve>(
     curve: &C,
     pins: &[f64],
@@ -396,6 +434,26 @@ pub const PLAN_POLYLINE_SAMPLES: usize = 4097;
 /// teeth are the plan projections of `-K` (away from the centre of curvature), scaled so that
 /// the largest `kappa` is a fifth of the drawing; for a curve in the plane `z = 0` this is the
 /// plane curve's comb.
+///
+/// The R5 helix of docs/mathematics.md §9 (`examples/space-helix-bvp.toml`) goes once round
+/// the circle of radius `R = kappa / (kappa^2 + tau^2)` about the z axis in plan: the view box
+/// is `[-R, R]^2` with a margin of 5% of `2 R`.
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// use lath_io::format::svg::{to_svg_space, SvgOptions};
+/// let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+/// let solution = lath_io::read(&examples.join("space-helix-bvp.toml"))?.solve()?;
+/// let svg = to_svg_space(solution.curve.as_space().unwrap(), &SvgOptions::default())?;
+/// let view = svg.split("viewBox=\"").nth(1).and_then(|v| v.split('"').next()).unwrap();
+/// let view: Vec<f64> = view.split(' ').map(str::parse).collect::<Result<_, _>>()?;
+/// let r = 2.0 / (2.0f64.powi(2) + 0.7f64.powi(2));
+/// for (got, want) in view.iter().zip([-1.1 * r, -1.1 * r, 2.2 * r, 2.2 * r]) {
+///     assert!((got - want).abs() < 1e-3, "view box {view:?}");
+/// }
+/// # Ok(())
+/// # }
+/// ```
 pub fn to_svg_space<C: SpaceCurve>(curve: &C, options: &SvgOptions) -> Result<String, Error> {
     check_accuracy(options.accuracy)?;
     let length = curve.length();

@@ -403,23 +403,90 @@ pub enum Kind {
 
 /// Reads any problem from `path` (format by extension, `-` for JSON on standard input), its
 /// kind decided by the file ([`Kind::Any`]).
+///
+/// `examples/euler-spiral.toml` is R1 of docs/mathematics.md §9, the Euler spiral clamped to
+/// its own end data: a plane boundary value problem, free of force and moment, energy 4.5.
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+/// let input = lath_io::read(&examples.join("euler-spiral.toml"))?;
+/// assert!(matches!(input.problem, lath::Problem::Plane(_)));
+/// assert_eq!(input.samples, lath_io::DEFAULT_SAMPLES);
+/// let solution = input.solve()?;
+/// assert!((solution.energy - 4.5).abs() < 1e-10);
+/// assert!(solution.force.length() < 1e-10 && solution.moment0.length() < 1e-10);
+/// # Ok(())
+/// # }
+/// ```
 pub fn read(path: &Path) -> Result<Input, Error> {
     read_as(path, Kind::Any)
 }
 
 /// Reads a problem of the kind `kind` from `path` (format by extension, `-` for JSON on
 /// standard input).
+///
+/// `examples/space-r6.toml` marched is R6 of docs/mathematics.md §9 (energy 2.89 under the
+/// torque -0.85); a boundary value problem read as a march is an error naming the key at fault.
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// use lath_io::{read_as, Kind};
+/// let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+/// let solution = read_as(&examples.join("space-r6.toml"), Kind::March)?.solve()?;
+/// assert!((solution.energy - 2.89).abs() < 1e-9 && (solution.torque + 0.85).abs() < 1e-12);
+/// let err = read_as(&examples.join("euler-spiral.toml"), Kind::March).unwrap_err();
+/// assert!(err.to_string().starts_with("end: a march problem takes start data and [load] only"));
+/// # Ok(())
+/// # }
+/// ```
 pub fn read_as(path: &Path, kind: Kind) -> Result<Input, Error> {
     let format = InputFormat::from_path(path)?;
     parse_as(&read_text(path)?, format, kind)
 }
 
 /// Parses any problem, its kind decided by the text ([`Kind::Any`]).
+///
+/// R1 of docs/mathematics.md §9 as a JSON march (its `load` makes it one): with no force and
+/// no moment DES gives `kappa'' = 0`, and the Euler spiral ends at the tabulated point with
+/// energy 4.5.
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// let json = r#"{"length": 1, "start": {"angle": 0.1, "curvature": 0.5, "curvature_rate": 3},
+///                "load": {"force": [0, 0], "moment": 0}}"#;
+/// let input = lath_io::parse(json, lath_io::InputFormat::Json)?;
+/// assert!(matches!(input.problem, lath::Problem::March(_)));
+/// let solution = input.solve()?;
+/// let end = solution.curve.point(1.0);
+/// assert!((end.x - 0.5639404407930605).abs() < 1e-10);
+/// assert!((end.y - 0.6183675279793057).abs() < 1e-10);
+/// assert!((solution.energy - 4.5).abs() < 1e-10);
+/// # Ok(())
+/// # }
+/// ```
 pub fn parse(text: &str, format: InputFormat) -> Result<Input, Error> {
     parse_as(text, format, Kind::Any)
 }
 
 /// Parses a problem of the kind `kind`: the one reader of every problem file.
+///
+/// The same start data without `[load]` is a boundary value problem to [`Kind::Any`], and
+/// marched when [`Kind::March`] is asked for: DES from `kappa = 1`, `kappa' = 0` with no load
+/// is the unit circle, ending at `(sin 1, 1 - cos 1)` after `L = 1`.
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// use lath_io::{parse, parse_as, InputFormat, Kind};
+/// let text = "length = 1\n[start]\npoint = [0, 0]\nangle = 0\ncurvature = 1\n";
+/// assert!(matches!(parse(text, InputFormat::Toml)?.problem, lath::Problem::Plane(_)));
+/// let input = parse_as(text, InputFormat::Toml, Kind::March)?;
+/// assert!(matches!(input.problem, lath::Problem::March(_)));
+/// let end = input.solve()?.curve.point(1.0);
+/// assert!((end.x - 1f64.sin()).abs() < 1e-10 && (end.y - (1.0 - 1f64.cos())).abs() < 1e-10);
+/// # Ok(())
+/// # }
+/// ```
 pub fn parse_as(text: &str, format: InputFormat, kind: Kind) -> Result<Input, Error> {
     if kind != Kind::March {
         if let Some(pins) = parse_any_pins(text, format) {

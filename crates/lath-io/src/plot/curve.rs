@@ -208,6 +208,24 @@ pub(super) fn extent(points: impl Iterator<Item = [f64; 2]>) -> f64 {
 ///
 /// Fails on series of different lengths, fewer than 2 samples, or non-finite data (the
 /// report's residual and error estimate may be unknown: they are printed `n/a`).
+///
+/// The figure of R1 of docs/mathematics.md §9 (`examples/euler-spiral.toml`, energy 4.5):
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// use lath_io::plot::{curve_figure, PlotOptions};
+/// let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+/// let solution = lath_io::read(&examples.join("euler-spiral.toml"))?.solve()?;
+/// let lath_io::Output::Plane(out) = lath_io::Output::new(&solution, 51) else { panic!() };
+/// let figure = curve_figure(&out, PlotOptions::default().with_comb(true))?;
+/// assert_eq!(figure.title.as_deref(), Some("lath solve: des energy, L = 1, 51 samples"));
+/// let titles: Vec<&str> = figure.panels.iter().map(|p| p.title.as_str()).collect();
+/// assert_eq!(titles, ["curve", "curvature κ", "curvature rate κ′", "moment M"]);
+/// assert!(figure.caption[1].starts_with("energy 4.5, stiffness β = 1, "));
+/// assert!(figure.to_svg()?.starts_with("<svg"));
+/// # Ok(())
+/// # }
+/// ```
 pub fn curve_figure(out: &PlaneOutput, options: PlotOptions) -> Result<Figure, PlotError> {
     let n = out.s.len();
     check_lengths(

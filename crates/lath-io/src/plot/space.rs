@@ -28,6 +28,25 @@ fn isometric(p: [f64; 3]) -> [f64; 2] {
 /// profiles of `kappa`, `kappa'`, `tau` (broken where it is undefined), `kappa tau` and the
 /// moment's components and magnitude against arc length. Title and caption as
 /// [`curve_figure`]'s, with the torque.
+///
+/// The figure of R6 of docs/mathematics.md §9 (`examples/space-r6.toml`, marched: energy 2.89
+/// under the torque -0.85):
+///
+/// ```
+/// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+/// use lath_io::plot::{space_figure, PlotOptions};
+/// let examples = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+/// let solution = lath_io::read(&examples.join("space-r6.toml"))?.solve()?;
+/// let lath_io::Output::Space(out) = lath_io::Output::new(&solution, 101) else { panic!() };
+/// let figure = space_figure(&out, PlotOptions::default())?;
+/// let titles: Vec<&str> = figure.panels.iter().map(|p| p.title.as_str()).collect();
+/// assert_eq!(titles.len(), 8); // plan, elevation, isometric; kappa, kappa', tau, kappa tau, M
+/// assert_eq!(titles[..2], ["plan (from +z)", "elevation (from −y)"]);
+/// assert!(figure.caption[1].starts_with("energy 2.89, "));
+/// assert!(figure.caption[1].contains("torque μ = −0.85"));
+/// # Ok(())
+/// # }
+/// ```
 pub fn space_figure(out: &SpaceOutput, options: PlotOptions) -> Result<Figure, PlotError> {
     let n = out.s.len();
     check_lengths(
