@@ -27,7 +27,7 @@ fn isometric(p: [f64; 3]) -> [f64; 2] {
 /// (equal scales; start marked; with `options.comb` the comb of `-K` projected), and the
 /// profiles of `kappa`, `kappa'`, `tau` (broken where it is undefined), `kappa tau` and the
 /// moment's components and magnitude against arc length. Title and caption as
-/// [`curve_figure`]'s, with the torque.
+/// [`curve_figure`](crate::plot::curve_figure)'s, with the torque.
 ///
 /// The figure of R6 of docs/mathematics.md §9 (`examples/space-r6.toml`, marched: energy 2.89
 /// under the torque -0.85):
