@@ -99,16 +99,22 @@ pub(crate) fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
     let chunk = BATCH_CHUNK * rayon::current_num_threads();
     // The JSON buffers of the last chunk, for the next.
     let mut spare: Vec<Vec<u8>> = Vec::new();
+    // The solvers' buffers, lent to each rayon job and returned when it ends: they keep their
+    // size from line to line and chunk to chunk (rayon starts many more jobs than threads).
+    let workspaces = Pool::default();
     for part in lines.chunks(chunk) {
         spare.resize_with(part.len(), Vec::new);
         let results: Vec<LineResult> = part
             .par_iter()
             .zip(std::mem::take(&mut spare))
-            .map_init(lath::Workspace::new, |ws, ((_, l), buf)| {
-                let r = line(l, export.as_ref(), buf, ws);
-                progress.inc(1);
-                r
-            })
+            .map_init(
+                || workspaces.lend(),
+                |ws, ((_, l), buf)| {
+                    let r = line(l, export.as_ref(), buf, ws.get());
+                    progress.inc(1);
+                    r
+                },
+            )
             .collect();
         for ((n, _), r) in part.iter().zip(results) {
             match r {
@@ -143,6 +149,45 @@ pub(crate) fn batch(args: &BatchArgs) -> anyhow::Result<ExitCode> {
         Ok(ExitCode::from(1))
     } else {
         Ok(ExitCode::SUCCESS)
+    }
+}
+
+/// Workspaces for the rayon jobs of a batch: a job borrows one for its lines ([`Pool::lend`])
+/// and gives it back when it ends, so that buffers grown for one line serve the next (the
+/// results do not depend on them: see [`lath::Workspace`]).
+#[derive(Default)]
+struct Pool(std::sync::Mutex<Vec<lath::Workspace>>);
+
+impl Pool {
+    /// A workspace of the pool (a new one when all are lent), back in the pool on drop.
+    fn lend(&self) -> Lent<'_> {
+        let ws = self
+            .0
+            .lock()
+            .ok()
+            .and_then(|mut v| v.pop())
+            .unwrap_or_default();
+        Lent { pool: self, ws }
+    }
+}
+
+/// A workspace lent by a [`Pool`].
+struct Lent<'a> {
+    pool: &'a Pool,
+    ws: lath::Workspace,
+}
+
+impl Lent<'_> {
+    fn get(&mut self) -> &mut lath::Workspace {
+        &mut self.ws
+    }
+}
+
+impl Drop for Lent<'_> {
+    fn drop(&mut self) {
+        if let Ok(mut pool) = self.pool.0.lock() {
+            pool.push(std::mem::take(&mut self.ws));
+        }
     }
 }
 
