@@ -1,6 +1,6 @@
 //! Integration tests: the `lath` binary on problem files.
 //!
-//! Tests marked "needs lath::march" or "needs lath::solve" exercise the core's integrator or
+//! Tests marked "needs lath::plane::march" or "needs lath::plane::bvp" exercise the core's integrator or
 //! boundary value solver; all others only need the core's input checks.
 
 use std::ffi::OsStr;
@@ -622,7 +622,7 @@ fn batch_of_a_missing_file_is_bad_input() {
     assert_bad_input(&r, "/nonexistent/problems.jsonl", "cannot read: ");
 }
 
-/// Needs lath::march.
+/// Needs lath::plane::march.
 #[test]
 fn batch_of_good_lines_exits_0() {
     let line = r#"{"length": 1.0, "samples": 3, "start": {"angle": 0.1, "curvature": 0.5, "curvature_rate": 3.0}, "load": {}}"#;
@@ -641,7 +641,7 @@ fn batch_of_good_lines_exits_0() {
     }
 }
 
-/// Needs lath::solve and lath::march.
+/// Needs lath::plane::bvp and lath::plane::march.
 #[test]
 fn batch_example_keeps_good_lines_around_a_bad_one() {
     let r = run([OsStr::new("batch"), example("batch.jsonl").as_os_str()]);
@@ -671,9 +671,9 @@ fn batch_example_keeps_good_lines_around_a_bad_one() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// March (needs lath::march).
+// March (needs lath::plane::march).
 
-/// Needs lath::march.
+/// Needs lath::plane::march.
 #[test]
 fn march_spiral_json_reaches_the_r1_end() {
     let r = run([
@@ -724,7 +724,7 @@ fn march_spiral_json_reaches_the_r1_end() {
     assert!((f(&v["energy"]) - 4.5).abs() < 1e-8);
 }
 
-/// Needs lath::march.
+/// Needs lath::plane::march.
 #[test]
 fn march_spiral_csv_reaches_the_r1_end() {
     let r = run([
@@ -750,7 +750,7 @@ fn march_spiral_csv_reaches_the_r1_end() {
     assert_eq!(&rows[0][..4], &[0.0, 0.0, 0.0, 0.1]);
 }
 
-/// Needs lath::march.
+/// Needs lath::plane::march.
 #[test]
 fn output_format_by_extension() {
     let problem = example("march-spiral.toml");
@@ -802,7 +802,7 @@ fn output_format_by_extension() {
     );
 }
 
-/// Needs lath::march.
+/// Needs lath::plane::march.
 #[test]
 fn unwritable_output_exits_1_and_leaves_nothing() {
     let dir = tempfile::tempdir().unwrap();
@@ -821,7 +821,7 @@ fn unwritable_output_exits_1_and_leaves_nothing() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Solve (needs lath::solve).
+// Solve (needs lath::plane::bvp).
 
 fn solve_example(name: &str) -> Value {
     let r = run([OsStr::new("solve"), example(name).as_os_str()]);
@@ -833,7 +833,7 @@ fn solve_example(name: &str) -> Value {
     v
 }
 
-/// Needs lath::solve.
+/// Needs lath::plane::bvp.
 #[test]
 fn euler_spiral_has_no_force_no_moment_and_energy_4_5() {
     let v = solve_example("euler-spiral.toml");
@@ -849,7 +849,7 @@ fn euler_spiral_has_no_force_no_moment_and_energy_4_5() {
     }
 }
 
-/// Needs lath::solve.
+/// Needs lath::plane::bvp.
 #[test]
 fn buckled_example_is_the_r3_arch() {
     let v = solve_example("buckled.toml");
@@ -861,7 +861,7 @@ fn buckled_example_is_the_r3_arch() {
     assert!((f(&mid[1]).abs() - 0.3459473241).abs() < 1e-8, "{mid}");
 }
 
-/// Needs lath::solve.
+/// Needs lath::plane::bvp.
 #[test]
 fn transition_example_meets_the_design_conditions() {
     let v = solve_example("transition.toml");
@@ -875,7 +875,7 @@ fn transition_example_meets_the_design_conditions() {
     assert!((f(kappa.last().unwrap()) - 1.0 / 300.0).abs() < 1e-12);
 }
 
-/// Needs lath::solve (that it reports an unattainable tolerance as a failure).
+/// Needs lath::plane::bvp (that it reports an unattainable tolerance as a failure).
 #[test]
 fn numerical_failure_exits_1_and_prints_no_curve() {
     let text = std::fs::read_to_string(example("euler-spiral.toml"))
@@ -1317,7 +1317,7 @@ fn space_outputs_by_extension() {
     assert!(r.stdout.contains("id=\"curve\"") && r.stdout.contains("id=\"comb\""));
 }
 
-/// Needs lath::march and lath::space::march.
+/// Needs lath::plane::march and lath::space::march.
 #[test]
 fn a_plane_problem_in_3_vectors_marches_as_in_the_plane() {
     // The R1 spiral, and a loaded elastica, each written with z = 0 3-vectors.
@@ -1378,7 +1378,7 @@ fn a_plane_problem_in_3_vectors_marches_as_in_the_plane() {
     }
 }
 
-/// Needs lath::march, lath::solve and lath::space::march.
+/// Needs lath::plane::march, lath::plane::bvp and lath::space::march.
 #[test]
 fn batch_takes_3d_march_lines() {
     let r6 = r#"{"length": 2, "samples": 3, "start": {"tangent": [1, 0, 0], "frame": [0, 1, 0], "curvature": [0, 0.5, -0.3], "curvature_rate": [0, 1.5, 0.8]}, "load": {"torque": -0.85}}"#;
@@ -1508,7 +1508,7 @@ fn solve_file(dir: &Path, name: &str, text: &str, extra: &[&str]) -> Run {
     run(args)
 }
 
-/// Needs lath::solve and lath::space::fem.
+/// Needs lath::plane::bvp and lath::space::fem.
 #[test]
 fn r1_in_3d_by_fem_matches_the_plane_solve() {
     let dir = tempfile::tempdir().unwrap();
@@ -1716,7 +1716,7 @@ fn write_to(dir: &Path, command: &str, problem: &Path, name: &str, extra: &[&str
     std::fs::read_to_string(&out).unwrap()
 }
 
-/// Needs lath::march and lath::solve.
+/// Needs lath::plane::march and lath::plane::bvp.
 #[test]
 fn obj_and_dxf_by_extension_are_written_atomically() {
     let dir = tempfile::tempdir().unwrap();
@@ -1770,7 +1770,7 @@ fn obj_and_dxf_by_extension_are_written_atomically() {
     );
 }
 
-/// Needs lath::march.
+/// Needs lath::plane::march.
 #[test]
 fn chord_tolerance_refines_every_sampled_format() {
     let dir = tempfile::tempdir().unwrap();
@@ -1953,7 +1953,7 @@ fn figures_into_an_impossible_directory_exits_2() {
 
 #[test]
 fn plot_of_a_problem_file_is_svg_on_stdout() {
-    // needs lath::solve
+    // needs lath::plane::bvp
     let file = example("buckled.toml");
     let r = run([OsStr::new("plot"), file.as_os_str(), OsStr::new("--comb")]);
     assert_eq!(r.code, 0, "stderr: {}", r.stderr);
@@ -1974,7 +1974,7 @@ fn plot_of_a_problem_file_is_svg_on_stdout() {
 
 #[test]
 fn plot_of_json_outputs_plane_and_3d_writes_png_and_svg_files() {
-    // needs lath::solve and lath::march
+    // needs lath::plane::bvp and lath::plane::march
     let dir = tempfile::tempdir().unwrap();
     let plane = dir.path().join("arch.json");
     let r = run([
@@ -2238,7 +2238,7 @@ fn with_samples(dir: &Path, name: &str, samples: usize) -> PathBuf {
     path
 }
 
-/// Needs lath::solve, lath::march and lath::space::fem.
+/// Needs lath::plane::bvp, lath::plane::march and lath::space::fem.
 #[test]
 fn every_export_reads_back_to_the_solved_curve() {
     let dir = tempfile::tempdir().unwrap();
@@ -2324,7 +2324,7 @@ fn every_export_reads_back_to_the_solved_curve() {
     }
 }
 
-/// Needs lath::solve, lath::march and lath::space::fem.
+/// Needs lath::plane::bvp, lath::plane::march and lath::space::fem.
 #[test]
 fn batch_writes_every_format_to_its_out_dir() {
     let dir = tempfile::tempdir().unwrap();
@@ -2417,7 +2417,7 @@ fn batch_writes_every_format_to_its_out_dir() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Reproducible batches (needs lath::solve, lath::march and the splines).
+// Reproducible batches (needs lath::plane::bvp, lath::plane::march and the splines).
 
 /// `lath` with `args` and `stdin`, its rayon pool of `threads` threads: the exit code and
 /// standard output.
@@ -2468,7 +2468,7 @@ fn compact(text: &str) -> String {
     out
 }
 
-/// Needs lath::solve, lath::march and the splines.
+/// Needs lath::plane::bvp, lath::plane::march and the splines.
 #[test]
 fn batch_lines_are_the_bits_of_their_lone_solves_in_any_order_and_thread_count() {
     let pins = |pins: &[[f64; 2]], extra: &str| {

@@ -474,7 +474,7 @@ impl Fig1 {
             ),
             format!(
                 "Middle: Euler spiral kappa = {} + {} s/L; right: circle kappa = {} (dashed: \
-                 the continuous curves, lath::march with no load). Largest pin distance from \
+                 the continuous curves, lath::plane::march with no load). Largest pin distance from \
                  them: {:.2e} L and {:.2e} L; as the diamonds shrink (N = {}) it falls at order \
                  {:.2} in h.",
                 p.spiral[0],

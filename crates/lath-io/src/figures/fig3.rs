@@ -98,7 +98,7 @@ impl Fig3 {
         vec![
             format!(
                 "DES curves (beta = 1) of length {:.4} from the top of the circle R = {} with \
-                 its curvature and kappa' = 0, marched by lath::march under a constant moment \
+                 its curvature and kappa' = 0, marched by lath::plane::march under a constant moment \
                  (no force): kappa is a parabola in s.",
                 p.length, p.radius
             ),

@@ -93,7 +93,7 @@ impl Fig4 {
         vec![
             format!(
                 "DES curves (beta = 1) of length {:.4} from the top of the circle R = {} with its \
-                 curvature and kappa' = 0, heading right, marched by lath::march under a force \
+                 curvature and kappa' = 0, heading right, marched by lath::plane::march under a force \
                  along the line of action y = {} (drawn).",
                 p.length, p.radius, p.line
             ),

@@ -155,7 +155,7 @@ impl Fig5 {
             format!(
                 "DES curves (beta = 1) under the force Fx = {} along y = 0 (drawn), all through \
                  the point (0, {}) (small circle) with kappa = kappa' = 0 there, marched both \
-                 ways by lath::march, {} each way.",
+                 ways by lath::plane::march, {} each way.",
                 p.force, p.height, p.half_length
             ),
             format!(

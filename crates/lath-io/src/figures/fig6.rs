@@ -267,7 +267,7 @@ impl Fig6 {
             .join(", ");
         vec![
             format!(
-                "Red: the symmetric curve, solved (lath::solve) between its two points with \
+                "Red: the symmetric curve, solved (lath::plane::bvp) between its two points with \
                  kappa = kappa' = 0 (dots) at chord {} L, L = {}, {} turn(s), kappa = 0 there; \
                  the angle theta = {:.10} at P1 found by {} secant steps for kappa' = 0.",
                 p.chord, p.length, p.turns, r.theta, r.iterations
@@ -290,7 +290,7 @@ impl Fig6 {
             format!(
                 "Grey: the same force along the same line y = {:.6} (drawn), through P1 (small \
                  circle) with kappa = kappa' = 0 in the directions theta {deltas}, marched both \
-                 ways by lath::march.",
+                 ways by lath::plane::march.",
                 self.star.line
             ),
         ]

@@ -321,7 +321,7 @@ impl SpaceSolveInput {
 pub(crate) enum AnySolve {
     /// A plane problem, for `lath::plane::bvp::solve`.
     Plane(SolveInput),
-    /// A spatial problem, for `lath::space::fem::solve`.
+    /// A spatial problem, for `lath::space::bvp` (or `lath::space::fem` with `method = "fem"`).
     Space(SpaceSolveInput),
 }
 
