@@ -229,6 +229,7 @@ pub fn solve(problem: &Problem, params: &Params) -> Result<Solution, Error> {
 #[derive(Debug, Default)]
 pub struct Workspace {
     spline: plane::spline::Workspace,
+    space_bvp: space::bvp::Workspace,
 }
 
 impl Workspace {
@@ -238,8 +239,8 @@ impl Workspace {
     }
 }
 
-/// [`solve`] in the buffers of `workspace` (today those of the plane spline solver,
-/// `plane::spline::solve_with`).
+/// [`solve`] in the buffers of `workspace` (those of the plane spline solver,
+/// `plane::spline::solve_with`, and of the spatial collocation, `space::bvp::solve_with`).
 ///
 /// ```
 /// use lath::{Params, Problem, Workspace};
@@ -293,7 +294,7 @@ pub fn solve_with(
                 tolerance,
                 ..space::bvp::Params::default()
             };
-            space::bvp::solve(p, &params)?.into()
+            space::bvp::solve_with(p, &params, &mut workspace.space_bvp)?.into()
         }
         (Problem::SpaceMarch(p), _) => space::march::march(p, &march_params(tolerance))?.into(),
         (Problem::SpaceSpline(p), _) => {

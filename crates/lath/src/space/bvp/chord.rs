@@ -4,6 +4,7 @@
 
 use super::newton::{newton, Newton};
 use super::system::System;
+use crate::numerics::dense::DenseLu;
 use crate::numerics::norms::max_abs;
 use faer::linalg::solvers::Solve;
 use faer::Mat;
@@ -15,10 +16,15 @@ const MAX_CHORD: usize = 8;
 /// tests as [`newton`] (a step at round-off size with the weighted residual below `1e-9`, or a
 /// residual below `1e-13`). Where the steps do not contract, the system is not square (the
 /// midpoint gauge) or `max_iter` is reached, damped Newton continues from the best iterate.
-pub(super) fn chord(sys: &System, z0: Vec<f64>, max_iter: usize) -> Result<Newton, (usize, f64)> {
+pub(super) fn chord(
+    sys: &System,
+    z0: Vec<f64>,
+    max_iter: usize,
+    dense: &mut DenseLu,
+) -> Result<Newton, (usize, f64)> {
     let (nz, nr) = (sys.len(), sys.rows());
     if nr != nz || max_iter == 0 {
-        return newton(sys, z0, max_iter);
+        return newton(sys, z0, max_iter, dense);
     }
     let w = sys.row_scales(&z0);
     let scaled = |mut r: Vec<f64>| {
@@ -30,19 +36,20 @@ pub(super) fn chord(sys: &System, z0: Vec<f64>, max_iter: usize) -> Result<Newto
     let mut jac = Vec::new();
     let mut r = scaled(sys.eval(&z0, Some(&mut jac)));
     if !r.iter().all(|v| v.is_finite()) {
-        return newton(sys, z0, max_iter);
+        return newton(sys, z0, max_iter, dense);
     }
     let lu = Mat::<f64>::from_fn(nr, nz, |i, j| jac[i * nz + j] * w[i]).partial_piv_lu();
     let mut z = z0.clone();
     let mut iterations = 0;
     let mut last = f64::INFINITY;
-    let fallback = |z: Vec<f64>, iterations: usize| match newton(sys, z, max_iter - iterations) {
-        Ok(n) => Ok(Newton {
-            iterations: n.iterations + iterations,
-            ..n
-        }),
-        Err((it, res)) => Err((it + iterations, res)),
-    };
+    let mut fallback =
+        |z: Vec<f64>, iterations: usize| match newton(sys, z, max_iter - iterations, dense) {
+            Ok(n) => Ok(Newton {
+                iterations: n.iterations + iterations,
+                ..n
+            }),
+            Err((it, res)) => Err((it + iterations, res)),
+        };
     while iterations < MAX_CHORD.min(max_iter) {
         let rmax = max_abs(&r);
         let b = Mat::<f64>::from_fn(nr, 1, |i, _| -r[i]);

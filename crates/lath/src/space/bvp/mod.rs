@@ -95,9 +95,10 @@ use crate::numerics::counter::Counter;
 use crate::numerics::grid::Grid;
 use crate::space::{DVec3, SpaceProblem, SpaceSolution};
 use crate::{Error, Report};
-use chord::chord;
+
 use curve::{strain_integral, tail_estimate};
-use newton::scaled_residual;
+pub use newton::Workspace;
+use newton::{scaled_residual, Solves};
 use start::{regrid, search};
 use system::System;
 
@@ -187,6 +188,21 @@ pub fn solve(
     problem: &SpaceProblem,
     params: &Params,
 ) -> Result<SpaceSolution<SpaceChebCurve>, Error> {
+    solve_with(problem, params, &mut Workspace::new())
+}
+
+/// [`solve`] in the buffers of `workspace`, for callers that solve many problems (a thread of
+/// `lath batch` lends one through `lath::solve_with`); the result is the same bits as
+/// [`solve`]'s.
+///
+/// # Errors
+///
+/// As [`solve`].
+pub fn solve_with(
+    problem: &SpaceProblem,
+    params: &Params,
+    workspace: &mut Workspace,
+) -> Result<SpaceSolution<SpaceChebCurve>, Error> {
     let resolved = conditions::resolve(problem)?;
     crate::problem::check_tolerance(params.tolerance)?;
     let energy = problem.energy;
@@ -204,7 +220,7 @@ pub fn solve(
     let max_nodes = params.max_nodes.max(8);
     let n0 = params.min_nodes.clamp(8, max_nodes);
     let max_it = params.max_iterations;
-    let mut count = Counter::default();
+    let mut solves = Solves::new(workspace);
     let system = |nodes: usize| System {
         grid: Grid::get(nodes, m),
         energy,
@@ -242,7 +258,7 @@ pub fn solve(
             &base,
             params.tolerance,
             max_it,
-            &mut count,
+            &mut solves,
         )
         .and_then(|(zc, g, found)| {
             let sc = System { gauge: g, ..base };
@@ -250,7 +266,7 @@ pub fn solve(
                 gauge: g,
                 ..system(n0)
             };
-            let z0 = count.take(chord(&s0, regrid(&sc, &s0, &zc), max_it))?;
+            let z0 = solves.chord(&s0, regrid(&sc, &s0, &zc), max_it)?;
             Some((s0, z0, g, found))
         })
     } else {
@@ -272,14 +288,14 @@ pub fn solve(
                 &base,
                 params.tolerance,
                 max_it,
-                &mut count,
+                &mut solves,
             ) {
                 notes.extend(found);
                 notes.push(gauge_note(g));
                 break (System { gauge: g, ..base }, z);
             }
             if nodes >= max_nodes || nodes >= 4 * n0 {
-                return Err(no_equilibrium(&count));
+                return Err(no_equilibrium(&solves.count));
             }
             nodes = (2 * nodes).min(max_nodes);
         }
@@ -294,7 +310,7 @@ pub fn solve(
                      (estimated error {est:.1e})",
                     params.tolerance
                 ),
-                &count,
+                &solves.count,
                 est,
             ));
         }
@@ -302,8 +318,8 @@ pub fn solve(
             grid: Grid::get(nn, m),
             ..sys.clone()
         };
-        let found = count
-            .take(chord(&s2, regrid(&sys, &s2, &z), max_it))
+        let found = solves
+            .chord(&s2, regrid(&sys, &s2, &z), max_it)
             .map(|z2| (s2.clone(), z2))
             .or_else(|| {
                 let base = system(nn);
@@ -313,12 +329,12 @@ pub fn solve(
                     &base,
                     params.tolerance,
                     max_it,
-                    &mut count,
+                    &mut solves,
                 )
                 .map(|(z, g, _)| (System { gauge: g, ..base }, z))
             });
         let Some((s2, z2)) = found else {
-            return Err(no_equilibrium(&count));
+            return Err(no_equilibrium(&solves.count));
         };
         est = tail_estimate(&s2, &z2);
         sys = s2;
@@ -328,7 +344,7 @@ pub fn solve(
     if residual.is_nan() || residual >= 1e-8 {
         return Err(fail(
             format!("the discrete equations are met only to {residual:.1e}"),
-            &count,
+            &solves.count,
             residual,
         ));
     }
@@ -342,7 +358,7 @@ pub fn solve(
         energy: 0.5 * strain_integral(&sys, &z) * beta / l.powi(2 * order as i32 + 1),
         report: Report {
             converged: true,
-            iterations: count.iterations,
+            iterations: solves.count.iterations,
             residual,
             error_estimate: est,
             nodes: sys.nodes(),

@@ -1,16 +1,60 @@
 //! Damped Newton (Gauss-Newton where the midpoint gauge adds a row) with row weighting
 //! ([`newton::solve_dense`]).
 
+use super::chord::chord;
 use super::system::System;
+use crate::numerics::counter::Counter;
 use crate::numerics::dense::{DenseLu, RowMajor};
 use crate::numerics::newton::{self, DenseSystem};
 use crate::numerics::norms::max_abs;
-use std::cell::RefCell;
 
-thread_local! {
-    /// The dense LU's buffers, kept between Newton steps and solves (one per thread):
-    /// allocating them (`6N + 4n + 12` squared doubles) for every step cost more than the LU.
-    static LU: RefCell<DenseLu> = RefCell::new(DenseLu::default());
+/// The buffers of spatial collocation solves ([`super::solve_with`]): the dense LU's, kept
+/// between Newton steps and solves (allocating them, `6N + 4n + 12` squared doubles, for
+/// every step cost more than the LU). No numbers carry over: every step factors its matrix
+/// in full, so a result does not depend on what the workspace solved before.
+#[derive(Default)]
+pub struct Workspace {
+    lu: DenseLu,
+}
+
+impl std::fmt::Debug for Workspace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Workspace").finish_non_exhaustive()
+    }
+}
+
+impl Workspace {
+    /// A workspace with no buffers yet (they grow on first use).
+    pub fn new() -> Workspace {
+        Workspace::default()
+    }
+}
+
+/// The Newton solves of one spatial solve: their count and the buffers they run in.
+pub(super) struct Solves<'a> {
+    /// Iterations and best residuals over the solves.
+    pub count: Counter,
+    lu: &'a mut DenseLu,
+}
+
+impl<'a> Solves<'a> {
+    /// No solves yet, in the buffers of `ws`.
+    pub fn new(ws: &'a mut Workspace) -> Self {
+        Solves {
+            count: Counter::default(),
+            lu: &mut ws.lu,
+        }
+    }
+
+    /// Damped Newton ([`newton`]) from `z`, counted.
+    pub fn newton(&mut self, sys: &System, z: Vec<f64>, max_iter: usize) -> Option<Vec<f64>> {
+        self.count.take(newton(sys, z, max_iter, self.lu))
+    }
+
+    /// Chord Newton ([`chord`]) from `z`, counted.
+    pub fn chord(&mut self, sys: &System, z: Vec<f64>, max_iter: usize) -> Option<Vec<f64>> {
+        self.count.take(chord(sys, z, max_iter, self.lu))
+    }
 }
 
 /// Outcome of one Newton solve.
@@ -38,10 +82,15 @@ impl DenseSystem for System {
 
 /// Damped Newton from `z` with the spectral solvers' rules ([`newton::SPECTRAL`]): least
 /// squares where the gauge adds a row. `Err((iterations, residual))` when it stalls or diverges.
-pub(super) fn newton(sys: &System, z: Vec<f64>, max_iter: usize) -> Result<Newton, (usize, f64)> {
+pub(super) fn newton(
+    sys: &System,
+    z: Vec<f64>,
+    max_iter: usize,
+    lu: &mut DenseLu,
+) -> Result<Newton, (usize, f64)> {
     let params = newton::Params {
         max_iterations: max_iter,
         ..newton::SPECTRAL
     };
-    LU.with_borrow_mut(|lu| newton::solve_dense(sys, z, lu, &params))
+    newton::solve_dense(sys, z, lu, &params)
 }

@@ -2,12 +2,11 @@
 //! curve marched from the start data; then homotopies in the torque or in the end data.
 
 use super::conditions::{blend, perpendiculars, Resolved};
-use super::newton::newton;
+use super::newton::Solves;
 use super::plane::{plane_problem, Embedding};
 use super::quat::{self, Quat};
 use super::system::{moment, solve_top, Local, System};
 use crate::numerics::continuation::{self, Steps};
-use crate::numerics::counter::Counter;
 use crate::numerics::grid::regrid as regrid_nodal;
 use crate::space::{march, DVec3, SpaceCurve, SpaceMarchProblem, SpaceProblem};
 use crate::{Error, PlaneCurve, N_DERIV};
@@ -233,7 +232,7 @@ pub(super) fn continuation(
     make: &dyn Fn(f64) -> System,
     z0: Vec<f64>,
     max_it: usize,
-    count: &mut Counter,
+    solves: &mut Solves<'_>,
 ) -> Option<(Vec<f64>, usize)> {
     let mut z = z0;
     let mut prev: Option<(f64, Vec<f64>)> = None;
@@ -241,7 +240,7 @@ pub(super) fn continuation(
     let run = continuation::run(&PATH_STEPS, 0.0, |t, next| {
         let last = prev.as_ref().map(|(tp, zp)| (&zp[..], t - tp));
         let guess = continuation::secant(&z, last, next - t);
-        match count.take(newton(&make(next), guess, max_it)) {
+        match solves.newton(&make(next), guess, max_it) {
             Some(zn) => {
                 history.push(z.clone());
                 prev = Some((t, std::mem::replace(&mut z, zn)));
@@ -255,7 +254,7 @@ pub(super) fn continuation(
         Err(stalled) if stalled.steps <= PATH_STEPS.max_steps => {
             history.push(z);
             history.iter().rev().find_map(|z| {
-                let z = count.take(newton(&make(1.0), z.clone(), max_it))?;
+                let z = solves.newton(&make(1.0), z.clone(), max_it)?;
                 Some((z, stalled.steps + 1))
             })
         }
@@ -270,7 +269,7 @@ pub(super) fn search(
     base: &System,
     tolerance: f64,
     max_it: usize,
-    count: &mut Counter,
+    solves: &mut Solves<'_>,
 ) -> Option<(Vec<f64>, DVec3, Vec<String>)> {
     let mu = base.mu;
     let target = resolved.conds.clone();
@@ -286,7 +285,7 @@ pub(super) fn search(
             gauge: g0,
             ..base.clone()
         };
-        if let Some(z) = count.take(newton(&make(0.0), z0, max_it)) {
+        if let Some(z) = solves.newton(&make(0.0), z0, max_it) {
             let mut notes = vec![format!(
                 "started from the plane solver's curve in the plane through {} with normal {}",
                 emb.origin, emb.n
@@ -294,7 +293,7 @@ pub(super) fn search(
             if mu == 0.0 {
                 return Some((z, g0, notes));
             }
-            if let Some((z, steps)) = continuation(&|t| make(mu * t), z, max_it, count) {
+            if let Some((z, steps)) = continuation(&|t| make(mu * t), z, max_it, solves) {
                 notes.push(format!(
                     "continuation in the torque from 0 in {steps} steps"
                 ));
@@ -303,8 +302,8 @@ pub(super) fn search(
         }
     }
     // 2. the curve marched from the start data, then the end data; 3. the finite elements
-    march_search(problem, &target, base, max_it, count)
-        .or_else(|| fem_search(problem, base, max_it, count))
+    march_search(problem, &target, base, max_it, solves)
+        .or_else(|| fem_search(problem, base, max_it, solves))
 }
 
 /// The curve marched from the start data (no force), continued in the end data.
@@ -313,7 +312,7 @@ fn march_search(
     target: &[super::conditions::Cond],
     base: &System,
     max_it: usize,
-    count: &mut Counter,
+    solves: &mut Solves<'_>,
 ) -> Option<(Vec<f64>, DVec3, Vec<String>)> {
     let z0 = march_start(problem, base).ok()?;
     let q0: Quat = std::array::from_fn(|c| z0[base.q0() + c]);
@@ -330,8 +329,8 @@ fn march_search(
         axis: if t >= 1.0 { base.axis } else { None },
         ..base.clone()
     };
-    let z = count.take(newton(&make(0.0), z0, max_it))?;
-    let (z, steps) = continuation(&make, z, max_it, count)?;
+    let z = solves.newton(&make(0.0), z0, max_it)?;
+    let (z, steps) = continuation(&make, z, max_it, solves)?;
     Some((
         z,
         g0,
@@ -350,7 +349,7 @@ fn fem_search(
     problem: &SpaceProblem,
     base: &System,
     max_it: usize,
-    count: &mut Counter,
+    solves: &mut Solves<'_>,
 ) -> Option<(Vec<f64>, DVec3, Vec<String>)> {
     let params = crate::space::fem::Params {
         degree: 5,
@@ -386,7 +385,7 @@ fn fem_search(
         gauge: g0,
         ..base.clone()
     };
-    let z = count.take(newton(&sys, state_from(base, &samples, f), max_it))?;
+    let z = solves.newton(&sys, state_from(base, &samples, f), max_it)?;
     Some((
         z,
         g0,
