@@ -162,8 +162,8 @@ fn sign_changes(values: &[f64]) -> Vec<(usize, f64)> {
     out
 }
 
-fn lerp2(a: [f64; 2], b: [f64; 2], t: f64) -> [f64; 2] {
-    [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+fn lerp<const D: usize>(a: [f64; D], b: [f64; D], t: f64) -> [f64; D] {
+    std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
 }
 
 /// A profile panel: `values` against `s`, with the zero line.
@@ -287,7 +287,7 @@ pub fn curve_figure(out: &PlaneOutput, options: PlotOptions) -> Result<Figure, P
         let at = |i: usize, t: f64| {
             let j = (i + 1).min(n - 1);
             (
-                lerp2(out.point[i], out.point[j], t),
+                lerp(out.point[i], out.point[j], t),
                 out.s[i] + t * (out.s[j] - out.s[i]),
             )
         };
@@ -311,7 +311,10 @@ pub fn curve_figure(out: &PlaneOutput, options: PlotOptions) -> Result<Figure, P
     let mut moment = profile("moment M", "M", &out.s, &out.moment, Color::RED);
     let pins = out.pin_s.as_deref().unwrap_or(&[]);
     if !pins.is_empty() {
-        let points = pins.iter().map(|&s| point_at(out, s)).collect();
+        let points = pins
+            .iter()
+            .map(|&s| point_at(&out.s, &out.point, s))
+            .collect();
         let mut markers = Markers::new(points, Color::PURPLE).with_label("pin");
         markers.size = 4.0;
         curve.markers.push(markers);
@@ -341,10 +344,7 @@ pub fn curve_figure(out: &PlaneOutput, options: PlotOptions) -> Result<Figure, P
         ),
     ];
     if !pins.is_empty() {
-        caption.push(format!(
-            "{} pins (purple): on the curve, and vertical lines at their arc lengths s",
-            pins.len()
-        ));
+        caption.push(pins_caption(pins.len()));
     }
     caption.extend(out.notes.iter().take(4).map(|n| format!("note: {n}")));
     Ok(Figure {
@@ -363,23 +363,28 @@ pub fn curve_figure(out: &PlaneOutput, options: PlotOptions) -> Result<Figure, P
     })
 }
 
-/// The point of a plane result at arc length `s`: the sample's where one is at `s`, else
-/// interpolated linearly between the neighbouring samples (clamped to the ends).
-fn point_at(out: &PlaneOutput, s: f64) -> [f64; 2] {
-    let n = out.s.len();
-    let j = out.s.partition_point(|&v| v < s);
+/// The point at arc length `s` of samples `points` at `at`: the sample's where one is at `s`,
+/// else interpolated linearly between the neighbouring samples (clamped to the ends).
+pub(super) fn point_at<const D: usize>(at: &[f64], points: &[[f64; D]], s: f64) -> [f64; D] {
+    let n = at.len();
+    let j = at.partition_point(|&v| v < s);
     if j >= n {
-        return out.point[n - 1];
+        return points[n - 1];
     }
-    if j == 0 || out.s[j] == s {
-        return out.point[j];
+    if j == 0 || at[j] == s {
+        return points[j];
     }
-    let (a, b) = (out.s[j - 1], out.s[j]);
-    lerp2(out.point[j - 1], out.point[j], (s - a) / (b - a))
+    let (a, b) = (at[j - 1], at[j]);
+    lerp(points[j - 1], points[j], (s - a) / (b - a))
+}
+
+/// The caption line of a spline's pins.
+pub(super) fn pins_caption(pins: usize) -> String {
+    format!("{pins} pins (purple): on the curve, and vertical lines at their arc lengths s")
 }
 
 /// Vertical lines at the arc lengths `pins` over the range of `values` (and zero).
-fn pin_lines(pins: &[f64], values: &[f64]) -> Segments {
+pub(super) fn pin_lines(pins: &[f64], values: &[f64]) -> Segments {
     let (lo, hi) = values
         .iter()
         .fold((0.0f64, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));

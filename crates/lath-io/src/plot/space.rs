@@ -2,8 +2,8 @@
 //! the profiles against arc length.
 
 use super::curve::{
-    check_lengths, comb_indices, first_non_finite, not_converged, num, profile, report_line,
-    vector, zero_line, PlotOptions, COMB_FRACTION,
+    check_lengths, comb_indices, first_non_finite, not_converged, num, pin_lines, pins_caption,
+    point_at, profile, report_line, vector, zero_line, PlotOptions, COMB_FRACTION,
 };
 use super::figure::{Color, Figure, Line, Markers, Panel, Segments};
 use super::PlotError;
@@ -106,6 +106,7 @@ pub fn space_figure(out: &SpaceOutput, options: PlotOptions) -> Result<Figure, P
         Vec::new()
     };
 
+    let pins = out.pin_s.as_deref().unwrap_or(&[]);
     let view = |title: &str, x: &str, y: &str, project: Projection| {
         let mut panel = Panel::new(title, x, y);
         panel.equal_aspect = true;
@@ -131,6 +132,15 @@ pub fn space_figure(out: &SpaceOutput, options: PlotOptions) -> Result<Figure, P
         panel
             .markers
             .push(Markers::new(vec![project(out.point[0])], Color::GREEN));
+        if !pins.is_empty() {
+            let points = pins
+                .iter()
+                .map(|&s| project(point_at(&out.s, &out.point, s)))
+                .collect();
+            let mut markers = Markers::new(points, Color::PURPLE).with_label("pin");
+            markers.size = 4.0;
+            panel.markers.push(markers);
+        }
         panel
     };
     let plan = view("plan (from +z)", "x", "y", |p| [p[0], p[1]]);
@@ -168,8 +178,8 @@ pub fn space_figure(out: &SpaceOutput, options: PlotOptions) -> Result<Figure, P
         iso.legend = true;
     }
 
-    let kappa = profile("curvature κ", "κ", &out.s, &out.curvature, Color::BLUE);
-    let rate = profile(
+    let mut kappa = profile("curvature κ", "κ", &out.s, &out.curvature, Color::BLUE);
+    let mut rate = profile(
         "curvature rate κ′",
         "κ′ = dκ/ds",
         &out.s,
@@ -192,7 +202,7 @@ pub fn space_figure(out: &SpaceOutput, options: PlotOptions) -> Result<Figure, P
     if !run.is_empty() {
         torsion.lines.push(torsion_line(run));
     }
-    let kt = profile("κτ", "κτ", &out.s, &out.curvature_torsion, Color::BLUE);
+    let mut kt = profile("κτ", "κτ", &out.s, &out.curvature_torsion, Color::BLUE);
     let mut moment = Panel::new("moment M", "arc length s", "M");
     moment.legend = true;
     moment.lines.push(zero_line(&out.s));
@@ -224,6 +234,19 @@ pub fn space_figure(out: &SpaceOutput, options: PlotOptions) -> Result<Figure, P
     line.dashed = true;
     moment.lines.push(line);
 
+    if !pins.is_empty() {
+        let taus: Vec<f64> = out.torsion.iter().flatten().copied().collect();
+        let moments: Vec<f64> = out.moment.iter().flatten().copied().collect();
+        for (panel, values) in [
+            (&mut kappa, &out.curvature),
+            (&mut rate, &out.curvature_rate),
+            (&mut torsion, &taus),
+            (&mut kt, &out.curvature_torsion),
+            (&mut moment, &moments),
+        ] {
+            panel.segments.push(pin_lines(pins, values));
+        }
+    }
     let mut caption = vec![
         report_line(
             out.converged,
@@ -243,6 +266,9 @@ pub fn space_figure(out: &SpaceOutput, options: PlotOptions) -> Result<Figure, P
     ];
     if let Some(e) = out.max_stretch_error {
         caption.push(format!("largest stretch error {}", num(e)));
+    }
+    if !pins.is_empty() {
+        caption.push(pins_caption(pins.len()));
     }
     caption.extend(out.notes.iter().take(4).map(|n| format!("note: {n}")));
     Ok(Figure {

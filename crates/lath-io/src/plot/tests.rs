@@ -407,3 +407,51 @@ fn text_is_escaped_and_a_failed_result_says_so() {
     assert!(texts.iter().any(|t| t == "note: a <note> & more"));
     assert!(texts.iter().any(|t| t.starts_with("converged: NO")));
 }
+
+#[test]
+fn space_figure_marks_a_splines_pins() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/space-pins.toml");
+    let input = crate::read(&path).unwrap();
+    let lath::Problem::SpaceSpline(problem) = &input.problem else {
+        panic!("space-pins.toml is a spatial spline")
+    };
+    let solution = input.solve().unwrap();
+    let Output::Space(out) = Output::new(&solution, input.samples) else {
+        panic!("a spatial output")
+    };
+    let pin_s = out.pin_s.clone().unwrap();
+    let figure = space_figure(&out, PlotOptions::default()).unwrap();
+    // the three views mark every pin at its projection (the plan: x and y)
+    for panel in &figure.panels[..3] {
+        let pins = panel
+            .markers
+            .iter()
+            .find(|m| m.label.as_deref() == Some("pin"))
+            .expect("pin markers on each view");
+        assert_eq!(pins.points.len(), problem.pins.len());
+    }
+    let plan = figure.panels[0]
+        .markers
+        .iter()
+        .find(|m| m.label.as_deref() == Some("pin"))
+        .unwrap();
+    for (p, q) in plan.points.iter().zip(&problem.pins) {
+        // (linear between samples: within the chord's sag of the pin)
+        assert!((p[0] - q.x).hypot(p[1] - q.y) < 1e-2, "{p:?} vs {q}");
+    }
+    // the profiles draw a line at each pin's arc length
+    for panel in &figure.panels[3..] {
+        let lines = panel
+            .segments
+            .iter()
+            .find(|s| s.color == Color::PURPLE)
+            .expect("pin lines in the profile");
+        let s: Vec<f64> = lines.segments.iter().map(|l| l[0][0]).collect();
+        assert_eq!(s, pin_s);
+    }
+    assert!(figure
+        .caption
+        .iter()
+        .any(|c| c.starts_with("8 pins (purple)")));
+}
