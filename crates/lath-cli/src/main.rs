@@ -313,9 +313,17 @@ fn failure(e: lath::Error, method: Option<lath::Method>) -> Failure {
 }
 
 /// Reads the problem in `file` (of kind `kind`) and solves it: the one way from a file to a
-/// solution of `lath solve`, `lath march` and `lath plot`.
+/// solution of `lath solve` and `lath march`.
 fn solve_file(file: &Path, kind: Kind) -> anyhow::Result<(lath_io::Input, lath::Solution)> {
     let input = lath_io::read_as(file, kind).map_err(|e| read_error(file, e))?;
+    solve_input(file, input)
+}
+
+/// Solves a problem read from `file`: its failures named as [`core_error`] says.
+fn solve_input(
+    file: &Path,
+    input: lath_io::Input,
+) -> anyhow::Result<(lath_io::Input, lath::Solution)> {
     let method = input.method().ok();
     let solution = input.solve().map_err(|e| core_error(file, e, method))?;
     Ok((input, solution))

@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use lath_io::plot::PlotOptions;
 use lath_io::{InputFormat, Kind, Output};
 
-use crate::{bad, emit, read_error, solve_file, PlotArgs};
+use crate::{bad, emit, read_error, solve_input, PlotArgs};
 
 /// An image format of `lath plot`.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -48,7 +48,10 @@ pub(crate) fn plot(args: &PlotArgs) -> anyhow::Result<ExitCode> {
         }
         output
     } else {
-        let (input, solution) = solve_file(file, Kind::Any)?;
+        // from the text already read (standard input cannot be read twice)
+        let input =
+            lath_io::parse_as(&text, input_format, Kind::Any).map_err(|e| read_error(file, e))?;
+        let (input, solution) = solve_input(file, input)?;
         let output = Output::new(&solution, input.samples);
         if !output.is_finite() {
             anyhow::bail!(

@@ -1973,6 +1973,19 @@ fn plot_of_a_problem_file_is_svg_on_stdout() {
 }
 
 #[test]
+fn plot_of_a_problem_on_standard_input_is_that_of_its_file() {
+    // needs lath::plane::bvp (a problem read once from standard input, then solved)
+    let file = example("euler-spiral.toml");
+    let from_file = run([OsStr::new("plot"), file.as_os_str()]);
+    assert_eq!(from_file.code, 0, "stderr: {}", from_file.stderr);
+    let json = r#"{"length": 1.0, "energy": "des", "start": {"point": [0.0, 0.0], "angle": 0.1, "curvature": 0.5}, "end": {"point": [0.5639404407930605, 0.6183675279793057], "angle": 2.1, "curvature": 3.5}}"#;
+    let r = run_with(["plot", "-"], Some(json));
+    assert_eq!(r.code, 0, "stderr: {}", r.stderr);
+    assert_eq!(r.stderr, "");
+    assert_eq!(r.stdout, from_file.stdout);
+}
+
+#[test]
 fn plot_of_json_outputs_plane_and_3d_writes_png_and_svg_files() {
     // needs lath::plane::bvp and lath::plane::march
     let dir = tempfile::tempdir().unwrap();
