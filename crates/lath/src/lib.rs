@@ -82,6 +82,7 @@ pub mod plane;
 mod problem;
 mod solution;
 pub mod space;
+mod verify;
 
 pub use curve::{PlaneCurve, PlaneState};
 pub use door::{
@@ -90,5 +91,5 @@ pub use door::{
 };
 pub use energy::Energy;
 pub use error::Error;
-pub use problem::{End, MarchProblem, PlaneProblem, MAX_ORDER, N_DERIV};
+pub use problem::{End, MarchProblem, PlaneProblem, MAX_ORDER, MIN_TOLERANCE, N_DERIV};
 pub use solution::Report;

@@ -133,14 +133,21 @@ pub(crate) fn check_positive(key: &str, v: f64) -> Result<(), Error> {
     }
 }
 
-/// A solver's `tolerance` lies in `(0, 1)`, else an input error for `tolerance`.
+/// The smallest `tolerance` any solver takes: relative accuracy below it is out of reach of
+/// double precision (`2.2e-16`) once a curve's rounding has been summed along it.
+pub const MIN_TOLERANCE: f64 = 1e-14;
+
+/// A solver's `tolerance` lies in `[MIN_TOLERANCE, 1)`, else an input error for `tolerance`.
 pub(crate) fn check_tolerance(v: f64) -> Result<(), Error> {
-    if v > 0.0 && v < 1.0 {
+    if (MIN_TOLERANCE..1.0).contains(&v) {
         Ok(())
     } else {
         Err(Error::input(
             "tolerance",
-            format!("must lie in (0, 1), got {v}"),
+            format!(
+                "must lie in [{MIN_TOLERANCE:e}, 1) (below, rounding in double precision \
+                 dominates), got {v}"
+            ),
         ))
     }
 }

@@ -1728,15 +1728,22 @@ fn tension_displacement_controlled(a0: f64, a1: f64, gap: f64) -> PlaneProblem {
 }
 
 /// Checks a high-tension solution: converged, meets its conditions, agrees with a solve at
-/// tolerance 1e-12.
+/// tolerance 1e-11. At 1e-12 the rounding in the boundary layers (Taylor constants far above
+/// the angle cancel against the integrals) can keep the end conditions from being met to the
+/// tolerance: that solve is either right or refused for the miss, never returned short of it.
 fn check_tension(p: &PlaneProblem, sol: &Sol) {
     assert!(sol.report.converged);
     check_conditions(p, sol, 1e-9).unwrap_or_else(|e| panic!("{e} on {p:?}"));
-    let tight = run_with(p, &params(1e-12));
+    match bvp::solve(p, &params(1e-12)) {
+        Ok(s) => check_conditions(p, &s, 1e-10).unwrap_or_else(|e| panic!("{e} on {p:?}")),
+        Err(Error::Numerical { reason, .. }) => assert!(reason.contains("misses"), "{reason}"),
+        Err(e) => panic!("{e}"),
+    }
+    let tight = run_with(p, &params(1e-11));
     let d = curve_distance(&sol.curve, &tight.curve, 101, false);
     assert!(
         d < 1e-9,
-        "tolerance 1e-10 and 1e-12 solutions differ by {d:e} on {p:?}"
+        "tolerance 1e-10 and 1e-11 solutions differ by {d:e} on {p:?}"
     );
     assert!(
         dist(sol.force, tight.force) < 1e-7 * sol.force[0].hypot(sol.force[1]),
@@ -2118,8 +2125,8 @@ fn bad_input_names_the_key() {
     let mut p = base;
     p.energy = Energy::Order(lath::MAX_ORDER + 1);
     assert_eq!(input_key(&p), "order");
-    // the tolerance must lie in (0, 1)
-    for tol in [0.0, -1e-8, 1.0, f64::NAN] {
+    // the tolerance must lie in [1e-14, 1): below, double precision cannot reach it
+    for tol in [0.0, -1e-8, 1.0, f64::NAN, 1e-30, 1e-320, 9e-15] {
         match bvp::solve(&base, &params(tol)) {
             Err(Error::Input { key, .. }) => assert_eq!(key, "tolerance"),
             other => panic!("tolerance {tol}: {:?}", other.map(|s| s.force)),

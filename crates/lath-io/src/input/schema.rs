@@ -297,10 +297,14 @@ pub(super) fn common(raw: &RawProblem) -> Result<Common, Error> {
         }
     };
     let tolerance = finite("tolerance", raw.tolerance.unwrap_or(DEFAULT_TOLERANCE))?;
-    if !(tolerance > 0.0 && tolerance < 1.0) {
+    if !(lath::MIN_TOLERANCE..1.0).contains(&tolerance) {
         return Err(Error::input(
             "tolerance",
-            format!("must lie in (0, 1), got {tolerance}"),
+            format!(
+                "must lie in [{:e}, 1) (below, rounding in double precision dominates), got \
+                 {tolerance}",
+                lath::MIN_TOLERANCE
+            ),
         ));
     }
     Ok(Common {

@@ -57,6 +57,16 @@ impl<const G: usize> Dual<G> {
         }
         d
     }
+
+    /// Reciprocal: `(1 / a)' = -a' / a^2`.
+    #[inline]
+    pub fn recip(self) -> Self {
+        let r = 1.0 / self.v;
+        Dual {
+            v: r,
+            g: self.g.map(|gi| -gi * r * r),
+        }
+    }
 }
 
 impl<const G: usize> Scalar for Dual<G> {

@@ -27,8 +27,6 @@ pub(crate) trait System<const D: usize> {
 
 /// Runge-Kutta stages of a step.
 pub(crate) const STAGES: usize = 12;
-/// Smallest tolerance honoured: rounding dominates below it.
-pub(crate) const MIN_TOLERANCE: f64 = 1e-14;
 /// Smallest step size relative to the length.
 pub(crate) const MIN_STEP: f64 = 1e-14;
 /// Largest number of step attempts (accepted plus rejected).
@@ -412,17 +410,10 @@ impl Failure {
     }
 }
 
-/// A march tolerance checked (a positive number, else an input error for `tolerance`) and
-/// raised to [`MIN_TOLERANCE`].
+/// A march tolerance checked as every solver's is (`crate::problem::check_tolerance`).
 pub(crate) fn tolerance(tol: f64) -> Result<f64, crate::Error> {
-    if tol.is_finite() && tol > 0.0 {
-        Ok(tol.max(MIN_TOLERANCE))
-    } else {
-        Err(crate::Error::input(
-            "tolerance",
-            format!("must be a positive number, got {tol}"),
-        ))
-    }
+    crate::problem::check_tolerance(tol)?;
+    Ok(tol)
 }
 
 /// The nondimensional scaling of a march of order `n` over length `l` with stiffness `beta`:
@@ -464,7 +455,7 @@ pub(crate) struct Stopped {
 }
 
 /// Integrates `sys` from `y0` at `sigma = 0` to `sigma = 1` with the adaptive step size control
-/// (module documentation) at tolerance `tol` (already limited to at least [`MIN_TOLERANCE`]),
+/// (module documentation) at tolerance `tol` (at least [`crate::MIN_TOLERANCE`]),
 /// summing the local error estimates of the components `watched` into [`Path::error_sum`].
 pub(crate) fn integrate<const D: usize, S: System<D>>(
     sys: &S,

@@ -209,19 +209,29 @@ pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<PlaneSolution<Ch
     let beta = problem.stiffness;
     let fscale = beta / l.powi(m as i32);
     let lay = sys.layout();
+    let force = [z[lay.fx()] * fscale, z[lay.fy()] * fscale];
+    let mut report = Report {
+        converged: true,
+        iterations: count.iterations,
+        residual,
+        error_estimate: est,
+        nodes: g.n,
+        notes,
+    };
+    let miss = crate::verify::plane(
+        problem,
+        &curve,
+        force,
+        crate::verify::limit(params.tolerance),
+        &report,
+    )?;
+    report.error_estimate = report.error_estimate.max(miss);
     Ok(PlaneSolution {
         energy_kind: energy,
         stiffness: beta,
-        force: [z[lay.fx()] * fscale, z[lay.fy()] * fscale],
+        force,
         energy: strain_energy(&g, energy, &z) * beta / l.powi(2 * order as i32 + 1),
-        report: Report {
-            converged: true,
-            iterations: count.iterations,
-            residual,
-            error_estimate: est,
-            nodes: g.n,
-            notes,
-        },
+        report,
         curve,
     })
 }

@@ -988,6 +988,22 @@ pub fn solve_with(
             winding
         ));
     }
+    let mut report = Report {
+        converged: true,
+        iterations: driver.iterations,
+        residual,
+        error_estimate: est,
+        nodes: grid.n,
+        notes,
+    };
+    let miss = crate::verify::plane_pins(
+        &problem.pins,
+        &pin_s,
+        &curve,
+        crate::verify::limit(params.tolerance),
+        &report,
+    )?;
+    report.error_estimate = report.error_estimate.max(miss);
     Ok(SplineSolution {
         curve,
         pin_s,
@@ -997,14 +1013,7 @@ pub fn solve_with(
         stiffness: beta,
         energy,
         length: total,
-        report: Report {
-            converged: true,
-            iterations: driver.iterations,
-            residual,
-            error_estimate: est,
-            nodes: grid.n,
-            notes,
-        },
+        report,
     })
 }
 

@@ -27,7 +27,8 @@ pub(super) enum Kind {
     Point(DVec3),
     /// The internal force `F = f` (3 rows).
     Force(DVec3),
-    /// `e_j . T = 0` for the two `e_j` perpendicular to `t` (2 rows).
+    /// `2 e_j . T / (1 + t . T) = 0` for the two `e_j` perpendicular to `t` (2 rows): the
+    /// stereographic coordinates of `T` seen from `-t`, which vanish at `T = t` alone.
     Tangent(DVec3),
     /// The internal moment's part perpendicular to `T` equals that of `A` (2 rows).
     Moment(DVec3),

@@ -350,20 +350,25 @@ pub fn solve_with(
     }
     let curve = SpaceChebCurve::new(&sys, &z, l, beta);
     let fscale = beta / l.powi(2 * order as i32 + 2);
+    let force = sys.force(&z) * fscale;
+    let mut report = Report {
+        converged: true,
+        iterations: solves.count.iterations,
+        residual,
+        error_estimate: est,
+        nodes: sys.nodes(),
+        notes,
+    };
+    let limit = crate::verify::limit(params.tolerance);
+    let miss = crate::verify::space(problem, &curve, force, [limit; 2], &report)?;
+    report.error_estimate = report.error_estimate.max(miss);
     Ok(SpaceSolution {
         energy_kind: energy,
         stiffness: beta,
-        force: sys.force(&z) * fscale,
+        force,
         torque: problem.torque,
         energy: 0.5 * strain_integral(&sys, &z) * beta / l.powi(2 * order as i32 + 1),
-        report: Report {
-            converged: true,
-            iterations: solves.count.iterations,
-            residual,
-            error_estimate: est,
-            nodes: sys.nodes(),
-            notes,
-        },
+        report,
         curve,
     })
 }

@@ -519,7 +519,12 @@ impl System {
         match kind {
             Kind::Point(_) => unreachable!("point conditions are not local"),
             Kind::Force(f) => (0..3).map(|i| ld.f[i] - Dual::<G>::c(f[i])).collect(),
-            Kind::Tangent(tt) => perpendiculars(tt).iter().map(|e| dotc(t, *e)).collect(),
+            Kind::Tangent(tt) => {
+                // the stereographic coordinates of T from -t: zero at T = t only (the two
+                // rows e_j . T alone also vanish at T = -t, a reversed end)
+                let w = (dotc(t, tt) + Dual::c(1.0)).recip() * 2.0;
+                perpendiculars(tt).iter().map(|e| dotc(t, *e) * w).collect()
+            }
             Kind::Moment(a) => {
                 let (e, _, _) = moment_law(self.energy, self.mu, &ld.k);
                 vec![e[0] - dotc(m2, a), e[1] + dotc(m1, a)]

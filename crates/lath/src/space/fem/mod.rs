@@ -363,6 +363,10 @@ fn fit(basis: &Basis, guess: &dyn Fn(f64) -> DVec3, l: f64) -> Vec<f64> {
     (0..3 * n).map(|k| x[(k / 3, k % 3)]).collect()
 }
 
+/// The largest relative miss of a stated condition (`crate::verify`) the finite element curve
+/// may show.
+const FEM_CHECK_LIMIT: f64 = 1e-8;
+
 /// Solves `problem` from the initial guess `guess(u)`, a curve (positions in the problem's
 /// units) parametrised by `u in [0, 1]`, ideally with `|dr/du|` near `L`; it is fitted to the
 /// spline space by least squares. Useful for continuation: pass the previous solution's
@@ -450,6 +454,18 @@ fn solve_raw(
             params.degree + 3
         )],
     };
+    // The geometric conditions hold to Newton's tolerance on the scaled rows, but the
+    // curvature rate of the paper's Fig. 7 mix is imposed across the control polygon's end
+    // direction and derivatives carry the conditioning of the B-spline's: a looser limit than
+    // the spectral solvers', far below any wrong curve's miss. Applied loads are natural
+    // conditions, met weakly, to the discretisation error that the error estimate measures.
+    crate::verify::space(
+        problem,
+        &curve,
+        force,
+        [FEM_CHECK_LIMIT, f64::INFINITY],
+        &report,
+    )?;
     Ok(FemSolution {
         curve,
         energy: out.energy * beta / l.powi(2 * order + 1),

@@ -659,6 +659,22 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
                 .to_string(),
         );
     }
+    let mut report = Report {
+        converged: true,
+        iterations,
+        residual,
+        error_estimate: est,
+        nodes: sys.steps,
+        notes,
+    };
+    let miss = crate::verify::space_pins(
+        &problem.pins,
+        &pin_s,
+        &curve,
+        crate::verify::limit(params.tolerance),
+        &report,
+    )?;
+    report.error_estimate = report.error_estimate.max(miss);
     Ok(SpaceSplineSolution {
         curve,
         pin_s,
@@ -669,14 +685,7 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
         stiffness: beta,
         energy,
         length: total,
-        report: Report {
-            converged: true,
-            iterations,
-            residual,
-            error_estimate: est,
-            nodes: sys.steps,
-            notes,
-        },
+        report,
     })
 }
 
