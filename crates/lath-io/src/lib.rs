@@ -16,7 +16,9 @@
 //! - [`figures`] (feature `plot`): the paper's Figs. 1 and 3-8 recomputed with the library's solvers, each a
 //!   data struct with its caption and a [`plot::Figure`] (`lath figures`; [`figures::build`],
 //!   [`figures::all`]).
-//! - [`mod@write`]: atomic file writes ([`write_atomic`], in parts: [`AtomicFile`]).
+//! - [`mod@write`]: atomic file writes ([`write_atomic`], in parts: [`AtomicFile`]) through
+//!   symbolic links, keeping the file's permissions; devices and FIFOs written in place;
+//!   [`remove_temporary_files`] for a signal handler.
 //!
 //! ```
 //! let input = lath_io::parse(
@@ -70,7 +72,7 @@ pub use input::{
 };
 pub use model::{Method, Output, PlaneOutput, SpaceOutput};
 pub use sampling::{check_chord_tolerance, Sampling, MAX_ADAPTIVE_VERTICES};
-pub use write::{write_atomic, write_stdout, AtomicFile};
+pub use write::{remove_temporary_files, write_atomic, write_stdout, AtomicFile};
 
 #[cfg(test)]
 mod tests;

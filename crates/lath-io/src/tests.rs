@@ -988,6 +988,140 @@ fn atomic_writes_leave_nothing_behind() {
     assert!(entries(&dir.path().join("sub")).is_empty());
 }
 
+#[cfg(unix)]
+#[test]
+fn atomic_writes_go_through_symbolic_links() {
+    let dir = tempfile::tempdir().unwrap();
+    let real = dir.path().join("real");
+    std::fs::create_dir(&real).unwrap();
+    let file = real.join("out.json");
+    std::fs::write(&file, "old").unwrap();
+    // A relative link in another directory, and a link to that link.
+    let link = dir.path().join("link.json");
+    std::os::unix::fs::symlink("real/out.json", &link).unwrap();
+    let link2 = dir.path().join("link2.json");
+    std::os::unix::fs::symlink(&link, &link2).unwrap();
+    write_atomic(&link, b"new").unwrap();
+    write_atomic(&link2, b"newer").unwrap();
+    for l in [&link, &link2] {
+        assert!(std::fs::symlink_metadata(l)
+            .unwrap()
+            .file_type()
+            .is_symlink());
+    }
+    assert_eq!(
+        std::fs::read_link(&link).unwrap(),
+        Path::new("real/out.json")
+    );
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "newer");
+    // The temporary files were in the file's directory, and are gone.
+    assert_eq!(entries(dir.path()), ["link.json", "link2.json", "real"]);
+    assert_eq!(entries(&real), ["out.json"]);
+
+    // A dangling link creates the file it points to.
+    let dangling = dir.path().join("dangling.json");
+    std::os::unix::fs::symlink("real/new.json", &dangling).unwrap();
+    write_atomic(&dangling, b"created").unwrap();
+    assert!(std::fs::symlink_metadata(&dangling)
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(
+        std::fs::read_to_string(real.join("new.json")).unwrap(),
+        "created"
+    );
+
+    // A loop of links is an error naming the path, and nothing is written.
+    let a = dir.path().join("a");
+    std::os::unix::fs::symlink("b", &a).unwrap();
+    std::os::unix::fs::symlink("a", dir.path().join("b")).unwrap();
+    let e = write_atomic(&a, b"x").unwrap_err();
+    assert!(e.to_string().starts_with(&a.display().to_string()), "{e}");
+    assert_eq!(
+        entries(dir.path()),
+        ["a", "b", "dangling.json", "link.json", "link2.json", "real"]
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn atomic_writes_keep_the_permissions() {
+    use std::os::unix::fs::PermissionsExt;
+    let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o7777;
+    let dir = tempfile::tempdir().unwrap();
+    for m in [0o600, 0o640, 0o755, 0o444] {
+        let path = dir.path().join(format!("out-{m:o}.json"));
+        std::fs::write(&path, "old").unwrap();
+        std::fs::set_permissions(&path, std::fs::Permissions::from_mode(m)).unwrap();
+        write_atomic(&path, b"new").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new");
+        assert_eq!(mode(&path), m, "{}", path.display());
+        // And in parts, through a link.
+        let link = dir.path().join(format!("link-{m:o}"));
+        std::os::unix::fs::symlink(&path, &link).unwrap();
+        let mut file = AtomicFile::create(&link).unwrap();
+        file.write_all(b"newer").unwrap();
+        file.commit().unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "newer");
+        assert_eq!(mode(&path), m, "{}", path.display());
+    }
+    // Set-id bits are not carried over to the replacement.
+    let path = dir.path().join("setuid");
+    std::fs::write(&path, "old").unwrap();
+    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o4750)).unwrap();
+    write_atomic(&path, b"new").unwrap();
+    assert_eq!(mode(&path), 0o750);
+}
+
+#[cfg(unix)]
+#[test]
+fn atomic_writes_go_into_a_fifo() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("fifo");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("skipped: mkfifo failed");
+        return;
+    }
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read(&fifo).unwrap())
+    };
+    let contents: Vec<u8> = (0..200_000u32).flat_map(|i| i.to_le_bytes()).collect();
+    write_atomic(&fifo, &contents).unwrap();
+    // (checked before waiting for the reader, which a replaced FIFO would leave waiting)
+    assert!(std::fs::symlink_metadata(&fifo)
+        .unwrap()
+        .file_type()
+        .is_fifo());
+    assert_eq!(reader.join().unwrap(), contents);
+    assert_eq!(entries(dir.path()), ["fifo"]);
+}
+
+#[cfg(unix)]
+#[test]
+fn atomic_writes_to_dev_null_leave_the_device() {
+    use std::os::unix::fs::FileTypeExt;
+    let null = Path::new("/dev/null");
+    let is_device =
+        || std::fs::symlink_metadata(null).is_ok_and(|m| m.file_type().is_char_device());
+    if !is_device() || std::fs::OpenOptions::new().write(true).open(null).is_err() {
+        eprintln!("skipped: /dev/null is not a writable character device here");
+        return;
+    }
+    // (checked first: a write that replaced the device would break the machine's /dev/null)
+    assert!(matches!(
+        crate::write::resolve(null),
+        Ok(crate::write::Target::InPlace)
+    ));
+    write_atomic(null, b"nothing").unwrap();
+    let mut file = AtomicFile::create(null).unwrap();
+    file.write_all(b"nothing").unwrap();
+    file.commit().unwrap();
+    assert!(is_device(), "/dev/null was replaced");
+}
+
 // ---------------------------------------------------------------------------------------------
 // 3D problems and output.
 
