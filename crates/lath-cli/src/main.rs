@@ -255,6 +255,7 @@ fn main() -> ExitCode {
             one_line(&msg)
         );
     }));
+    remove_temporary_files_on_signals();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Solve(args) => run(&args, Kind::Solve),
@@ -409,6 +410,29 @@ fn emit(out: Option<&Path>, bytes: &[u8]) -> anyhow::Result<()> {
             lath_io::write_atomic(path, bytes).map_err(|e| anyhow::anyhow!("cannot write: {e}"))
         }
         None => lath_io::write_stdout(bytes).map_err(|e| anyhow::anyhow!("cannot write: {e}")),
+    }
+}
+
+/// On SIGINT or SIGTERM: the temporary files of the writes under way removed (their targets
+/// left as they were; a rename under way is finished first), then the exit status of a process
+/// ended by the signal, 128 + its number (130, 143). Without the handler (it could not be set
+/// up) a signal ends the process as before.
+fn remove_temporary_files_on_signals() {
+    #[cfg(unix)]
+    {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) else {
+            return;
+        };
+        // (if the thread cannot start, `signals` is dropped and the defaults are back)
+        let _ = std::thread::Builder::new()
+            .name("signals".into())
+            .spawn(move || {
+                if let Some(signal) = signals.forever().next() {
+                    lath_io::remove_temporary_files();
+                    std::process::exit(128 + signal);
+                }
+            });
     }
 }
 

@@ -820,6 +820,124 @@ fn unwritable_output_exits_1_and_leaves_nothing() {
     assert!(entries(dir.path()).is_empty());
 }
 
+/// Needs lath::plane::bvp.
+#[cfg(unix)]
+#[test]
+fn output_through_a_symbolic_link_keeps_the_link_and_the_mode() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let real = dir.path().join("real.json");
+    std::fs::write(&real, "old").unwrap();
+    std::fs::set_permissions(&real, std::fs::Permissions::from_mode(0o600)).unwrap();
+    let link = dir.path().join("link.json");
+    std::os::unix::fs::symlink("real.json", &link).unwrap();
+    let r = run([
+        OsStr::new("solve"),
+        example("buckled.toml").as_os_str(),
+        "-o".as_ref(),
+        link.as_os_str(),
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert_clean_stderr(&r);
+    let meta = std::fs::symlink_metadata(&link).unwrap();
+    assert!(meta.file_type().is_symlink(), "the link was replaced");
+    assert_eq!(std::fs::read_link(&link).unwrap(), Path::new("real.json"));
+    let out = json(&std::fs::read_to_string(&real).unwrap());
+    assert_eq!(out["method"], "solve");
+    let mode = std::fs::metadata(&real).unwrap().permissions().mode() & 0o7777;
+    assert_eq!(mode, 0o600, "{mode:o}");
+    assert_eq!(entries(dir.path()), ["link.json", "real.json"]);
+}
+
+/// A batch big enough to take seconds, in `dir`.
+#[cfg(unix)]
+fn long_batch(dir: &Path) -> PathBuf {
+    let lines = std::fs::read_to_string(example("batch.jsonl")).unwrap();
+    let path = dir.join("batch.jsonl");
+    std::fs::write(&path, lines.repeat(100)).unwrap();
+    path
+}
+
+/// Starts `lath` with `args`, sends it `signal` (by `kill`) after 300 ms, and returns its exit
+/// code, or `None` if it had finished before (then no signal was sent).
+#[cfg(unix)]
+fn interrupted(args: &[&OsStr], signal: &str) -> Option<i32> {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lath"))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the lath binary runs");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    if let Some(status) = child.try_wait().unwrap() {
+        eprintln!("lath had finished before the signal ({status}): only the files are checked");
+        return None;
+    }
+    let killed = Command::new("kill")
+        .args([&format!("-{signal}"), &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    Some(
+        status
+            .code()
+            .unwrap_or_else(|| panic!("lath was killed: {status}")),
+    )
+}
+
+/// A batch interrupted by SIGTERM while writing its -o file exits 143, removes its temporary
+/// file and leaves the old output as it was.
+#[cfg(unix)]
+#[test]
+fn sigterm_leaves_no_temporary_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let batch = long_batch(dir.path());
+    let out = dir.path().join("out.jsonl");
+    std::fs::write(&out, "old\n").unwrap();
+    let args = [
+        OsStr::new("batch"),
+        batch.as_os_str(),
+        "-o".as_ref(),
+        out.as_os_str(),
+    ];
+    match interrupted(&args, "TERM") {
+        Some(code) => {
+            assert_eq!(code, 143);
+            assert_eq!(std::fs::read_to_string(&out).unwrap(), "old\n");
+        }
+        None => assert_ne!(std::fs::read_to_string(&out).unwrap(), "old\n"),
+    }
+    assert_eq!(entries(dir.path()), ["batch.jsonl", "out.jsonl"]);
+}
+
+/// The same with SIGINT (exit 130) and the curve files of --out-dir.
+#[cfg(unix)]
+#[test]
+fn sigint_leaves_no_temporary_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let batch = long_batch(dir.path());
+    let out_dir = dir.path().join("curves");
+    let args = [
+        OsStr::new("batch"),
+        batch.as_os_str(),
+        "--out-dir".as_ref(),
+        out_dir.as_os_str(),
+        "--format".as_ref(),
+        "csv".as_ref(),
+    ];
+    if let Some(code) = interrupted(&args, "INT") {
+        assert_eq!(code, 130);
+    }
+    assert_eq!(entries(dir.path()), ["batch.jsonl", "curves"]);
+    let temporary: Vec<String> = entries(&out_dir)
+        .into_iter()
+        .filter(|name| !name.ends_with(".csv"))
+        .collect();
+    assert!(temporary.is_empty(), "{temporary:?}");
+}
+
 // ---------------------------------------------------------------------------------------------
 // Solve (needs lath::plane::bvp).
 
