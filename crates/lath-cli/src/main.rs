@@ -264,6 +264,13 @@ fn main() -> ExitCode {
         Command::Figures(args) => figures(&args),
         Command::Plot(args) => plot::plot(&args),
     };
+    if INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst) {
+        // The signal's thread is ending the process with the signal's status; a write refused
+        // meanwhile is no error to report.
+        loop {
+            std::thread::park();
+        }
+    }
     match result {
         Ok(code) => code,
         Err(e) => {
@@ -413,6 +420,9 @@ fn emit(out: Option<&Path>, bytes: &[u8]) -> anyhow::Result<()> {
     }
 }
 
+/// A signal came ([`remove_temporary_files_on_signals`]): the process is ending.
+static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 /// On SIGINT or SIGTERM: the temporary files of the writes under way removed (their targets
 /// left as they were; a rename under way is finished first), then the exit status of a process
 /// ended by the signal, 128 + its number (130, 143). Without the handler (it could not be set
@@ -429,6 +439,7 @@ fn remove_temporary_files_on_signals() {
             .name("signals".into())
             .spawn(move || {
                 if let Some(signal) = signals.forever().next() {
+                    INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst);
                     lath_io::remove_temporary_files();
                     std::process::exit(128 + signal);
                 }
