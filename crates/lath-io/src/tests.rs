@@ -1047,7 +1047,13 @@ fn atomic_writes_go_through_symbolic_links() {
 #[test]
 fn atomic_writes_keep_the_permissions() {
     use std::os::unix::fs::PermissionsExt;
-    let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o7777;
+    // (in octal, as the messages show them)
+    let mode = |p: &Path| {
+        format!(
+            "{:o}",
+            std::fs::metadata(p).unwrap().permissions().mode() & 0o7777
+        )
+    };
     let dir = tempfile::tempdir().unwrap();
     for m in [0o600, 0o640, 0o755, 0o444] {
         let path = dir.path().join(format!("out-{m:o}.json"));
@@ -1055,7 +1061,7 @@ fn atomic_writes_keep_the_permissions() {
         std::fs::set_permissions(&path, std::fs::Permissions::from_mode(m)).unwrap();
         write_atomic(&path, b"new").unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "new");
-        assert_eq!(mode(&path), m, "{}", path.display());
+        assert_eq!(mode(&path), format!("{m:o}"), "{}", path.display());
         // And in parts, through a link.
         let link = dir.path().join(format!("link-{m:o}"));
         std::os::unix::fs::symlink(&path, &link).unwrap();
@@ -1063,14 +1069,14 @@ fn atomic_writes_keep_the_permissions() {
         file.write_all(b"newer").unwrap();
         file.commit().unwrap();
         assert_eq!(std::fs::read_to_string(&path).unwrap(), "newer");
-        assert_eq!(mode(&path), m, "{}", path.display());
+        assert_eq!(mode(&path), format!("{m:o}"), "{}", path.display());
     }
     // Set-id bits are not carried over to the replacement.
     let path = dir.path().join("setuid");
     std::fs::write(&path, "old").unwrap();
     std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o4750)).unwrap();
     write_atomic(&path, b"new").unwrap();
-    assert_eq!(mode(&path), 0o750);
+    assert_eq!(mode(&path), "750");
 }
 
 #[cfg(unix)]
