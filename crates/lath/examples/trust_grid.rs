@@ -45,10 +45,10 @@ fn main() {
             t.quantile(1.0),
             total
         );
-        for (i, why) in t.wrong.iter().take(5) {
+        for (i, why) in t.wrong.iter().take(10) {
             println!("    wrong   #{i}: {why}");
         }
-        for (i, why) in t.refused.iter().take(5) {
+        for (i, why) in t.refused.iter().take(10) {
             println!("    refused #{i}: {why}");
         }
     }
