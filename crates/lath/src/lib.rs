@@ -82,6 +82,7 @@ pub mod plane;
 mod problem;
 mod solution;
 pub mod space;
+mod spline_problem;
 
 pub use curve::{PlaneCurve, PlaneState};
 pub use door::{
@@ -92,3 +93,4 @@ pub use energy::Energy;
 pub use error::Error;
 pub use problem::{End, MarchProblem, PlaneProblem, MAX_ORDER, N_DERIV};
 pub use solution::Report;
+pub use spline_problem::SplineProblemOf;
