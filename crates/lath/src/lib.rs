@@ -45,10 +45,24 @@
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
-/// `impl Default for $ty` with the fields' defaults, and the builder setters
-/// `setter(self, field) -> Self` of the fields, each documented with its default.
+/// A solver's parameters: the struct (`Clone, Copy, Debug, PartialEq`, `#[non_exhaustive]`:
+/// built from `Default` and the setters) with its fields and their docs, `impl Default` with
+/// the fields' defaults, and the builder setters `setter(self, field) -> Self`, each
+/// documented with its default.
 macro_rules! params {
-    ($ty:ident { $($field:ident: $t:ty = $default:expr, $setter:ident;)* }) => {
+    (
+        $(#[$attr:meta])*
+        pub struct $ty:ident {
+            $($(#[$field_attr:meta])* $field:ident: $t:ty = $default:expr => $setter:ident;)*
+        }
+    ) => {
+        $(#[$attr])*
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[non_exhaustive]
+        pub struct $ty {
+            $($(#[$field_attr])* pub $field: $t,)*
+        }
+
         impl Default for $ty {
             fn default() -> Self {
                 $ty {
@@ -73,6 +87,11 @@ macro_rules! params {
     };
 }
 
+#[macro_use]
+mod solve_params;
+#[macro_use]
+mod workspace;
+
 mod curve;
 mod door;
 mod energy;
@@ -93,4 +112,5 @@ pub use energy::Energy;
 pub use error::Error;
 pub use problem::{End, MarchProblem, PlaneProblem, MAX_ORDER, N_DERIV};
 pub use solution::Report;
+pub use solve_params::SolveParams;
 pub use spline_problem::SplineProblemOf;

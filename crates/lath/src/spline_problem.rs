@@ -77,6 +77,12 @@ pub(crate) fn span_count(pins: usize, closed: bool) -> usize {
     }
 }
 
+/// Whether pin `i` of `np` leaves its side of a span free: a corner (`corner`), or an end of an
+/// open curve where nothing is prescribed (`held`: a tangent or a curvature).
+pub(crate) fn free_side(corner: bool, held: bool, closed: bool, i: usize, np: usize) -> bool {
+    corner || (!closed && (i == 0 || i + 1 == np) && !held)
+}
+
 /// `i` names a pin (key `key`) of `np`.
 pub(crate) fn check_index(key: &str, i: usize, np: usize) -> Result<(), Error> {
     if i >= np {

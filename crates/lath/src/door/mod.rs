@@ -266,18 +266,12 @@ pub fn solve_with(
     let tolerance = params.tolerance;
     Ok(match (problem, method) {
         (Problem::Plane(p), _) => {
-            let params = plane::bvp::Params {
-                tolerance,
-                ..plane::bvp::Params::default()
-            };
+            let params = plane::bvp::Params::default().with_tolerance(tolerance);
             plane::bvp::solve(p, &params)?.into()
         }
         (Problem::March(p), _) => plane::march::march(p, &march_params(tolerance))?.into(),
         (Problem::Spline(p), _) => {
-            let params = plane::spline::Params {
-                tolerance,
-                ..plane::spline::Params::default()
-            };
+            let params = plane::spline::Params::default().with_tolerance(tolerance);
             plane::spline::solve_with(p, &params, &mut workspace.spline)?.into()
         }
         (Problem::Space(p), Method::Fem) => {
@@ -290,18 +284,12 @@ pub fn solve_with(
             Solution::from_fem(space::fem::solve(p, &params)?, p)
         }
         (Problem::Space(p), _) => {
-            let params = space::bvp::Params {
-                tolerance,
-                ..space::bvp::Params::default()
-            };
+            let params = space::bvp::Params::default().with_tolerance(tolerance);
             space::bvp::solve_with(p, &params, &mut workspace.space_bvp)?.into()
         }
         (Problem::SpaceMarch(p), _) => space::march::march(p, &march_params(tolerance))?.into(),
         (Problem::SpaceSpline(p), _) => {
-            let params = space::spline::Params {
-                tolerance,
-                ..space::spline::Params::default()
-            };
+            let params = space::spline::Params::default().with_tolerance(tolerance);
             space::spline::solve(p, &params)?.into()
         }
     })

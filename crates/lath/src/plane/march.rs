@@ -59,30 +59,26 @@ const DIM: usize = 2 * MAX_ORDER + 4;
 /// A nondimensional state; components `>= dim` of the system are unused (kept at 0).
 type State = [f64; DIM];
 
-/// Parameters of [`march`].
-///
-/// Built from [`Params::default`] with the `with_*` setters (the struct is
-/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
-/// its default.
-///
-/// ```
-/// use lath::plane::march::Params;
-///
-/// let params = Params::default().with_tolerance(1e-12);
-/// assert_eq!(params.tolerance, 1e-12);
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[non_exhaustive]
-pub struct Params {
-    /// Target accuracy of the state relative to the length (default `1e-10`): positions relative
-    /// to `L`, angle derivatives `L^k lambda^(k)` in a mixed absolute/relative sense
-    /// (`tol (1 + |value|)` per step). Values below `1e-14` are raised to `1e-14`.
-    pub tolerance: f64,
+params! {
+    /// Parameters of [`march`].
+    ///
+    /// Built from [`Params::default`] with the `with_*` setters (the struct is
+    /// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+    /// its default.
+    ///
+    /// ```
+    /// use lath::plane::march::Params;
+    ///
+    /// let params = Params::default().with_tolerance(1e-12);
+    /// assert_eq!(params.tolerance, 1e-12);
+    /// ```
+    pub struct Params {
+        /// Target accuracy of the state relative to the length (default `1e-10`): positions relative
+        /// to `L`, angle derivatives `L^k lambda^(k)` in a mixed absolute/relative sense
+        /// (`tol (1 + |value|)` per step). Values below `1e-14` are raised to `1e-14`.
+        tolerance: f64 = 1e-10 => with_tolerance;
+    }
 }
-
-params!(Params {
-    tolerance: f64 = 1e-10, with_tolerance;
-});
 
 /// The nondimensional equations (see the module documentation).
 #[derive(Clone, Copy, Debug)]

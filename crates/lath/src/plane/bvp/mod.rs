@@ -39,45 +39,38 @@ use crate::numerics::counter::Counter;
 use crate::numerics::grid::Grid;
 use crate::numerics::norms::max_abs;
 use crate::plane::PlaneSolution;
-use crate::{Error, PlaneProblem, Report};
+use crate::{Error, PlaneProblem, Report, SolveParams};
 use newton::{newton, scaled_residual};
 use search::{attempt, regrid, tail_estimate};
 use system::{scale_conditions, System};
 use variation::strain_energy;
 
-/// Parameters of [`solve`].
-///
-/// Built from [`Params::default`] with the `with_*` setters (the struct is
-/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
-/// its default.
-///
-/// ```
-/// use lath::plane::bvp::Params;
-///
-/// let params = Params::default().with_tolerance(1e-12).with_max_nodes(200);
-/// assert_eq!(params.tolerance, 1e-12);
-/// assert_eq!(params.max_nodes, 200);
-/// assert_eq!(params.min_nodes, 24); // the default
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[non_exhaustive]
-pub struct Params {
-    /// Target position accuracy relative to the length (default `1e-10`).
-    pub tolerance: f64,
-    /// Collocation nodes to start with (default 24).
-    pub min_nodes: usize,
-    /// Most collocation nodes to use (default 400).
-    pub max_nodes: usize,
-    /// Most Newton iterations per Newton solve (default 40).
-    pub max_iterations: usize,
+params! {
+    /// Parameters of [`solve`].
+    ///
+    /// Built from [`Params::default`] with the `with_*` setters (the struct is
+    /// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+    /// its default.
+    ///
+    /// ```
+    /// use lath::plane::bvp::Params;
+    ///
+    /// let params = Params::default().with_tolerance(1e-12).with_max_nodes(200);
+    /// assert_eq!(params.tolerance, 1e-12);
+    /// assert_eq!(params.max_nodes, 200);
+    /// assert_eq!(params.min_nodes, 24); // the default
+    /// ```
+    pub struct Params {
+        /// The accuracy and effort ([`SolveParams`], read and written through `Params`):
+        /// - `tolerance`: target position accuracy relative to the length (default `1e-10`);
+        /// - `min_nodes`: collocation nodes to start with (default 24);
+        /// - `max_nodes`: most collocation nodes to use (default 400);
+        /// - `max_iterations`: most Newton iterations per Newton solve (default 40).
+        solve: SolveParams = SolveParams::new(1e-10, 24, 400, 40) => with_solve;
+    }
 }
 
-params!(Params {
-    tolerance: f64 = 1e-10, with_tolerance;
-    min_nodes: usize = 24, with_min_nodes;
-    max_nodes: usize = 400, with_max_nodes;
-    max_iterations: usize = 40, with_max_iterations;
-});
+solve_params!(Params);
 
 /// Solves a plane boundary value problem ([`PlaneProblem`]) to `params.tolerance`.
 ///

@@ -20,7 +20,7 @@
 //! eliminates each span's collocation block first, leaving the block bidiagonal (cyclic when
 //! closed) system of the span parameters, solved by a sparse LU with threshold pivoting.
 //!
-//! Nested grids: Newton runs on `N = 6` points a span ([`Params::min_nodes`]), then on half
+//! Nested grids: Newton runs on `N = 6` points a span ([`SolveParams::min_nodes`]), then on half
 //! more each time but at least 12 (`N = 12, 18, 27, ...`), each grid started from the last
 //! one's solution (usually one or two steps). The first grid only has to bring Newton near the
 //! solution (the glyph takes as many steps there as on 8 points, each cheaper); its curve is
@@ -36,7 +36,7 @@
 //! that (taken only when `D_k <= D_(k-1) / 10`, else `D_k` itself), and at least the round-off
 //! of positions, `1e-15` per mean chord of length. The tests check it against the distance to a
 //! solution on 40-90 points (it is 1.5 to 5 times the true error there). The solve stops on the
-//! first grid whose estimate is within [`Params::tolerance`], polished to the full residual
+//! first grid whose estimate is within [`SolveParams::tolerance`], polished to the full residual
 //! target; the report's `error_estimate` is that estimate and `nodes` the grid.
 //!
 //! The start: the circle through each pin and its neighbours gives the tangents and curvatures
@@ -75,49 +75,43 @@ use crate::numerics::colloc::SpanGrid;
 use crate::numerics::continuation::{self, Steps};
 use crate::numerics::linear;
 use crate::numerics::newton;
-use crate::{Energy, Error, Report};
+use crate::spline_problem::free_side;
+use crate::{Energy, Error, Report, SolveParams};
 use problem::PinKind;
 use span::{Dims, Eval, SpanParams, SpanWork, MAX_AUG};
 use system::{interior, open_end, Cond, System};
 
-/// Parameters of [`solve`].
-///
-/// Built from [`Params::default`] with the `with_*` setters (the struct is
-/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
-/// its default.
-///
-/// ```
-/// use lath::plane::spline::Params;
-///
-/// let params = Params::default().with_tolerance(1e-12).with_max_stretch(6.0);
-/// assert_eq!(params.tolerance, 1e-12);
-/// assert_eq!(params.max_stretch, 6.0);
-/// assert_eq!(params.max_nodes, 64); // the default
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[non_exhaustive]
-pub struct Params {
-    /// Target accuracy of positions relative to the mean chord (default `1e-10`): the error
-    /// estimate must be within it, and the residual of the conditions within `1e-3` of it.
-    pub tolerance: f64,
-    /// Collocation points per span on the first grid (default 6; each next grid has half more,
-    /// but at least 12).
-    pub min_nodes: usize,
-    /// Most collocation points per span (default 64).
-    pub max_nodes: usize,
-    /// Most Newton iterations per solve (default 60).
-    pub max_iterations: usize,
-    /// Refuse a span longer than this many times its chord (default 4).
-    pub max_stretch: f64,
+params! {
+    /// Parameters of [`solve`].
+    ///
+    /// Built from [`Params::default`] with the `with_*` setters (the struct is
+    /// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+    /// its default.
+    ///
+    /// ```
+    /// use lath::plane::spline::Params;
+    ///
+    /// let params = Params::default().with_tolerance(1e-12).with_max_stretch(6.0);
+    /// assert_eq!(params.tolerance, 1e-12);
+    /// assert_eq!(params.max_stretch, 6.0);
+    /// assert_eq!(params.max_nodes, 64); // the default
+    /// ```
+    pub struct Params {
+        /// The accuracy and effort ([`SolveParams`], read and written through `Params`):
+        /// - `tolerance`: target accuracy of positions relative to the mean chord (default `1e-10`):
+        ///   the error estimate must be within it, and the residual of the conditions within `1e-3`
+        ///   of it;
+        /// - `min_nodes`: collocation points per span on the first grid (default 6; each next grid
+        ///   has half more, but at least 12);
+        /// - `max_nodes`: most collocation points per span (default 64);
+        /// - `max_iterations`: most Newton iterations per solve (default 60).
+        solve: SolveParams = SolveParams::new(1e-10, 6, 64, 60) => with_solve;
+        /// Refuse a span longer than this many times its chord (default 4).
+        max_stretch: f64 = 4.0 => with_max_stretch;
+    }
 }
 
-params!(Params {
-    tolerance: f64 = 1e-10, with_tolerance;
-    min_nodes: usize = 6, with_min_nodes;
-    max_nodes: usize = 64, with_max_nodes;
-    max_iterations: usize = 60, with_max_iterations;
-    max_stretch: f64 = 4.0, with_max_stretch;
-});
+solve_params!(Params);
 
 /// A solved spline.
 #[derive(Clone, Debug)]
@@ -253,18 +247,9 @@ pub struct Workspace {
     fit: guess::Fit,
 }
 
-impl std::fmt::Debug for Workspace {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Workspace").finish_non_exhaustive()
-    }
-}
+workspace!(Workspace);
 
 impl Workspace {
-    /// A workspace with no buffers yet (they grow on first use).
-    pub fn new() -> Workspace {
-        Workspace::default()
-    }
-
     /// Forgets what the last solve left that could change the next one's numbers: the
     /// recorded pivots of the factorisations.
     fn forget(&mut self) {
@@ -691,11 +676,8 @@ pub fn solve_with(
         Some(problem.tension * h_scale)
     };
     let free_side = |i: usize| {
-        kinds[i].corner
-            || (!closed
-                && (i == 0 || i + 1 == np)
-                && kinds[i].angle.is_none()
-                && kinds[i].curvature.is_none())
+        let held = kinds[i].angle.is_some() || kinds[i].curvature.is_some();
+        free_side(kinds[i].corner, held, closed, i, np)
     };
     let straight_for = |h: Option<f64>| -> Vec<bool> {
         (0..m)

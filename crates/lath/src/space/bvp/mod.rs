@@ -53,7 +53,7 @@
 //! coarse grid
 //! ([`Params::search_nodes`], 10 nodes: `6 * 10 + 4n + 12` unknowns, 76 for DES against 160 at
 //! 24 nodes); its solution, interpolated to the working grid of
-//! [`Params::min_nodes`], starts a simplified (chord) Newton there (one Jacobian and LU, then
+//! [`SolveParams::min_nodes`], starts a simplified (chord) Newton there (one Jacobian and LU, then
 //! residual evaluations while the steps contract, else damped Newton). Where that fails, the
 //! search is repeated on the working grid. The node count is then raised by half (each new
 //! grid again solved by chord Newton from the interpolated curve) until the Chebyshev tail of
@@ -94,7 +94,7 @@ pub use curve::SpaceChebCurve;
 use crate::numerics::counter::Counter;
 use crate::numerics::grid::Grid;
 use crate::space::{DVec3, SpaceProblem, SpaceSolution};
-use crate::{Error, Report};
+use crate::{Error, Report, SolveParams};
 
 use curve::{strain_integral, tail_estimate};
 pub use newton::Workspace;
@@ -102,46 +102,38 @@ use newton::{scaled_residual, Solves};
 use start::{regrid, search};
 use system::System;
 
-/// Parameters of [`solve`].
-///
-/// Built from [`Params::default`] with the `with_*` setters (the struct is
-/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
-/// its default.
-///
-/// ```
-/// use lath::space::bvp::Params;
-///
-/// let params = Params::default().with_tolerance(1e-12).with_search_nodes(24);
-/// assert_eq!(params.tolerance, 1e-12);
-/// assert_eq!(params.search_nodes, 24);
-/// assert_eq!(params.max_nodes, 200); // the default
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[non_exhaustive]
-pub struct Params {
-    /// Target position accuracy relative to the length (default `1e-10`).
-    pub tolerance: f64,
-    /// Collocation nodes to start with (default 24).
-    pub min_nodes: usize,
-    /// Most collocation nodes to use (default 200).
-    pub max_nodes: usize,
-    /// Most Newton iterations per Newton solve (default 40).
-    pub max_iterations: usize,
-    /// Collocation nodes of the search (start and continuation) before the working grid of
-    /// `min_nodes` for data not in one plane (default 10; a value `>= min_nodes` searches on
-    /// the working grid only).
-    /// The coarse solution, interpolated, starts Newton on the working grid; where that fails
-    /// the search is repeated there.
-    pub search_nodes: usize,
+params! {
+    /// Parameters of [`solve`].
+    ///
+    /// Built from [`Params::default`] with the `with_*` setters (the struct is
+    /// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+    /// its default.
+    ///
+    /// ```
+    /// use lath::space::bvp::Params;
+    ///
+    /// let params = Params::default().with_tolerance(1e-12).with_search_nodes(24);
+    /// assert_eq!(params.tolerance, 1e-12);
+    /// assert_eq!(params.search_nodes, 24);
+    /// assert_eq!(params.max_nodes, 200); // the default
+    /// ```
+    pub struct Params {
+        /// The accuracy and effort ([`SolveParams`], read and written through `Params`):
+        /// - `tolerance`: target position accuracy relative to the length (default `1e-10`);
+        /// - `min_nodes`: collocation nodes to start with (default 24);
+        /// - `max_nodes`: most collocation nodes to use (default 200);
+        /// - `max_iterations`: most Newton iterations per Newton solve (default 40).
+        solve: SolveParams = SolveParams::new(1e-10, 24, 200, 40) => with_solve;
+        /// Collocation nodes of the search (start and continuation) before the working grid of
+        /// `min_nodes` for data not in one plane (default 10; a value `>= min_nodes` searches on
+        /// the working grid only).
+        /// The coarse solution, interpolated, starts Newton on the working grid; where that fails
+        /// the search is repeated there.
+        search_nodes: usize = 10 => with_search_nodes;
+    }
 }
 
-params!(Params {
-    tolerance: f64 = 1e-10, with_tolerance;
-    min_nodes: usize = 24, with_min_nodes;
-    max_nodes: usize = 200, with_max_nodes;
-    max_iterations: usize = 40, with_max_iterations;
-    search_nodes: usize = 10, with_search_nodes;
-});
+solve_params!(Params);
 
 /// Solves a spatial boundary value problem ([`SpaceProblem`]) to `params.tolerance`.
 ///

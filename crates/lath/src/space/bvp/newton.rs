@@ -17,18 +17,7 @@ pub struct Workspace {
     lu: DenseLu,
 }
 
-impl std::fmt::Debug for Workspace {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Workspace").finish_non_exhaustive()
-    }
-}
-
-impl Workspace {
-    /// A workspace with no buffers yet (they grow on first use).
-    pub fn new() -> Workspace {
-        Workspace::default()
-    }
-}
+workspace!(Workspace);
 
 /// The Newton solves of one spatial solve: their count and the buffers they run in.
 pub(super) struct Solves<'a> {

@@ -99,10 +99,7 @@ pub(super) fn plane_start(
     tolerance: f64,
 ) -> Option<(Vec<f64>, Embedding)> {
     let (plane, emb) = plane_problem(problem)?;
-    let params = crate::plane::bvp::Params {
-        tolerance: tolerance.max(1e-13),
-        ..Default::default()
-    };
+    let params = crate::plane::bvp::Params::default().with_tolerance(tolerance.max(1e-13));
     let sol = crate::plane::bvp::solve(&plane, &params).ok()?;
     let l = problem.length;
     let n = sys.energy.order();

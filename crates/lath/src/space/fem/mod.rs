@@ -89,45 +89,37 @@ use faer::linalg::solvers::Solve;
 use faer::Mat;
 use system::{newton, System};
 
-/// Parameters of [`solve`].
-///
-/// Built from [`Params::default`] with the `with_*` setters (the struct is
-/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
-/// its default.
-///
-/// ```
-/// use lath::space::fem::Params;
-///
-/// let params = Params::default().with_degree(5).with_elements(16).with_error_estimate(false);
-/// assert_eq!((params.degree, params.elements), (5, 16));
-/// assert!(!params.error_estimate);
-/// assert_eq!(params.tolerance, 1e-12); // the default
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[non_exhaustive]
-pub struct Params {
-    /// B-spline degree, 3 (the paper's cubic element), 4 or 5 (default 3).
-    pub degree: usize,
-    /// Number of spans (elements), at least 1 (default 32).
-    pub elements: usize,
-    /// Newton tolerance on the row-scaled residual (each KKT row divided by its largest
-    /// Jacobian entry; default `1e-12`).
-    pub tolerance: f64,
-    /// Most Newton iterations (default 50).
-    pub max_iterations: usize,
-    /// Whether to compute the a-posteriori position error estimate
-    /// ([`Report::error_estimate`], see the module docs): one more solve on half the spans,
-    /// started from the solution. When false the estimate is NaN (default `true`).
-    pub error_estimate: bool,
+params! {
+    /// Parameters of [`solve`].
+    ///
+    /// Built from [`Params::default`] with the `with_*` setters (the struct is
+    /// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+    /// its default.
+    ///
+    /// ```
+    /// use lath::space::fem::Params;
+    ///
+    /// let params = Params::default().with_degree(5).with_elements(16).with_error_estimate(false);
+    /// assert_eq!((params.degree, params.elements), (5, 16));
+    /// assert!(!params.error_estimate);
+    /// assert_eq!(params.tolerance, 1e-12); // the default
+    /// ```
+    pub struct Params {
+        /// B-spline degree, 3 (the paper's cubic element), 4 or 5 (default 3).
+        degree: usize = 3 => with_degree;
+        /// Number of spans (elements), at least 1 (default 32).
+        elements: usize = 32 => with_elements;
+        /// Newton tolerance on the row-scaled residual (each KKT row divided by its largest
+        /// Jacobian entry; default `1e-12`).
+        tolerance: f64 = 1e-12 => with_tolerance;
+        /// Most Newton iterations (default 50).
+        max_iterations: usize = 50 => with_max_iterations;
+        /// Whether to compute the a-posteriori position error estimate
+        /// ([`Report::error_estimate`], see the module docs): one more solve on half the spans,
+        /// started from the solution. When false the estimate is NaN (default `true`).
+        error_estimate: bool = true => with_error_estimate;
+    }
 }
-
-params!(Params {
-    degree: usize = 3, with_degree;
-    elements: usize = 32, with_elements;
-    tolerance: f64 = 1e-12, with_tolerance;
-    max_iterations: usize = 50, with_max_iterations;
-    error_estimate: bool = true, with_error_estimate;
-});
 
 /// A finite element solution.
 #[derive(Clone, Debug)]

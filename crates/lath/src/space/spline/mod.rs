@@ -70,54 +70,45 @@ use crate::numerics::newton;
 use crate::numerics::norms::max_abs;
 use crate::plane::spline::{fail, span_shape, suggest, SPLINE_NEWTON};
 use crate::space::DVec3;
-use crate::{Energy, Error, Report};
+use crate::spline_problem::free_side;
+use crate::{Energy, Error, Report, SolveParams};
 use problem::PinKind;
 use span::{march, Dims, SpanParams, KS};
 use system::{Iterate, System};
 
-/// Parameters of [`solve`].
-///
-/// Built from [`Params::default`] with the `with_*` setters (the struct is
-/// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
-/// its default.
-///
-/// ```
-/// use lath::space::spline::Params;
-///
-/// let params = Params::default().with_tolerance(1e-12).with_circle_start(false);
-/// assert_eq!(params.tolerance, 1e-12);
-/// assert!(!params.circle_start);
-/// assert_eq!(params.max_steps, 256); // the default
-/// ```
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[non_exhaustive]
-pub struct Params {
-    /// Target accuracy of positions relative to the mean chord (default `1e-10`).
-    pub tolerance: f64,
-    /// Integration steps per span to start with (default 4).
-    pub min_steps: usize,
-    /// Most integration steps per span (default 256).
-    pub max_steps: usize,
-    /// Most Newton iterations per solve (default 60).
-    pub max_iterations: usize,
-    /// Refuse a span longer than this many times its chord (default 4).
-    pub max_stretch: f64,
-    /// Smallest continuation step from the projected pins to the pins (default `1/256`).
-    pub min_continuation_step: f64,
-    /// Try the circle start first for pins that are not coplanar (default `true`); `false`
-    /// goes straight to the plane spline and the continuation.
-    pub circle_start: bool,
+params! {
+    /// Parameters of [`solve`].
+    ///
+    /// Built from [`Params::default`] with the `with_*` setters (the struct is
+    /// `#[non_exhaustive]`: fields may be added without breaking callers); each field's doc gives
+    /// its default.
+    ///
+    /// ```
+    /// use lath::space::spline::Params;
+    ///
+    /// let params = Params::default().with_tolerance(1e-12).with_circle_start(false);
+    /// assert_eq!(params.tolerance, 1e-12);
+    /// assert!(!params.circle_start);
+    /// assert_eq!(params.max_nodes, 256); // the default
+    /// ```
+    pub struct Params {
+        /// The accuracy and effort ([`SolveParams`], read and written through `Params`):
+        /// - `tolerance`: target accuracy of positions relative to the mean chord (default `1e-10`);
+        /// - `min_nodes`: integration steps per span to start with (default 4);
+        /// - `max_nodes`: most integration steps per span (default 256);
+        /// - `max_iterations`: most Newton iterations per solve (default 60).
+        solve: SolveParams = SolveParams::new(1e-10, 4, 256, 60) => with_solve;
+        /// Refuse a span longer than this many times its chord (default 4).
+        max_stretch: f64 = 4.0 => with_max_stretch;
+        /// Smallest continuation step from the projected pins to the pins (default `1/256`).
+        min_continuation_step: f64 = 1.0 / 256.0 => with_min_continuation_step;
+        /// Try the circle start first for pins that are not coplanar (default `true`); `false`
+        /// goes straight to the plane spline and the continuation.
+        circle_start: bool = true => with_circle_start;
+    }
 }
 
-params!(Params {
-    tolerance: f64 = 1e-10, with_tolerance;
-    min_steps: usize = 4, with_min_steps;
-    max_steps: usize = 256, with_max_steps;
-    max_iterations: usize = 60, with_max_iterations;
-    max_stretch: f64 = 4.0, with_max_stretch;
-    min_continuation_step: f64 = 1.0 / 256.0, with_min_continuation_step;
-    circle_start: bool = true, with_circle_start;
-});
+solve_params!(Params);
 
 /// A solved spatial spline.
 #[derive(Clone, Debug)]
@@ -349,23 +340,18 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
         length: problem.length,
     };
     let plane_prob = start::plane_problem(&plane, &base, &projected, &pkinds);
-    let plane_params = crate::plane::spline::Params {
-        tolerance: params.tolerance,
-        max_iterations: params.max_iterations,
-        max_stretch: params.max_stretch,
-        ..crate::plane::spline::Params::default()
-    };
+    let plane_params = crate::plane::spline::Params::default()
+        .with_tolerance(params.tolerance)
+        .with_max_iterations(params.max_iterations)
+        .with_max_stretch(params.max_stretch);
     let h_scale = ell.powi(2 * n as i32 + 2) / beta;
     let h = problem
         .length
         .is_none()
         .then_some(problem.tension * h_scale);
     let free_side = |i: usize| {
-        kinds[i].corner
-            || (!closed
-                && (i == 0 || i + 1 == np)
-                && kinds[i].tangent.is_none()
-                && kinds[i].curvature.is_none())
+        let held = kinds[i].tangent.is_some() || kinds[i].curvature.is_some();
+        free_side(kinds[i].corner, held, closed, i, np)
     };
     let straight =
         (0..m).any(|j| n == 1 && h == Some(0.0) && free_side(j) && free_side((j + 1) % np));
@@ -392,7 +378,7 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
             kinds: scaled_kinds.clone(),
             h,
             length: problem.length.map(|l| l / ell),
-            steps: 4 * params.min_steps.max(1),
+            steps: 4 * params.min_nodes.max(1),
         };
         let mut it = guess::circles(dims, &sys.pins, closed, &sys.kinds, sys.holonomy(), h);
         newton(
@@ -449,7 +435,7 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
                 kinds: start::projected_kinds(&plane, &scaled_kinds),
                 h,
                 length: problem.length.map(|l| l / ell),
-                steps: plane_sol.report.nodes.max(params.min_steps.max(1)),
+                steps: plane_sol.report.nodes.max(params.min_nodes.max(1)),
             };
             let mut it = start::lift(
                 &plane,
@@ -502,11 +488,9 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
                     (pins, ks)
                 };
                 let rule = Steps::new(0.25, 2.0, 0.5, params.min_continuation_step);
-                let loose = Params {
-                    tolerance: params.tolerance.max(1e-8),
-                    max_iterations: 25,
-                    ..*params
-                };
+                let loose = params
+                    .with_tolerance(params.tolerance.max(1e-8))
+                    .with_max_iterations(25);
                 let run = continuation::run(&rule, 0.0, |_, t1| {
                     let (pins, ks) = stage(t1);
                     let mut trial_sys = sys.clone();
@@ -605,11 +589,11 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
         if est <= 0.1 * params.tolerance {
             break;
         }
-        if 2 * sys.steps > params.max_steps {
+        if 2 * sys.steps > params.max_nodes {
             return Err(fail(
                 format!(
                     "the spans need more than {} integration steps for tolerance {:e} (estimated error {est:.1e})",
-                    params.max_steps, params.tolerance
+                    params.max_nodes, params.tolerance
                 ),
                 iterations,
                 est,
