@@ -1,6 +1,6 @@
 //! The curve of a [`crate::Solution`]: one of the solvers' concrete curves.
 
-use super::Dimension;
+use super::{Dimension, Method};
 use crate::plane::bvp::ChebCurve;
 use crate::plane::march::MarchCurve;
 use crate::plane::spline::SplineCurve;
@@ -44,6 +44,42 @@ pub enum AnySpaceCurve {
     /// A spline through pins.
     Spline(SpaceSplineCurve),
 }
+
+/// `From` each solver's curve into its variant of `$any`, and `$any::method`, the method that
+/// made a variant's curve.
+macro_rules! variants {
+    ($any:ident { $($variant:ident($curve:ty)),* $(,)? }) => {
+        $(
+            impl From<$curve> for $any {
+                fn from(curve: $curve) -> Self {
+                    $any::$variant(curve)
+                }
+            }
+        )*
+
+        impl $any {
+            /// The method that computed the curve.
+            pub(super) fn method(&self) -> Method {
+                match self {
+                    $($any::$variant(_) => Method::$variant,)*
+                }
+            }
+        }
+    };
+}
+
+variants!(AnyPlaneCurve {
+    Spectral(ChebCurve),
+    March(MarchCurve),
+    Spline(SplineCurve),
+});
+
+variants!(AnySpaceCurve {
+    Spectral(SpaceChebCurve),
+    March(SpaceMarchCurve),
+    Fem(FemCurve),
+    Spline(SpaceSplineCurve),
+});
 
 impl PlaneCurve for AnyPlaneCurve {
     fn length(&self) -> f64 {
@@ -108,6 +144,14 @@ impl Curve {
                 DVec3::new(x, y, 0.0)
             }
             Curve::Space(c) => c.eval(s).point,
+        }
+    }
+
+    /// The method that computed the curve.
+    pub(super) fn method(&self) -> Method {
+        match self {
+            Curve::Plane(c) => c.method(),
+            Curve::Space(c) => c.method(),
         }
     }
 

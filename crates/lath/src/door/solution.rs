@@ -1,14 +1,11 @@
 //! [`Solution`]: the one result, and the one place where the solvers' typed results become it.
 
 use super::{AnyPlaneCurve, AnySpaceCurve, Curve, Dimension, Method};
-use crate::plane::bvp::ChebCurve;
-use crate::plane::march::MarchCurve;
 use crate::plane::spline::SplineSolution;
 use crate::plane::PlaneSolution;
-use crate::space::bvp::SpaceChebCurve;
 use crate::space::fem::FemSolution;
 use crate::space::spline::SpaceSplineSolution;
-use crate::space::{DVec3, SpaceCurve, SpaceMarchCurve, SpaceProblem, SpaceSolution};
+use crate::space::{DVec3, SpaceCurve, SpaceProblem, SpaceSolution};
 use crate::{Energy, PlaneCurve, Report};
 
 /// A computed curve of any problem ([`crate::solve`]) with its loads, energy and diagnostics.
@@ -53,11 +50,9 @@ impl Solution {
         self.curve.dimension()
     }
 
-    /// A solution with nothing but what every solver gives.
-    #[allow(clippy::too_many_arguments)]
+    /// A solution with nothing but what every solver gives (its method that of the curve).
     fn new(
         curve: Curve,
-        method: Method,
         energy_kind: Energy,
         stiffness: f64,
         energy: f64,
@@ -70,8 +65,8 @@ impl Solution {
             Curve::Space(c) => c.eval(0.0).moment,
         };
         Solution {
+            method: curve.method(),
             curve,
-            method,
             energy_kind,
             stiffness,
             energy,
@@ -85,39 +80,18 @@ impl Solution {
         }
     }
 
-    fn plane<C>(s: PlaneSolution<C>, curve: impl FnOnce(C) -> AnyPlaneCurve, m: Method) -> Self {
-        let [fx, fy] = s.force;
-        Solution::new(
-            Curve::Plane(curve(s.curve)),
-            m,
-            s.energy_kind,
-            s.stiffness,
-            s.energy,
-            DVec3::new(fx, fy, 0.0),
-            0.0,
-            s.report,
-        )
-    }
-
-    fn space<C>(s: SpaceSolution<C>, curve: impl FnOnce(C) -> AnySpaceCurve, m: Method) -> Self {
-        Solution::new(
-            Curve::Space(curve(s.curve)),
-            m,
-            s.energy_kind,
-            s.stiffness,
-            s.energy,
-            s.force,
-            s.torque,
-            s.report,
-        )
+    /// A spline's solution: with the arc lengths at its pins and the forces of its spans.
+    fn with_pins(mut self, pin_s: Vec<f64>, span_forces: Vec<DVec3>) -> Self {
+        self.pin_s = Some(pin_s);
+        self.span_forces = Some(span_forces);
+        self
     }
 
     /// A finite element solution of `problem` (its energy measure, stiffness and torque are
     /// the problem's).
     pub fn from_fem(s: FemSolution, problem: &SpaceProblem) -> Self {
         let mut out = Solution::new(
-            Curve::Space(AnySpaceCurve::Fem(s.curve)),
-            Method::Fem,
+            Curve::Space(s.curve.into()),
             problem.energy,
             problem.stiffness,
             s.energy,
@@ -130,68 +104,68 @@ impl Solution {
     }
 }
 
-impl From<PlaneSolution<ChebCurve>> for Solution {
-    fn from(s: PlaneSolution<ChebCurve>) -> Self {
-        Solution::plane(s, AnyPlaneCurve::Spectral, Method::Spectral)
+/// A plane force as a 3D one (`z = 0`).
+fn plane_force([x, y]: [f64; 2]) -> DVec3 {
+    DVec3::new(x, y, 0.0)
+}
+
+/// The solution of a plane boundary value problem or march.
+impl<C: Into<AnyPlaneCurve>> From<PlaneSolution<C>> for Solution {
+    fn from(s: PlaneSolution<C>) -> Self {
+        Solution::new(
+            Curve::Plane(s.curve.into()),
+            s.energy_kind,
+            s.stiffness,
+            s.energy,
+            plane_force(s.force),
+            0.0,
+            s.report,
+        )
     }
 }
 
-impl From<PlaneSolution<MarchCurve>> for Solution {
-    fn from(s: PlaneSolution<MarchCurve>) -> Self {
-        Solution::plane(s, AnyPlaneCurve::March, Method::March)
-    }
-}
-
-impl From<SpaceSolution<SpaceChebCurve>> for Solution {
-    fn from(s: SpaceSolution<SpaceChebCurve>) -> Self {
-        Solution::space(s, AnySpaceCurve::Spectral, Method::Spectral)
-    }
-}
-
-impl From<SpaceSolution<SpaceMarchCurve>> for Solution {
-    fn from(s: SpaceSolution<SpaceMarchCurve>) -> Self {
-        Solution::space(s, AnySpaceCurve::March, Method::March)
+/// The solution of a spatial boundary value problem or march.
+impl<C: Into<AnySpaceCurve>> From<SpaceSolution<C>> for Solution {
+    fn from(s: SpaceSolution<C>) -> Self {
+        Solution::new(
+            Curve::Space(s.curve.into()),
+            s.energy_kind,
+            s.stiffness,
+            s.energy,
+            s.force,
+            s.torque,
+            s.report,
+        )
     }
 }
 
 impl From<SplineSolution> for Solution {
     fn from(s: SplineSolution) -> Self {
-        let [fx, fy] = s.forces[0];
-        let mut out = Solution::new(
-            Curve::Plane(AnyPlaneCurve::Spline(s.curve)),
-            Method::Spline,
+        let forces = s.forces.iter().copied().map(plane_force).collect();
+        Solution::new(
+            Curve::Plane(s.curve.into()),
             s.energy_kind,
             s.stiffness,
             s.energy,
-            DVec3::new(fx, fy, 0.0),
+            plane_force(s.forces[0]),
             0.0,
             s.report,
-        );
-        out.pin_s = Some(s.pin_s);
-        out.span_forces = Some(
-            s.forces
-                .iter()
-                .map(|&[x, y]| DVec3::new(x, y, 0.0))
-                .collect(),
-        );
-        out
+        )
+        .with_pins(s.pin_s, forces)
     }
 }
 
 impl From<SpaceSplineSolution> for Solution {
     fn from(s: SpaceSplineSolution) -> Self {
-        let mut out = Solution::new(
-            Curve::Space(AnySpaceCurve::Spline(s.curve)),
-            Method::Spline,
+        Solution::new(
+            Curve::Space(s.curve.into()),
             s.energy_kind,
             s.stiffness,
             s.energy,
             s.forces[0],
             0.0,
             s.report,
-        );
-        out.pin_s = Some(s.pin_s);
-        out.span_forces = Some(s.forces);
-        out
+        )
+        .with_pins(s.pin_s, s.forces)
     }
 }
