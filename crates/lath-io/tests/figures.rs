@@ -1,14 +1,13 @@
 //! Tests of the figure computations (`lath_io::figures`): the data, against analytic facts,
 //! the invariants of docs/mathematics.md §4 and the paper's statements.
 
-use lath::plane::march::MarchCurve;
 use lath::space::SpaceCurve;
 use lath::PlaneCurve;
 use lath_io::figures::*;
 
 /// `H = beta (kappa'^2 / 2 - kappa kappa'') + F . T` (docs/mathematics.md §4, plane form,
 /// `beta = 1`) at 41 points of a marched curve: `(min, max)`.
-fn h_range(c: &MarchCurve, f: [f64; 2]) -> (f64, f64) {
+fn h_range(c: &impl PlaneCurve, f: [f64; 2]) -> (f64, f64) {
     let l = c.length();
     let mut r = (f64::INFINITY, -f64::INFINITY);
     for i in 0..=40 {
@@ -146,7 +145,7 @@ fn fig6_red_curve_is_symmetric_with_two_flat_zeros() {
     let [p, q] = r.zeros();
     assert!((p[0] + q[0]).abs() < 1e-12 && (p[1] - q[1]).abs() < 1e-12);
     // the family shares the force and the line of action: M = Fx (y - line) at P1
-    let st = r.solution.curve.eval(0.0);
+    let st = r.curve().eval(0.0);
     assert!((st.moment - force[0] * (st.point[1] - f.star.line)).abs() < 1e-9 * force[0]);
 }
 
@@ -154,7 +153,7 @@ fn fig6_red_curve_is_symmetric_with_two_flat_zeros() {
 fn fig7_is_symmetric_in_plan_and_antisymmetric_in_elevation() {
     let f = fig7::compute(&fig7::Params::default()).expect("fig7");
     assert!(f.plan_symmetry < 1e-3 && f.elevation_antisymmetry < 1e-2);
-    let c = &f.solution.curve;
+    let c = f.curve();
     let zmax = f.points(101).iter().map(|p| p.z.abs()).fold(0.0, f64::max);
     assert!(zmax > 1e-2, "three-dimensional");
     for s in [0.0, c.length()] {

@@ -45,8 +45,7 @@
 //! shrink. The caption states its size.
 
 use crate::plot::{Color, Figure, Panel};
-use lath::plane::march::Params as MarchParams;
-use lath::{Energy, Error, MarchProblem, PlaneCurve, N_DERIV};
+use lath::{AnyPlaneCurve, Energy, Error, MarchProblem, PlaneCurve, N_DERIV};
 
 use super::{figure, line, markers, numerical, segments, spread, view};
 
@@ -364,10 +363,7 @@ fn thomas(lower: &[f64], diag: &[f64], upper: &[f64], rhs: &[f64]) -> Option<Vec
 }
 
 /// The Euler spiral `kappa(s) = k0 + (k1 - k0) s / L` from the origin at angle 0, marched.
-fn euler_spiral(
-    length: f64,
-    k: [f64; 2],
-) -> Result<lath::plane::PlaneSolution<lath::plane::march::MarchCurve>, Error> {
+fn euler_spiral(length: f64, k: [f64; 2]) -> Result<AnyPlaneCurve, Error> {
     let mut curvature = [0.0; N_DERIV];
     curvature[0] = k[0];
     curvature[1] = (k[1] - k[0]) / length;
@@ -381,7 +377,7 @@ fn euler_spiral(
         force: [0.0, 0.0],
         moment: 0.0,
     };
-    lath::plane::march::march(&problem, &MarchParams::default().with_tolerance(1e-12))
+    super::march(problem, 1e-12)
 }
 
 /// The truss with `n` diamonds bent towards the spiral with end curvatures `k` (by `model`),
@@ -393,8 +389,7 @@ pub fn bent(
     k: [f64; 2],
     model: Model,
 ) -> Result<Bent, Error> {
-    let sol = euler_spiral(length, k)?;
-    let curve = &sol.curve;
+    let curve = &euler_spiral(length, k)?;
     let h = length / n as f64;
     let kappa = |s: f64| k[0] + (k[1] - k[0]) * s / length;
     let p1 = curve.eval(h).point;

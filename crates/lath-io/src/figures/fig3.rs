@@ -7,8 +7,7 @@
 //! (`kappa0 = -1/R`), and all have the same length; they follow the circle, then peel away as
 //! the moment changes their curvature. Each is marched by [`lath::plane::march::march`](fn@lath::plane::march::march).
 
-use lath::plane::march::MarchCurve;
-use lath::Error;
+use lath::{AnyPlaneCurve, Error};
 
 use super::{circle, figure, line, march_des, markers, points, view, PALETTE};
 use crate::plot::{Color, Figure};
@@ -45,7 +44,7 @@ pub struct Curve {
     /// The constant moment `M0`.
     pub moment: f64,
     /// The marched curve.
-    pub curve: MarchCurve,
+    pub curve: AnyPlaneCurve,
 }
 
 /// The data of Fig. 3.

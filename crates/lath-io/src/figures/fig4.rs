@@ -7,8 +7,7 @@
 //! same length, and differ only in `Fx` (tension positive). Each is marched by
 //! [`lath::plane::march::march`](fn@lath::plane::march::march).
 
-use lath::plane::march::MarchCurve;
-use lath::Error;
+use lath::{AnyPlaneCurve, Error};
 
 use super::{circle, figure, line, march_des, markers, points, view, PALETTE};
 use crate::plot::{Color, Figure};
@@ -43,7 +42,7 @@ pub struct Curve {
     /// The force `Fx`.
     pub force: f64,
     /// The marched curve.
-    pub curve: MarchCurve,
+    pub curve: AnyPlaneCurve,
 }
 
 /// The data of Fig. 4.

@@ -20,14 +20,16 @@
 //! `theta + delta`, marched both ways by [`lath::plane::march::march`](fn@lath::plane::march::march); `delta = 0` is the
 //! red curve, whose march is compared with the solve. Beyond `P1` and `P2` the red curve continues by marching.
 
-use lath::plane::bvp::{ChebCurve, Params as SolveParams};
-use lath::plane::PlaneSolution as Solution;
-use lath::{End, Energy, Error, PlaneCurve, PlaneProblem, N_DERIV};
+use lath::{
+    AnyPlaneCurve, End, Energy, Error, PlaneCurve, PlaneProblem, Problem, Solution, N_DERIV,
+};
 
 use super::fig5::Star;
-use super::{circle, figure, line, march_des, markers, numerical, points, view};
+use super::{
+    circle, figure, line, march_des, markers, numerical, plane_curve, plane_force, points,
+};
+use super::{solve, view};
 use crate::plot::{Color, Figure};
-use lath::plane::march::MarchCurve;
 
 /// Parameters of Fig. 6 (`beta = 1`).
 #[derive(Clone, Debug, PartialEq)]
@@ -65,8 +67,8 @@ impl Default for Params {
 /// The symmetric red curve.
 #[derive(Clone, Debug)]
 pub struct Red {
-    /// The solved part between `P1` and `P2`.
-    pub solution: Solution<ChebCurve>,
+    /// The solved part between `P1` and `P2` (a plane curve: [`Red::curve`]).
+    pub solution: Solution,
     /// The angle `theta` at `P1`.
     pub theta: f64,
     /// Secant iterations.
@@ -79,15 +81,24 @@ pub struct Red {
     /// data, relative to `L`.
     pub march_agreement: f64,
     /// The part before `P1` (marched backwards from `P1`).
-    pub before: MarchCurve,
+    pub before: AnyPlaneCurve,
     /// The part after `P2` (marched from `P2`).
-    pub after: MarchCurve,
+    pub after: AnyPlaneCurve,
 }
 
 impl Red {
+    /// The solved curve between `P1` and `P2`.
+    ///
+    /// # Panics
+    ///
+    /// If [`Red::solution`] is not a plane curve (that of [`red`] is).
+    pub fn curve(&self) -> &AnyPlaneCurve {
+        plane_curve(&self.solution)
+    }
+
     /// The two points with `kappa = kappa' = 0`.
     pub fn zeros(&self) -> [[f64; 2]; 2] {
-        let c = &self.solution.curve;
+        let c = self.curve();
         [c.eval(0.0).point, c.eval(c.length()).point]
     }
 
@@ -97,7 +108,7 @@ impl Red {
         let mut out = points(&self.before, n);
         out.reverse();
         out.pop();
-        out.extend(points(&self.solution.curve, 4 * n));
+        out.extend(points(self.curve(), 4 * n));
         out.pop();
         out.extend(points(&self.after, n));
         out
@@ -143,11 +154,11 @@ fn problem(p: &Params, theta: f64) -> PlaneProblem {
 
 /// Solves for the red curve: the secant method on `theta` for `kappa'(P1) = 0`.
 pub fn red(p: &Params) -> Result<Red, Error> {
-    let params = SolveParams::default().with_tolerance(1e-12);
+    let params = lath::Params::default().with_tolerance(1e-12);
     let l = p.length;
-    let solve = |theta: f64| -> Result<(f64, Solution<ChebCurve>), Error> {
-        let sol = lath::plane::bvp::solve(&problem(p, theta), &params)?;
-        let g = sol.curve.eval(0.0).curvature[1] * l * l;
+    let solve = |theta: f64| -> Result<(f64, Solution), Error> {
+        let sol = solve(Problem::Plane(problem(p, theta)), &params)?;
+        let g = plane_curve(&sol).eval(0.0).curvature[1] * l * l;
         Ok((g, sol))
     };
     let [mut t0, mut t1] = p.theta_guess;
@@ -168,7 +179,7 @@ pub fn red(p: &Params) -> Result<Red, Error> {
         t1 = t2;
         (g1, sol) = solve(t1)?;
     }
-    let c = &sol.curve;
+    let c = plane_curve(&sol);
     let (a, b) = (c.eval(0.0), c.eval(l));
     let ends = [
         [a.curvature[0], a.curvature[1]],
@@ -183,7 +194,8 @@ pub fn red(p: &Params) -> Result<Red, Error> {
         })
         .fold(0.0, f64::max)
         / l;
-    let marched = march_des(l, a.point, a.angle, [0.0, 0.0], sol.force, a.moment)?;
+    let f = plane_force(sol.force);
+    let marched = march_des(l, a.point, a.angle, [0.0, 0.0], f, a.moment)?;
     let march_agreement = c
         .samples(201)
         .iter()
@@ -193,7 +205,6 @@ pub fn red(p: &Params) -> Result<Red, Error> {
         })
         .fold(0.0, f64::max)
         / l;
-    let f = sol.force;
     let before = march_des(
         p.arm,
         a.point,
@@ -225,7 +236,7 @@ pub fn red(p: &Params) -> Result<Red, Error> {
 /// Computes Fig. 6.
 pub fn compute(params: &Params) -> Result<Fig6, Error> {
     let red = red(params)?;
-    let f = red.solution.force;
+    let f = plane_force(red.solution.force);
     if f[0] <= 0.0 {
         return Err(numerical(
             "Fig. 6: the symmetric curve found is not in tension",
@@ -233,7 +244,7 @@ pub fn compute(params: &Params) -> Result<Fig6, Error> {
             f[0],
         ));
     }
-    let start = red.solution.curve.eval(0.0);
+    let start = red.curve().eval(0.0);
     // M = Fx (y - line): the line of action
     let line = start.point[1] - start.moment / f[0];
     let angles: Vec<f64> = params.deltas.iter().map(|d| red.theta + d).collect();
@@ -258,7 +269,7 @@ impl Fig6 {
     pub fn caption(&self) -> Vec<String> {
         let p = &self.params;
         let r = &self.red;
-        let f = r.solution.force;
+        let f = plane_force(r.solution.force);
         let deltas = p
             .deltas
             .iter()

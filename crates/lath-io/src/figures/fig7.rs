@@ -9,11 +9,10 @@
 //! lifts the plane arch out of its plane: the curve is symmetric in plan (`x -> -x`) and
 //! antisymmetric in elevation. The curvature vectors `K = T'` are drawn along the curve.
 
-use super::{figure, line, segments, view};
+use super::{figure, line, segments, space_curve, view};
 use crate::plot::{Color, Figure, Panel};
-use lath::space::fem::{FemSolution, Params as FemParams};
 use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
-use lath::{Energy, Error};
+use lath::{AnySpaceCurve, Energy, Error, Method, Problem, Solution};
 
 /// Parameters of Figs. 7 and 8 (`beta = 1`).
 #[derive(Clone, Debug, PartialEq)]
@@ -66,12 +65,13 @@ pub fn problem(p: &Params, energy: Energy) -> SpaceProblem {
     }
 }
 
-/// Solves the problem of Figs. 7 and 8 for `energy`.
-pub fn solve(p: &Params, energy: Energy) -> Result<FemSolution, Error> {
-    let params = FemParams::default()
+/// Solves the problem of Figs. 7 and 8 for `energy` by the finite elements.
+pub fn solve(p: &Params, energy: Energy) -> Result<Solution, Error> {
+    let params = lath::Params::default()
+        .with_method(Method::Fem)
         .with_degree(p.degree)
         .with_elements(p.elements);
-    lath::space::fem::solve(&problem(p, energy), &params)
+    super::solve(Problem::Space(problem(p, energy)), &params)
 }
 
 /// The data of Fig. 7.
@@ -79,8 +79,8 @@ pub fn solve(p: &Params, energy: Energy) -> Result<FemSolution, Error> {
 pub struct Fig7 {
     /// The parameters.
     pub params: Params,
-    /// The finite element solution (DES).
-    pub solution: FemSolution,
+    /// The finite element solution (DES; a spatial curve: [`Fig7::curve`]).
+    pub solution: Solution,
     /// `max |x(s) + x(L-s)|, |y(s) - y(L-s)|` relative to `max |y|` (plan symmetry).
     pub plan_symmetry: f64,
     /// `max |z(s) + z(L-s)|` relative to `max |z|` (elevation antisymmetry).
@@ -96,8 +96,12 @@ pub fn compute(params: &Params) -> Result<Fig7, Error> {
 }
 
 /// Fig. 7 from its solution.
-pub fn from_solution(params: &Params, solution: FemSolution) -> Fig7 {
-    let st = solution.curve.samples(401);
+///
+/// # Panics
+///
+/// If `solution` is not a spatial curve (that of [`solve`] is).
+pub fn from_solution(params: &Params, solution: Solution) -> Fig7 {
+    let st = space_curve(&solution).samples(401);
     let n = st.len();
     let (mut plan, mut elev, mut ymax, mut zmax) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for i in 0..n {
@@ -118,20 +122,23 @@ pub fn from_solution(params: &Params, solution: FemSolution) -> Fig7 {
 }
 
 impl Fig7 {
+    /// The solved curve.
+    ///
+    /// # Panics
+    ///
+    /// If [`Fig7::solution`] is not a spatial curve (that of [`compute`] is).
+    pub fn curve(&self) -> &AnySpaceCurve {
+        space_curve(&self.solution)
+    }
+
     /// The curve, `n` points `(x, y, z)`.
     pub fn points(&self, n: usize) -> Vec<DVec3> {
-        self.solution
-            .curve
-            .samples(n)
-            .iter()
-            .map(|s| s.point)
-            .collect()
+        self.curve().samples(n).iter().map(|s| s.point).collect()
     }
 
     /// The curvature vectors: `(r, r + scale K)` at `vectors` points uniform in arc length.
     pub fn vectors(&self) -> Vec<[DVec3; 2]> {
-        self.solution
-            .curve
+        self.curve()
             .samples(self.params.vectors.max(2))
             .iter()
             .map(|s| {
@@ -179,7 +186,7 @@ impl Fig7 {
                 f.y,
                 f.z,
                 s.energy,
-                s.max_stretch_error
+                s.max_stretch_error.unwrap_or(f64::NAN)
             ),
         ]
     }

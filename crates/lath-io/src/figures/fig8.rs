@@ -7,12 +7,11 @@
 //! spread further. The deviation stated is `max |kappa - k_max (1 - s^2)^2| / k_max` over 401
 //! points.
 
-use lath::space::fem::FemSolution;
 use lath::space::SpaceCurve;
-use lath::{Energy, Error};
+use lath::{Energy, Error, Solution};
 
 use super::fig7::{self, Params};
-use super::{figure, line};
+use super::{figure, line, space_curve};
 use crate::plot::{Color, Figure, Panel};
 
 /// Curvature samples of one solution.
@@ -32,8 +31,12 @@ pub struct Profile {
 
 impl Profile {
     /// The profile of a solution.
-    pub fn new(sol: &FemSolution, energy: Energy) -> Profile {
-        let c = &sol.curve;
+    ///
+    /// # Panics
+    ///
+    /// If `sol` is not a spatial curve (that of [`fig7::solve`] is).
+    pub fn new(sol: &Solution, energy: Energy) -> Profile {
+        let c = space_curve(sol);
         let l = c.length();
         let kappa: Vec<[f64; 2]> = c
             .samples(401)
@@ -79,7 +82,7 @@ pub fn compute(params: &Params) -> Result<Fig8, Error> {
 }
 
 /// Computes Fig. 8 from the DES solution of Fig. 7 (only DES-alt is solved).
-pub fn compute_with(params: &Params, des: &FemSolution) -> Result<Fig8, Error> {
+pub fn compute_with(params: &Params, des: &Solution) -> Result<Fig8, Error> {
     let alt = fig7::solve(params, Energy::DesAlt)?;
     Ok(Fig8 {
         params: params.clone(),

@@ -1,7 +1,8 @@
 //! The paper's figures, recomputed (docs/mathematics.md §7).
 //!
-//! One module per figure; each computes its data with the library's solvers (no shape is
-//! drawn by hand) and returns a data struct with its caption lines, which print every
+//! One module per figure; each computes its data with the library's solvers through its one
+//! door ([`lath::solve`] of a [`lath::Problem`], the results read from the [`lath::Solution`];
+//! no shape is drawn by hand) and returns a data struct with its caption lines, which print every
 //! parameter the paper leaves open and the deviations measured:
 //!
 //! - [`fig1`]: the truss analogy, a pin-jointed truss solved exactly beside the Euler spiral
@@ -22,8 +23,11 @@ pub mod fig7;
 pub mod fig8;
 
 use crate::plot::{Color, Figure, Line, Markers, Panel, PlotError, Segments};
-use lath::plane::march::{MarchCurve, Params as MarchParams};
-use lath::{Energy, Error, MarchProblem, PlaneCurve, N_DERIV};
+use lath::space::DVec3;
+use lath::{
+    AnyPlaneCurve, AnySpaceCurve, Curve, Energy, Error, MarchProblem, PlaneCurve, Problem,
+    Solution, N_DERIV,
+};
 
 /// A numerical failure of a figure computation.
 pub(crate) fn numerical(reason: &str, iterations: usize, residual: f64) -> Error {
@@ -54,6 +58,51 @@ pub(crate) fn observed_order(study: &[(usize, f64)]) -> f64 {
 /// The march tolerance of the figures.
 pub(crate) const MARCH_TOLERANCE: f64 = 1e-11;
 
+/// Solves `problem` through the door ([`lath::solve`]) with the door's defaults but for what
+/// `params` sets.
+pub(crate) fn solve(problem: Problem, params: &lath::Params) -> Result<Solution, Error> {
+    lath::solve(&problem, params)
+}
+
+/// Marches `problem` through the door to `tolerance`: its curve.
+pub(crate) fn march(problem: MarchProblem, tolerance: f64) -> Result<AnyPlaneCurve, Error> {
+    let params = lath::Params::default().with_tolerance(tolerance);
+    match solve(Problem::March(problem), &params)?.curve {
+        Curve::Plane(c) => Ok(c),
+        Curve::Space(_) => Err(numerical("a plane march gave a spatial curve", 0, f64::NAN)),
+    }
+}
+
+/// The curve of the solution of a plane problem.
+///
+/// # Panics
+///
+/// If the solution is of a spatial problem (the door solves a plane problem to a plane curve).
+pub(crate) fn plane_curve(solution: &Solution) -> &AnyPlaneCurve {
+    solution
+        .curve
+        .as_plane()
+        .expect("the solution of a plane problem is a plane curve")
+}
+
+/// The curve of the solution of a spatial problem.
+///
+/// # Panics
+///
+/// If the solution is of a plane problem (the door solves a spatial problem to a spatial
+/// curve).
+pub(crate) fn space_curve(solution: &Solution) -> &AnySpaceCurve {
+    solution
+        .curve
+        .as_space()
+        .expect("the solution of a spatial problem is a spatial curve")
+}
+
+/// The plane components of a force.
+pub(crate) fn plane_force(f: DVec3) -> [f64; 2] {
+    [f.x, f.y]
+}
+
 /// Marches a DES curve (`beta = 1`) from `point` at `angle` with curvature `kappa` and rate
 /// `rate`, under the constant internal force `force` and the start moment `moment`.
 pub(crate) fn march_des(
@@ -63,7 +112,7 @@ pub(crate) fn march_des(
     kappa: [f64; 2],
     force: [f64; 2],
     moment: f64,
-) -> Result<MarchCurve, Error> {
+) -> Result<AnyPlaneCurve, Error> {
     let mut curvature = [0.0; N_DERIV];
     curvature[0] = kappa[0];
     curvature[1] = kappa[1];
@@ -77,8 +126,7 @@ pub(crate) fn march_des(
         force,
         moment,
     };
-    let params = MarchParams::default().with_tolerance(MARCH_TOLERANCE);
-    Ok(lath::plane::march::march(&problem, &params)?.curve)
+    march(problem, MARCH_TOLERANCE)
 }
 
 /// `n` points of `curve`, uniform in arc length.
@@ -91,9 +139,9 @@ pub(crate) fn points(curve: &impl PlaneCurve, n: usize) -> Vec<[f64; 2]> {
 #[derive(Clone, Debug)]
 pub struct TwoWay {
     /// The part marched backwards from the start point (reversed direction).
-    pub back: MarchCurve,
+    pub back: AnyPlaneCurve,
     /// The part marched forwards.
-    pub ahead: MarchCurve,
+    pub ahead: AnyPlaneCurve,
 }
 
 impl TwoWay {
