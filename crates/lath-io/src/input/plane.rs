@@ -4,7 +4,7 @@
 use lath::{End, MarchProblem, PlaneProblem, N_DERIV};
 
 use super::dimension::{clues, dimension, plane_scalar, Clue, Dimension};
-use super::schema::{common, finite, vec2, RawEnd, RawProblem, Table};
+use super::schema::{common, finite, vec2, Common, RawEnd, RawProblem, Table};
 use super::{nearest_branch, MarchInput, SolveInput};
 use crate::Error;
 
@@ -292,18 +292,33 @@ pub(super) fn too_many_derivatives(j: usize, n: usize) -> Error {
     Error::input(key, reason)
 }
 
-pub(super) fn to_march(raw: RawProblem) -> Result<MarchInput, Error> {
-    reject_end(&raw)?;
-    if let Some((Dimension::Space, key)) = dimension(&raw)? {
-        return Err(Error::input(
-            key,
-            "this is a 3D problem: read it as one (parse_space_march, parse_any_march)",
-        ));
+/// What a march of either dimension reads first: it refuses `[end]`, `[solver]` and start
+/// loads, and a problem of the dimension `other` (saying `why`); the common keys and the start
+/// table (taken from `raw`).
+pub(super) fn march_start(
+    raw: &mut RawProblem,
+    other: Dimension,
+    why: &str,
+) -> Result<(Common, RawEnd), Error> {
+    reject_end(raw)?;
+    if let Some((dim, key)) = dimension(raw)? {
+        if dim == other {
+            return Err(Error::input(key, why));
+        }
     }
-    let c = common(&raw)?;
-    let n = c.energy.order();
-    let s = raw.start.map(|t| t.0).unwrap_or_default();
+    let c = common(raw)?;
+    let s = raw.start.take().map(|t| t.0).unwrap_or_default();
     reject_start_loads(&s)?;
+    Ok((c, s))
+}
+
+pub(super) fn to_march(mut raw: RawProblem) -> Result<MarchInput, Error> {
+    let (c, s) = march_start(
+        &mut raw,
+        Dimension::Space,
+        "this is a 3D problem: read it as one (parse_space_march, parse_any_march)",
+    )?;
+    let n = c.energy.order();
     let point = match &s.point {
         Some(p) => vec2("start.point", p)?,
         None => [0.0, 0.0],

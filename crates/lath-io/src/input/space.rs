@@ -6,8 +6,7 @@ use lath::N_DERIV;
 
 use super::dimension::{dimension, space_vector, Dimension};
 use super::plane::{
-    reject_end, reject_start_loads, solver_integer, solver_method, too_many_derivatives,
-    SolverMethod,
+    march_start, solver_integer, solver_method, too_many_derivatives, SolverMethod,
 };
 use super::schema::{common, finite, vec3, Num, RawEnd, RawProblem};
 use super::{SpaceMarchInput, SpaceMethod, SpaceSolveInput, MAX_ELEMENTS};
@@ -160,18 +159,13 @@ pub(super) fn to_space_solve(raw: RawProblem) -> Result<SpaceSolveInput, Error> 
     })
 }
 
-pub(super) fn to_space_march(raw: RawProblem) -> Result<SpaceMarchInput, Error> {
-    reject_end(&raw)?;
-    if let Some((Dimension::Plane, key)) = dimension(&raw)? {
-        return Err(Error::input(
-            key,
-            "this is a plane problem: a 3D march takes 3-vectors",
-        ));
-    }
-    let c = common(&raw)?;
+pub(super) fn to_space_march(mut raw: RawProblem) -> Result<SpaceMarchInput, Error> {
+    let (c, s) = march_start(
+        &mut raw,
+        Dimension::Plane,
+        "this is a plane problem: a 3D march takes 3-vectors",
+    )?;
     let n = c.energy.order();
-    let s = raw.start.map(|t| t.0).unwrap_or_default();
-    reject_start_loads(&s)?;
     let point = match &s.point {
         Some(p) => vec3("start.point", p)?,
         None => DVec3::ZERO,
