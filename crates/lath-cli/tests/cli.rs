@@ -1155,6 +1155,40 @@ fn batch_of_pins_keeps_the_good_lines_around_a_bad_one() {
     assert_eq!(entries(&out_dir), ["line-1.svg", "line-3.svg"]);
 }
 
+/// Issue #18: a line too big to solve, and one that used to abort the whole batch (5000 pins:
+/// a dense Jacobian of 9.8 GB), lose no other line: the first is refused as bad input naming
+/// `pins`, the second solves in linear memory, and the glyphs around them come out.
+#[test]
+fn batch_with_huge_lines_keeps_every_other_line() {
+    let glyph = r#"{"pins": [[334, 117], [305, 176], [212, 142], [159, 171], [224, 237], [347, 335], [202, 467], [81, 429], [114, 368], [201, 402], [276, 369], [218, 308], [91, 211], [124, 111], [229, 82]], "closed": true, "samples": 5"#;
+    let pins = |np: usize, y: fn(usize) -> f64| -> String {
+        let v: Vec<String> = (0..np).map(|i| format!("[{i}, {}]", y(i))).collect();
+        format!(r#"{{"pins": [{}], "samples": 5}}"#, v.join(", "))
+    };
+    let row = |i: usize| (0.3 * (0.4 * i as f64).sin() * 1e6).round() / 1e6;
+    let lines = [
+        format!("{glyph}}}"),
+        pins(1_000_001, |_| 0.0),
+        pins(5000, row),
+        format!("{glyph}, \"corners\": [0, 1, 7, 8]}}"),
+    ];
+    let r = run_with(["batch", "-"], Some(&(lines.join("\n") + "\n")));
+    assert_eq!(r.code, 1, "a line failed: {}", r.stderr);
+    assert_clean_stderr(&r);
+    let results: Vec<Value> = r.stdout.lines().map(json).collect();
+    assert_eq!(results.len(), 4, "{}", r.stderr);
+    assert_meets_pins(&results[0], &GLYPH);
+    assert_eq!(results[1]["line"], 2);
+    let error = results[1]["error"].as_str().unwrap();
+    assert!(
+        error.starts_with("pins: at most 1000000 pins are supported"),
+        "{error}"
+    );
+    let big: Vec<[f64; 2]> = (0..5000).map(|i| [i as f64, row(i)]).collect();
+    assert_meets_pins(&results[2], &big);
+    assert_meets_pins(&results[3], &GLYPH);
+}
+
 #[test]
 fn plot_of_a_glyph_marks_its_pins() {
     let purple = "#9467BD";

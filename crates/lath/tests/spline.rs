@@ -466,3 +466,44 @@ fn results_do_not_depend_on_what_the_thread_solved_before() {
         check(&got, order, "in a pool of two threads");
     }
 }
+
+/// Issue #18: the span system is stored by its band, so memory grows linearly with the pins.
+/// 3000 pins on a gentle sine row (21000 unknowns: a dense Jacobian and its factors would take
+/// 2 x 3.5 GB, and the start's fit 2 x 0.3 GB) solve, open and closed, meeting every pin. (A
+/// solve of 10^5 pins takes a few hundred MB: `bench/RESULTS.md`, "Issue #18".)
+#[test]
+fn thousands_of_pins_solve_in_linear_memory() {
+    let np = 3000;
+    let row: Vec<[f64; 2]> = (0..np)
+        .map(|i| [i as f64, 0.3 * (0.4 * i as f64).sin()])
+        .collect();
+    let r = np as f64 / std::f64::consts::TAU;
+    let circle: Vec<[f64; 2]> = (0..np)
+        .map(|i| {
+            let t = std::f64::consts::TAU * i as f64 / np as f64;
+            [r * t.cos(), r * t.sin()]
+        })
+        .collect();
+    for (pins, closed) in [(row, false), (circle, true)] {
+        let p = SplineProblem {
+            pins,
+            closed,
+            ..SplineProblem::default()
+        };
+        let s = run(&p);
+        assert!(pins_met(&p, &s) < 1e-8, "closed {closed}");
+    }
+}
+
+#[test]
+fn more_pins_than_the_limit_are_bad_input() {
+    let np = lath::plane::spline::MAX_PINS + 1;
+    let p = open(&(0..np).map(|i| [i as f64, 0.0]).collect::<Vec<_>>());
+    match solve(&p, &Params::default()) {
+        Err(Error::Input { key, reason }) => {
+            assert_eq!(key, "pins");
+            assert!(reason.contains("at most 1000000 pins"), "{reason}");
+        }
+        other => panic!("{:?}", other.map(|s| s.length)),
+    }
+}

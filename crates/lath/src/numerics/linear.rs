@@ -4,79 +4,14 @@
 //! `O(m b^2)` plus `O(m b)` per wrap row, not `O(m^3)`). The small dense collocation
 //! blocks are eliminated in the `dense` module.
 
-/// A square matrix stored densely (row-major) that remembers each row's first and last
-/// written column, so that clearing it and reading its rows cost the band, not `n^2`.
-#[derive(Clone, Debug, Default)]
-pub struct Matrix {
-    n: usize,
-    data: Vec<f64>,
-    first: Vec<usize>,
-    last: Vec<usize>,
-}
-
-impl Matrix {
-    /// The zero `n x n` matrix (reusing the storage).
-    pub fn reset(&mut self, n: usize) {
-        if n != self.n {
-            self.n = n;
-            self.data.clear();
-            self.data.resize(n * n, 0.0);
-        } else {
-            for r in 0..n {
-                if self.first[r] <= self.last[r] {
-                    self.data[r * n + self.first[r]..=r * n + self.last[r]].fill(0.0);
-                }
-            }
-        }
-        self.first.clear();
-        self.first.resize(n, usize::MAX);
-        self.last.clear();
-        self.last.resize(n, 0);
-    }
-
-    /// Row `r`'s entries in columns `c0..c0 + len`, to write (the band grows to hold them).
-    pub fn segment(&mut self, r: usize, c0: usize, len: usize) -> &mut [f64] {
-        self.first[r] = self.first[r].min(c0);
-        self.last[r] = self.last[r].max(c0 + len - 1);
-        &mut self.data[r * self.n + c0..r * self.n + c0 + len]
-    }
-
-    /// The size `n`.
-    pub fn size(&self) -> usize {
-        self.n
-    }
-
-    /// Row `r` from its first written column: `(first, entries)` (empty if none was written).
-    pub fn row(&self, r: usize) -> (usize, &[f64]) {
-        let (f, l) = (self.first[r], self.last[r]);
-        if f > l {
-            (r, &[])
-        } else {
-            (f, &self.data[r * self.n + f..=r * self.n + l])
-        }
-    }
-}
-
-impl std::ops::Index<(usize, usize)> for Matrix {
-    type Output = f64;
-    fn index(&self, (r, c): (usize, usize)) -> &f64 {
-        &self.data[r * self.n + c]
-    }
-}
-
-impl std::ops::IndexMut<(usize, usize)> for Matrix {
-    fn index_mut(&mut self, (r, c): (usize, usize)) -> &mut f64 {
-        self.first[r] = self.first[r].min(c);
-        self.last[r] = self.last[r].max(c);
-        &mut self.data[r * self.n + c]
-    }
-}
+use super::factor_rows::Rows;
+pub use super::rows::Matrix;
 
 /// Zero columns after each row of [`Lu`]'s buffer: the updates and dot products run over
 /// fixed widths `4`, `8` or `16` (loops of constant length, unrolled and vectorised, instead
 /// of the few entries a step of a narrow band has; wider ones measured no faster), reading
 /// zeros past a row's band.
-const PAD: usize = 16;
+pub(crate) const PAD: usize = 16;
 
 /// The factors of `P A = L U` with the rows left in place, in one dense row-major buffer
 /// (rows of `n` rounded up to a multiple of 4 plus `PAD` entries) of which each row holds
@@ -106,7 +41,8 @@ const PAD: usize = 16;
 #[derive(Clone, Debug, Default)]
 pub struct Lu {
     n: usize,
-    w: Vec<f64>,
+    /// The factors' rows (see [`Rows`]: `O(n b)` numbers, not `n^2`).
+    w: Rows,
     first: Vec<usize>,
     last: Vec<usize>,
     /// The border: columns `nb..n` (`n`: none).
@@ -119,13 +55,13 @@ pub struct Lu {
     inv: Vec<f64>,
     /// The solve's plan (see [`Lu::plan`]).
     plan: Vec<[u32; 4]>,
-    /// The ranges of the buffer [`Lu::clear_fill`] zeros (see [`Lu::plan`]).
-    fill: Vec<(usize, usize)>,
     // scratch
     order: Vec<usize>,
     count: Vec<usize>,
     active: Vec<usize>,
     y: Vec<f64>,
+    /// A pivot row's entries (the long updates).
+    tmp: Vec<f64>,
     /// The elimination of the last full factorisation.
     prog: Program,
     /// Factorisations replayed, replays gone on in full from a failed pivot, factorisations
@@ -207,19 +143,21 @@ fn width_code(len: usize) -> u32 {
 /// `|w[r][k + 1]|` (`0` if none or `W = 0`; NaN skipped), for the next step's pivot test.
 #[inline(always)]
 fn apply<const W: usize, const BW: usize>(
-    (w, s, k, inv): (&mut [f64], usize, usize, f64),
+    (w, k, inv): (&mut Rows, usize, f64),
     p: usize,
     rows: &[u32],
     nb: usize,
 ) -> f64 {
     let mut big = 0.0f64;
     let mut seg = [0.0f64; W];
-    seg.copy_from_slice(&w[p * s + k + 1..p * s + k + 1 + W]);
+    seg.copy_from_slice(w.seg(p, k + 1, W));
     let mut bseg = [0.0f64; BW];
-    bseg.copy_from_slice(&w[p * s + nb..p * s + nb + BW]);
+    if BW > 0 {
+        bseg.copy_from_slice(w.seg(p, nb, BW));
+    }
     for &r in rows {
         let r = r as usize;
-        let row = &mut w[r * s + k..r * s + k + 1 + W];
+        let row = w.seg(r, k, 1 + W);
         let l = row[0] * inv;
         row[0] = l;
         let x: &mut [f64; W] = (&mut row[1..]).try_into().unwrap();
@@ -231,7 +169,7 @@ fn apply<const W: usize, const BW: usize>(
             big = if v > big { v } else { big };
         }
         if BW > 0 {
-            let x: &mut [f64; BW] = (&mut w[r * s + nb..r * s + nb + BW]).try_into().unwrap();
+            let x: &mut [f64; BW] = w.seg(r, nb, BW).try_into().unwrap();
             for i in 0..BW {
                 x[i] -= l * bseg[i];
             }
@@ -242,38 +180,30 @@ fn apply<const W: usize, const BW: usize>(
 
 /// [`apply`] for a pivot row ending at `lp`, more than 16 columns past `k`.
 fn apply_long(
-    (w, s, k, inv): (&mut [f64], usize, usize, f64),
+    (w, k, inv): (&mut Rows, usize, f64),
     p: usize,
     lp: usize,
     rows: &[u32],
+    tmp: &mut Vec<f64>,
 ) -> f64 {
     let mut big = 0.0f64;
+    tmp.clear();
+    tmp.extend_from_slice(w.seg(p, k + 1, lp - k));
     for &r in rows {
-        let (prow, row) = two_rows(w, s, p, r as usize);
-        let l = row[k] * inv;
-        row[k] = l;
-        for (x, pv) in row[k + 1..=lp].iter_mut().zip(&prow[k + 1..=lp]) {
+        let row = w.seg(r as usize, k, lp + 1 - k);
+        let l = row[0] * inv;
+        row[0] = l;
+        for (x, pv) in row[1..].iter_mut().zip(&tmp[..]) {
             *x -= l * pv;
         }
-        let v = row[k + 1].abs();
+        let v = row[1].abs();
         big = if v > big { v } else { big };
     }
     big
 }
 
-/// Row `p` (read) and row `r` (written) of the row-major buffer `w` with rows of length `s`.
-fn two_rows(w: &mut [f64], s: usize, p: usize, r: usize) -> (&[f64], &mut [f64]) {
-    if p < r {
-        let (a, b) = w.split_at_mut(r * s);
-        (&a[p * s..(p + 1) * s], &mut b[..s])
-    } else {
-        let (a, b) = w.split_at_mut(p * s);
-        (&b[..s], &mut a[r * s..(r + 1) * s])
-    }
-}
-
-/// The active rows, the buffer and its row length, the step `k` and `1 / pivot`.
-type Step<'a> = (&'a [usize], &'a mut [f64], usize, usize, f64);
+/// The active rows, the factors' rows, the step `k` and `1 / pivot`.
+type Step<'a> = (&'a [usize], &'a mut Rows, usize, f64);
 
 /// Step `k` of the elimination with pivot row `p` ending at `lp`, `lp - k <= W` (or with
 /// `border`, its band ending at `lbp`, `lbp - k <= W`, and its border from `nb` within
@@ -282,19 +212,19 @@ type Step<'a> = (&'a [usize], &'a mut [f64], usize, usize, f64);
 /// row's pieces copied once, zero past their ends).
 #[inline(always)]
 fn eliminate<const W: usize, const B: bool>(
-    (active, w, s, k, inv): Step,
+    (active, w, k, inv): Step,
     p: usize,
     (last, lastb, lp, lbp): Ends,
     border: Option<usize>,
 ) {
     let mut seg = [0.0f64; W];
-    seg.copy_from_slice(&w[p * s + k + 1..p * s + k + 1 + W]);
+    seg.copy_from_slice(w.seg(p, k + 1, W));
     let mut bseg = [0.0f64; PAD];
     if let (true, Some(nb)) = (B, border) {
-        bseg.copy_from_slice(&w[p * s + nb..p * s + nb + PAD]);
+        bseg.copy_from_slice(w.seg(p, nb, PAD));
     }
     for &r in active {
-        let row = &mut w[r * s + k..r * s + k + 1 + W];
+        let row = w.seg(r, k, 1 + W);
         let l = row[0] * inv;
         row[0] = l;
         last[r] = last[r].max(lp);
@@ -306,7 +236,7 @@ fn eliminate<const W: usize, const B: bool>(
             x[i] -= l * seg[i];
         }
         if let (true, Some(nb)) = (B, border) {
-            let x: &mut [f64; PAD] = (&mut w[r * s + nb..r * s + nb + PAD]).try_into().unwrap();
+            let x: &mut [f64; PAD] = w.seg(r, nb, PAD).try_into().unwrap();
             for i in 0..PAD {
                 x[i] -= l * bseg[i];
             }
@@ -315,14 +245,21 @@ fn eliminate<const W: usize, const B: bool>(
 }
 
 /// [`eliminate`] for a pivot row reaching more than 16 columns past `k` (in one piece).
-fn eliminate_long((active, w, s, k, inv): Step, p: usize, (last, lastb, lp, lbp): Ends) {
+fn eliminate_long(
+    (active, w, k, inv): Step,
+    p: usize,
+    (last, lastb, lp, lbp): Ends,
+    tmp: &mut Vec<f64>,
+) {
+    tmp.clear();
+    tmp.extend_from_slice(w.seg(p, k + 1, lp - k));
     for &r in active {
-        let l = w[r * s + k] * inv;
-        let (prow, row) = two_rows(w, s, p, r);
-        row[k] = l;
+        let row = w.seg(r, k, lp + 1 - k);
+        let l = row[0] * inv;
+        row[0] = l;
         last[r] = last[r].max(lp);
         lastb[r] = lastb[r].max(lbp);
-        for (x, pv) in row[k + 1..=lp].iter_mut().zip(&prow[k + 1..=lp]) {
+        for (x, pv) in row[1..].iter_mut().zip(&tmp[..]) {
             *x -= l * pv;
         }
     }
@@ -382,30 +319,19 @@ fn dot_exact(a: &[f64], b: &[f64]) -> f64 {
     (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
-/// Copies columns `f..=l` of a matrix row `row` (all `n` columns, zero outside `f..=l`) to
-/// `dst` (a row of the buffer), raising the four running maxima `big4` of `|entry|`; whether
-/// an entry is not finite. In fours from the multiple of 4 at or before `f` where the row
-/// holds them (the zeros around the band copied too: the buffer holds zeros there).
+/// Raises the four running maxima `big4` of `|entry|` over `run` (a run of a matrix row);
+/// whether an entry is not finite.
 #[inline(always)]
-fn copy_row(dst: &mut [f64], row: &[f64], (f, l): (usize, usize), big4: &mut [f64; 4]) -> bool {
-    let (f4, e4) = (f / 4 * 4, (l + 4) / 4 * 4);
-    let (src, dst) = if e4 <= row.len() {
-        (&row[f4..e4], &mut dst[f4..e4])
-    } else {
-        (&row[f..=l], &mut dst[f..=l])
-    };
+fn scan(run: &[f64], big4: &mut [f64; 4]) -> bool {
     // `x * 0` is NaN for an infinite or NaN `x`, else zero
     let mut z = [0.0f64; 4];
-    let (c4, d4) = (src.chunks_exact(4), dst.chunks_exact_mut(4));
-    for (v, d) in c4.remainder().iter().zip(d4.into_remainder()) {
-        *d = *v;
+    let c4 = run.chunks_exact(4);
+    for v in c4.remainder() {
         let x = v.abs();
         z[0] += v * 0.0;
         big4[0] = if x > big4[0] { x } else { big4[0] };
     }
-    for (v, d) in c4.zip(dst.chunks_exact_mut(4)) {
-        let v: &[f64; 4] = v.try_into().unwrap();
-        d.copy_from_slice(v);
+    for v in c4 {
         for i in 0..4 {
             let x = v[i].abs();
             z[i] += v[i] * 0.0;
@@ -415,32 +341,39 @@ fn copy_row(dst: &mut [f64], row: &[f64], (f, l): (usize, usize), big4: &mut [f6
     (z[0] + z[1] + z[2] + z[3]).is_nan()
 }
 
+/// The length a fixed-width dot product of `len` entries reads (see [`dot`]).
+fn width(len: usize) -> usize {
+    match len {
+        0 => 0,
+        1..=4 => 4,
+        5..=8 => 8,
+        9..=16 => 16,
+        _ => len,
+    }
+}
+
 impl Lu {
     /// Factors `a` (left as it is); `false` if an entry is not finite or a pivot vanishes (the
     /// largest entry of a column among the candidate rows is below `1e-15` times the largest
     /// entry of `a`, or `1e-300`: the matrix is singular to working precision).
     pub fn refactor(&mut self, a: &Matrix) -> bool {
         let n = a.size();
-        // rows of a multiple of 4 entries, at least PAD past the last column
-        let s = n.div_ceil(4) * 4 + PAD;
         if self.prog.matches(a) && self.n == n {
-            self.clear_fill();
-            match self.replay(a, s) {
+            match self.replay(a) {
                 Replay::Verdict(ok) => {
                     self.replays += 1;
                     return ok;
                 }
                 Replay::Resume { k, at, scale } => {
                     self.resumed += 1;
-                    return self.resume(k, at, s, scale);
+                    return self.resume(k, at, scale);
                 }
                 Replay::Restart => {}
             }
         }
-        // (after a failed replay: what it wrote lies within the recorded bands)
-        self.clear(n, s);
+        self.n = n;
         self.fulls += 1;
-        self.factor(a, s)
+        self.factor(a)
     }
 
     /// Forgets the recorded elimination: the next [`Lu::refactor`] factors in full (its
@@ -459,54 +392,8 @@ impl Lu {
         [self.replays, self.resumed, self.fulls]
     }
 
-    /// Sizes the buffer for `n x n` with rows of `s`, all zero (clearing only the bands the last
-    /// factorisation wrote, and what the fixed widths may have written past them).
-    fn clear(&mut self, n: usize, s: usize) {
-        if self.n != n || self.w.len() != n * s {
-            self.w.clear();
-            self.w.resize(n * s, 0.0);
-        } else {
-            // back to zero: the previous bands (and what the fixed widths may have written)
-            for r in 0..self.first.len() {
-                for (a, b) in self.written(r, s, self.first[r] / 4 * 4) {
-                    for q in self.w[a..b].chunks_exact_mut(4) {
-                        q.copy_from_slice(&[0.0; 4]);
-                    }
-                }
-            }
-        }
-        self.n = n;
-    }
-
-    /// Where in row `r` of the buffer (rows of `s`), from column `from` (a multiple of 4) on,
-    /// the factorisation of the present `last` and `lastb` may have written: its band (up to
-    /// `last`, or reaching the border `lastb`) and what the fixed widths write past it, and
-    /// the border; as two ranges of the buffer in fours (empty or not).
-    fn written(&self, r: usize, s: usize, from: usize) -> [(usize, usize); 2] {
-        let (f, l, nb) = (self.first[r], self.last[r], self.nb);
-        let lb = if l >= nb { self.lastb[r] } else { l };
-        let end = (lb.max(f) + PAD).div_ceil(4).min(s / 4) * 4;
-        let band = (r * s + from, r * s + end.max(from));
-        if l >= nb {
-            let b0 = (nb / 4 * 4).max(from).max(end);
-            [band, (r * s + b0, (r + 1) * s)]
-        } else {
-            [band, (0, 0)]
-        }
-    }
-
-    /// [`Lu::clear`] before a replay: only the columns after each row's band in the matrix
-    /// (the replay copies the matrix's rows over the rest).
-    fn clear_fill(&mut self) {
-        for &(a, b) in &self.fill {
-            for q in self.w[a..b].chunks_exact_mut(4) {
-                q.copy_from_slice(&[0.0; 4]);
-            }
-        }
-    }
-
     /// The full factorisation (see [`Lu::refactor`]), recording its [`Program`].
-    fn factor(&mut self, a: &Matrix, s: usize) -> bool {
+    fn factor(&mut self, a: &Matrix) -> bool {
         let n = self.n;
         self.prog.valid = false;
         self.prog.code.clear();
@@ -514,33 +401,20 @@ impl Lu {
         self.last.clear();
         self.count.clear();
         self.count.resize(n + 1, 0);
-        // the largest |entry| in four running maxima, and whether one is not finite
-        let mut big4 = [0.0f64; 4];
-        let mut bad = false;
         for r in 0..n {
-            let (f, row) = a.row(r);
-            if row.is_empty() {
-                self.first.push(r);
-                self.last.push(r);
-                bad = true;
-                continue;
+            let (f, l) = (a.first[r], a.last[r]);
+            if f > l {
+                // an empty row
+                return false;
             }
-            let l = f + row.len() - 1;
-            bad |= copy_row(
-                &mut self.w[r * s..(r + 1) * s],
-                &a.data[r * n..(r + 1) * n],
-                (f, l),
-                &mut big4,
-            );
             self.first.push(f);
-            self.last.push(f + row.len() - 1);
+            self.last.push(l);
             self.count[f + 1] += 1;
         }
-        if bad {
-            // what to clear next time: the rows as copied
-            self.nb = n;
-            self.lastb.clear();
-            self.lastb.extend_from_slice(&self.last);
+        self.border(a);
+        // the largest |entry| in four running maxima, and whether one is not finite
+        let mut big4 = [0.0f64; 4];
+        if !self.copy(a, &mut big4) {
             return false;
         }
         let scale = big4.iter().fold(0.0f64, |m, &v| if v > m { v } else { m });
@@ -558,7 +432,6 @@ impl Lu {
         self.pivots.clear();
         self.inv.clear();
         self.active.clear();
-        self.border(s);
         let nb = self.nb;
         // the pattern the program is valid for
         self.prog.first.clone_from(&a.first);
@@ -571,15 +444,31 @@ impl Lu {
             }
         }
         self.prog.lastb0.clone_from(&self.lastb);
-        self.eliminate_from(0, 0, s, scale)
+        self.eliminate_from(0, 0, scale)
+    }
+
+    /// Copies `a`'s rows to the factors' (all zero before), raising the running maxima `big4`
+    /// of `|entry|`; `false` if an entry is not finite.
+    fn copy(&mut self, a: &Matrix, big4: &mut [f64; 4]) -> bool {
+        // (the solve's fixed widths read up to 7 columns before a row's first)
+        self.w.reset(self.nb, &self.first, 8);
+        let mut bad = false;
+        for r in 0..self.n {
+            for (c0, run) in a.runs(r) {
+                bad |= scan(run, big4);
+                self.w.seg(r, c0, run.len()).copy_from_slice(run);
+            }
+        }
+        !bad
     }
 
     /// Steps `k0..n` of the full factorisation, recording them: the earlier steps done, with
     /// their pivots and program, `last` and `lastb` as they left them, `active` the rows that
     /// joined before `k0` not pivoted yet, and the first `next` rows of `order` joined.
-    fn eliminate_from(&mut self, k0: usize, mut next: usize, s: usize, scale: f64) -> bool {
+    fn eliminate_from(&mut self, k0: usize, mut next: usize, scale: f64) -> bool {
         let (n, nb) = (self.n, self.nb);
         let (w, first, last, lastb) = (&mut self.w, &self.first, &mut self.last, &mut self.lastb);
+        let tmp = &mut self.tmp;
         // the rows that join at `k`: `order[join..next]`
         let mut join = self.order.partition_point(|&r| first[r] < k0);
         for k in k0..n {
@@ -600,11 +489,11 @@ impl Lu {
             }
             for pair in self.active.chunks(2) {
                 last[pair[0]] = last[pair[0]].max(k);
-                let x = w[pair[0] * s + k].abs();
+                let x = w.get(pair[0], k).abs();
                 b0 = if x > b0 { x } else { b0 };
                 if let Some(&r) = pair.get(1) {
                     last[r] = last[r].max(k);
-                    let x = w[r * s + k].abs();
+                    let x = w.get(r, k).abs();
                     b1 = if x > b1 { x } else { b1 };
                 }
             }
@@ -615,7 +504,7 @@ impl Lu {
             let mut pick = 0;
             let (mut reach, mut size) = (usize::MAX, 0.0);
             for (i, &r) in self.active.iter().enumerate() {
-                let x = w[r * s + k].abs();
+                let x = w.get(r, k).abs();
                 if x >= PICK * big && (last[r] < reach || (last[r] == reach && x > size)) {
                     (reach, size) = (last[r], x);
                     pick = i;
@@ -647,7 +536,7 @@ impl Lu {
             }
             code.extend(self.order[join..next].iter().map(|&r| r as u32));
             self.active.swap_remove(pick);
-            let inv = 1.0 / w[p * s + k];
+            let inv = 1.0 / w.get(p, k);
             self.pivots.push(p);
             self.inv.push(inv);
             let act = &self.active[..];
@@ -656,64 +545,55 @@ impl Lu {
             if split(k, nb, lp, lbp) {
                 let b = Some(nb);
                 match lbp - k {
-                    0 => eliminate::<0, true>((act, &mut w[..], s, k, inv), p, ends, b),
-                    1..=4 => eliminate::<4, true>((act, &mut w[..], s, k, inv), p, ends, b),
-                    5..=8 => eliminate::<8, true>((act, &mut w[..], s, k, inv), p, ends, b),
-                    _ => eliminate::<16, true>((act, &mut w[..], s, k, inv), p, ends, b),
+                    0 => eliminate::<0, true>((act, &mut *w, k, inv), p, ends, b),
+                    1..=4 => eliminate::<4, true>((act, &mut *w, k, inv), p, ends, b),
+                    5..=8 => eliminate::<8, true>((act, &mut *w, k, inv), p, ends, b),
+                    _ => eliminate::<16, true>((act, &mut *w, k, inv), p, ends, b),
                 }
                 continue;
             }
             if nb < n {
                 match lp - k {
-                    0 => eliminate::<0, true>((act, &mut w[..], s, k, inv), p, ends, None),
-                    1..=4 => eliminate::<4, true>((act, &mut w[..], s, k, inv), p, ends, None),
-                    5..=8 => eliminate::<8, true>((act, &mut w[..], s, k, inv), p, ends, None),
-                    9..=16 => eliminate::<16, true>((act, &mut w[..], s, k, inv), p, ends, None),
-                    _ => eliminate_long((act, &mut w[..], s, k, inv), p, ends),
+                    0 => eliminate::<0, true>((act, &mut *w, k, inv), p, ends, None),
+                    1..=4 => eliminate::<4, true>((act, &mut *w, k, inv), p, ends, None),
+                    5..=8 => eliminate::<8, true>((act, &mut *w, k, inv), p, ends, None),
+                    9..=16 => eliminate::<16, true>((act, &mut *w, k, inv), p, ends, None),
+                    _ => eliminate_long((act, &mut *w, k, inv), p, ends, tmp),
                 }
                 continue;
             }
             match lp - k {
-                0 => eliminate::<0, false>((act, &mut w[..], s, k, inv), p, ends, None),
-                1..=4 => eliminate::<4, false>((act, &mut w[..], s, k, inv), p, ends, None),
-                5..=8 => eliminate::<8, false>((act, &mut w[..], s, k, inv), p, ends, None),
-                9..=16 => eliminate::<16, false>((act, &mut w[..], s, k, inv), p, ends, None),
-                _ => eliminate_long((act, &mut w[..], s, k, inv), p, ends),
+                0 => eliminate::<0, false>((act, &mut *w, k, inv), p, ends, None),
+                1..=4 => eliminate::<4, false>((act, &mut *w, k, inv), p, ends, None),
+                5..=8 => eliminate::<8, false>((act, &mut *w, k, inv), p, ends, None),
+                9..=16 => eliminate::<16, false>((act, &mut *w, k, inv), p, ends, None),
+                _ => eliminate_long((act, &mut *w, k, inv), p, ends, tmp),
             }
         }
         self.prog.valid = true;
-        self.plan(s);
+        self.plan();
         true
     }
 
     /// Replays the [`Program`] on `a` (of its pattern): `None` if a recorded pivot is not the
     /// one the full factorisation would choose (or a gap holds a nonzero), else the verdict of
     /// [`Lu::refactor`].
-    fn replay(&mut self, a: &Matrix, s: usize) -> Replay {
+    fn replay(&mut self, a: &Matrix) -> Replay {
         let n = self.n;
         let mut big4 = [0.0f64; 4];
-        let mut bad = false;
         // (no empty row: the recorded pattern had none)
-        let rows = self.w.chunks_exact_mut(s).zip(a.data.chunks_exact(n));
-        for ((dst, row), fl) in rows.zip(a.first.iter().zip(&a.last)) {
-            bad |= copy_row(dst, row, (*fl.0, *fl.1), &mut big4);
-        }
-        if bad {
+        if !self.copy(a, &mut big4) {
             return Replay::Verdict(false);
         }
         for &[r, c0, c1] in &self.prog.gaps {
-            let (f, row) = a.row(r);
             // zero bits but the sign's
-            if row[c0 - f..c1 - f]
-                .iter()
-                .fold(0u64, |m, v| m | v.to_bits() << 1)
-                != 0
-            {
+            if !a.zero_between(r, c0, c1) {
                 return Replay::Restart;
             }
         }
         let scale = big4.iter().fold(0.0f64, |m, &v| if v > m { v } else { m });
-        let (w, code, nb) = (&mut self.w[..], &self.prog.code[..], self.nb);
+        let (w, code, nb) = (&mut self.w, &self.prog.code[..], self.nb);
+        let tmp = &mut self.tmp;
         let mut at = 0;
         // the largest |entry| in column `k` of the rows the last step updated there (`None`: it
         // did not)
@@ -725,17 +605,17 @@ impl Lu {
             let rows = &code[at + HEAD..at + HEAD + nu];
             // the column's largest entry among the candidates: those the last step updated
             // (all but the ones that join here, and the pivot) and those that join
-            let piv = w[p * s + k];
+            let piv = w.get(p, k);
             let mut big = piv.abs();
             if let Some(mut m) = carried {
                 for &r in &code[at + HEAD + nu..at + HEAD + nu + nj] {
-                    let x = w[r as usize * s + k].abs();
+                    let x = w.get(r as usize, k).abs();
                     m = if x > m { x } else { m };
                 }
                 big = if m > big { m } else { big };
             } else {
                 for &r in rows {
-                    let x = w[r as usize * s + k].abs();
+                    let x = w.get(r as usize, k).abs();
                     big = if x > big { x } else { big };
                 }
             }
@@ -750,7 +630,7 @@ impl Lu {
             at += HEAD + nu + nj;
             let inv = 1.0 / piv;
             self.inv[k] = inv;
-            let step = (&mut w[..], s, k, inv);
+            let step = (&mut *w, k, inv);
             carried = (kind & 7 != 0).then_some(0.0);
             let m = match kind {
                 0 => apply::<0, 0>(step, p, rows, nb),
@@ -760,7 +640,7 @@ impl Lu {
                 7 => apply::<10, 0>(step, p, rows, nb),
                 5 => apply::<12, 0>(step, p, rows, nb),
                 3 => apply::<16, 0>(step, p, rows, nb),
-                4 => apply_long(step, p, lp, rows),
+                4 => apply_long(step, p, lp, rows, tmp),
                 8 => apply::<0, PAD>(step, p, rows, nb),
                 9 => apply::<4, PAD>(step, p, rows, nb),
                 14 => apply::<6, PAD>(step, p, rows, nb),
@@ -793,7 +673,7 @@ impl Lu {
     /// failed the threshold (the program's step at `at`): the rows' band ends as the recorded
     /// steps before `k` left them, the candidates of column `k` active, the program from there
     /// recorded anew.
-    fn resume(&mut self, k: usize, at: usize, s: usize, scale: f64) -> bool {
+    fn resume(&mut self, k: usize, at: usize, scale: f64) -> bool {
         let (n, nb) = (self.n, self.nb);
         self.last.clone_from(&self.prog.last);
         self.lastb.clone_from(&self.prog.lastb0);
@@ -838,7 +718,7 @@ impl Lu {
         self.inv.truncate(k);
         let first = &self.first;
         let next = self.order.partition_point(|&r| first[r] <= k);
-        self.eliminate_from(k, next, s, scale)
+        self.eliminate_from(k, next, scale)
     }
 
     /// Chooses the border `nb..n` (the columns far from the band that rows reach: those of
@@ -847,15 +727,13 @@ impl Lu {
     /// `n / 2` reaches the border from the last of its two adjacent zeros; `nb` is the least
     /// over such rows (none, or a border wider than `n / 2`: no border). The factors are the
     /// same for any border: it only saves the updates of the zeros between band and border.
-    fn border(&mut self, s: usize) {
+    fn border(&mut self, a: &Matrix) {
         let n = self.n;
-        let w = &self.w;
         let mut nb = n;
         for (r, (&f, &l)) in self.first.iter().zip(&self.last).enumerate() {
             if l + 1 - f > n / 2 {
-                let row = &w[r * s..];
                 let mut c = l;
-                while c > f + 1 && !(row[c - 1] == 0.0 && row[c - 2] == 0.0) {
+                while c > f + 1 && !(a.get(r, c - 1) == 0.0 && a.get(r, c - 2) == 0.0) {
                     c -= 1;
                 }
                 nb = nb.min(c);
@@ -867,14 +745,12 @@ impl Lu {
         self.nb = nb;
         self.lastb.clear();
         for (r, (&f, &l)) in self.first.iter().zip(&self.last).enumerate() {
-            let mut c = l;
-            if l >= nb && f < nb {
-                c = nb - 1;
-                let row = &w[r * s..];
-                while c > f && row[c] == 0.0 {
-                    c -= 1;
-                }
-            }
+            // the last nonzero before the border (`f` if none after it)
+            let c = if l >= nb && f < nb {
+                a.last_nonzero_before(r, nb, f)
+            } else {
+                l
+            };
             self.lastb.push(c);
         }
     }
@@ -882,8 +758,7 @@ impl Lu {
     /// Solves `A x = b` in place with the factors.
     pub fn solve(&mut self, b: &mut [f64]) {
         let n = self.n;
-        let s = n.div_ceil(4) * 4 + PAD;
-        let (w, nb, plan) = (&self.w[..], self.nb, &self.plan[..n]);
+        let (w, nb, plan) = (&mut self.w, self.nb, &self.plan[..n]);
         // L y = P b, row by row: y_k = b[pivots[k]] - (multipliers of row k) . y, the term of
         // y_(k-1) last (the chain from one row to the next is then one product and one
         // difference), the others over a fixed width ending at k - 1 where it fits (the
@@ -897,15 +772,14 @@ impl Lu {
                 y[k] = b[p];
                 continue;
             }
-            let row = &w[p * s..p * s + k];
             let t = match k - 1 - f {
                 0 => 0.0,
-                1..=4 if k > 4 => dot_w::<4>(&row[k - 5..], &y[k - 5..]),
-                5..=8 if k > 8 => dot_w::<8>(&row[k - 9..], &y[k - 9..]),
-                9..=16 if k > 16 => dot_w::<16>(&row[k - 17..], &y[k - 17..]),
-                _ => dot_exact(&row[f..k - 1], &y[f..k - 1]),
+                1..=4 if k > 4 => dot_w::<4>(w.seg(p, k - 5, 4), &y[k - 5..]),
+                5..=8 if k > 8 => dot_w::<8>(w.seg(p, k - 9, 8), &y[k - 9..]),
+                9..=16 if k > 16 => dot_w::<16>(w.seg(p, k - 17, 16), &y[k - 17..]),
+                _ => dot_exact(w.seg(p, f, k - 1 - f), &y[f..k - 1]),
             };
-            y[k] = (b[p] - t) - row[k - 1] * y[k - 1];
+            y[k] = (b[p] - t) - w.get(p, k - 1) * y[k - 1];
         }
         // U x = y, in place in y, the term of x_(k+1) last
         for (k, (&[p, _, l, lb], &inv)) in plan.iter().zip(&self.inv).enumerate().rev() {
@@ -914,37 +788,23 @@ impl Lu {
                 y[k] *= inv;
                 continue;
             }
-            let row = &w[p * s..(p + 1) * s];
             let (y, x) = y.split_at_mut(k + 1);
             let t = if lb != u32::MAX {
-                dot(&row[k + 2..], &x[1..], lb as usize - k - 1)
-                    + dot(&row[nb..], &x[nb - k - 1..], l + 1 - nb)
+                let (lenb, lenr) = (lb as usize - k - 1, l + 1 - nb);
+                dot(w.seg(p, k + 2, width(lenb)), &x[1..], lenb)
+                    + dot(w.seg(p, nb, width(lenr)), &x[nb - k - 1..], lenr)
             } else {
-                dot(&row[k + 2..], &x[1..], l - k - 1)
+                dot(w.seg(p, k + 2, width(l - k - 1)), &x[1..], l - k - 1)
             };
-            y[k] = ((y[k] - t) - row[k + 1] * x[0]) * inv;
+            y[k] = ((y[k] - t) - w.get(p, k + 1) * x[0]) * inv;
         }
         b.copy_from_slice(&y[..n]);
     }
 
     /// What the factors' pattern fixes: the [`Lu::solve`] plan, per pivot `k` its row, the
     /// row's first and last column and, if it is eliminated in two pieces (see [`split`]), its
-    /// band's end (at least `k + 1`; else `u32::MAX`); and the ranges of the buffer (rows of
-    /// `s`) a replay writes past the matrix's rows (see [`Lu::written`]; adjacent ones
-    /// merged).
-    fn plan(&mut self, s: usize) {
-        self.fill.clear();
-        for r in 0..self.n {
-            // from the multiple of 4 at or before the band's end (the copy rewrites the
-            // entries before)
-            for (a, b) in self.written(r, s, (self.prog.last[r] + 1) / 4 * 4) {
-                match self.fill.last_mut() {
-                    _ if a >= b => {}
-                    Some(last) if last.1 == a => last.1 = b,
-                    _ => self.fill.push((a, b)),
-                }
-            }
-        }
+    /// band's end (at least `k + 1`; else `u32::MAX`).
+    fn plan(&mut self) {
         let nb = self.nb;
         self.plan.clear();
         for (k, &p) in self.pivots.iter().enumerate() {
@@ -957,6 +817,12 @@ impl Lu {
             self.plan
                 .push([p as u32, self.first[p] as u32, l as u32, lb]);
         }
+    }
+
+    /// How many numbers the factors hold (for the tests of their size).
+    #[cfg(test)]
+    pub(crate) fn stored(&self) -> usize {
+        self.w.stored()
     }
 }
 

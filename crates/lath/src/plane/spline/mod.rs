@@ -66,7 +66,7 @@ mod span;
 mod system;
 
 pub use curve::SplineCurve;
-pub use problem::SplineProblem;
+pub use problem::{SplineProblem, MAX_PINS};
 #[cfg(feature = "bench-internals")]
 #[doc(hidden)]
 pub use span::SpanBench;
@@ -242,7 +242,11 @@ impl Iterate {
 pub struct Workspace {
     jac: linear::Matrix,
     lu: linear::Lu,
+    /// Each span's `A^(-1) [R | B]` (the `x` of a [`SpanWork`], for [`span::step_w`]); the
+    /// other buffers of [`span::linearise`] are `scratch`, one for all spans (not kept per
+    /// span: they were most of a solve's memory).
     spans: Vec<SpanWork>,
+    scratch: SpanWork,
     ends: Vec<[f64; MAX_AUG]>,
     newton: newton::Buffers,
     dw: Vec<f64>,
@@ -371,6 +375,7 @@ impl Driver<'_> {
             sys,
             grid,
             spans: &mut ws.spans,
+            scratch: &mut ws.scratch,
             ends: &mut ws.ends,
             jac: &mut ws.jac,
             dw: &mut ws.dw,
@@ -405,6 +410,8 @@ struct Spline<'a> {
     sys: &'a System,
     grid: &'a SpanGrid,
     spans: &'a mut Vec<SpanWork>,
+    /// The buffers of [`span::linearise`] but `x`, shared by the spans.
+    scratch: &'a mut SpanWork,
     ends: &'a mut Vec<[f64; MAX_AUG]>,
     jac: &'a mut linear::Matrix,
     /// The step of the collocation values.
@@ -435,8 +442,13 @@ impl newton::Problem for Spline<'_> {
         for j in 0..sys.spans() {
             let sp = sys.span(&x.z, j);
             let w = &x.w[j * n..(j + 1) * n];
-            let (ev, work, out) = (&x.evals[j], &mut self.spans[j], &mut self.ends[j]);
-            if !span::linearise(sys.dims, grid, &sp, w, ev, work, out) {
+            let (ev, work, out) = (&x.evals[j], &mut *self.scratch, &mut self.ends[j]);
+            // the span's own `x` into the shared buffers and back (every entry of the buffers
+            // that linearise reads it writes first)
+            std::mem::swap(&mut work.x, &mut self.spans[j].x);
+            let ok = span::linearise(sys.dims, grid, &sp, w, ev, work, out);
+            std::mem::swap(&mut work.x, &mut self.spans[j].x);
+            if !ok {
                 return None;
             }
         }

@@ -60,6 +60,11 @@ pub(crate) struct PinKind {
     pub curvature: Option<f64>,
 }
 
+/// The most pins a spline (plane or spatial) may have: a bound on the time of a solve, not on
+/// its memory, which grows linearly with the pins (the span system is stored by its band:
+/// 10^5 plane pins solve in a few hundred MB). More are refused as bad input (key `pins`).
+pub const MAX_PINS: usize = 1_000_000;
+
 /// The keys of a spline problem whatever the dimension of its pins.
 pub(crate) struct Common<'a> {
     pub closed: bool,
@@ -95,6 +100,12 @@ impl Common<'_> {
             return Err(Error::input(
                 "pins",
                 format!("at least two pins are needed, got {np}"),
+            ));
+        }
+        if np > MAX_PINS {
+            return Err(Error::input(
+                "pins",
+                format!("at most {MAX_PINS} pins are supported, got {np}"),
             ));
         }
         if self.closed && np < 3 {
