@@ -42,8 +42,9 @@ impl Rows {
         self.nb = nb;
         self.near.truncate(n);
         self.bord.truncate(n);
+        // zeros over the lengths the last factorisation reached (no growth on the next one)
         for v in self.near.iter_mut().chain(self.bord.iter_mut()) {
-            v.clear();
+            v.fill(0.0);
         }
         self.near.resize_with(n, Vec::new);
         self.bord.resize_with(n, Vec::new);
