@@ -4,6 +4,11 @@
 use crate::problem::{check_finite, check_positive};
 use crate::{Energy, Error, MAX_ORDER};
 
+/// The most pins a spline (plane or spatial) may have: a bound on the time of a solve, not on
+/// its memory, which grows linearly with the pins (the span system is stored by its band:
+/// 10^5 plane pins solve in under 2 GB). More are refused as bad input (key `pins`).
+pub const MAX_PINS: usize = 1_000_000;
+
 /// A curve through `pins` in order, each pin a frictionless sliding ring: the curve passes
 /// through it, the solver chooses where along the curve (its `pin_s`).
 ///
@@ -160,6 +165,12 @@ impl<P, V> SplineProblemOf<P, V> {
             return Err(Error::input(
                 "pins",
                 format!("at least two pins are needed, got {np}"),
+            ));
+        }
+        if np > MAX_PINS {
+            return Err(Error::input(
+                "pins",
+                format!("at most {MAX_PINS} pins are supported, got {np}"),
             ));
         }
         if self.closed && np < 3 {
