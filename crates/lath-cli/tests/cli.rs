@@ -993,12 +993,15 @@ fn transition_example_meets_the_design_conditions() {
     assert!((f(kappa.last().unwrap()) - 1.0 / 300.0).abs() < 1e-12);
 }
 
-/// Needs lath::plane::bvp (that it reports an unattainable tolerance as a failure).
+/// A clamped problem under a force near 1e10 whose end conditions the plane solver cannot meet
+/// to the tolerance (boundary layers a few 1e-5 wide): refused by the after-solve check. A
+/// tolerance out of reach of double precision (1e-300) is bad input instead (exit 2).
 #[test]
 fn numerical_failure_exits_1_and_prints_no_curve() {
-    let text = std::fs::read_to_string(example("euler-spiral.toml"))
-        .unwrap()
-        .replace("energy = \"des\"", "energy = \"des\"\ntolerance = 1e-300");
+    let text = "length = 1.0\nenergy = \"des\"\n\
+        [start]\npoint = [0.0, 0.0]\nangle = -2.129085630644929\ncurvature = 8.660598928458136\n\
+        [end]\npoint = [-0.974547328321661, 0.1494803067248639]\nangle = 2.5026727240405044\n\
+        curvature = -3.650075783161217\n";
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("hopeless.toml");
     std::fs::write(&file, text).unwrap();
@@ -1014,9 +1017,20 @@ fn numerical_failure_exits_1_and_prints_no_curve() {
         assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
         let want = format!("lath: {}: solve failed: ", file.display());
         assert!(r.stderr.starts_with(&want), "{}", r.stderr);
+        assert!(r.stderr.contains("misses end."), "{}", r.stderr);
         assert_clean_stderr(&r);
     }
     assert_eq!(entries(dir.path()), vec!["hopeless.toml"]);
+    let hopeless = text.replace("energy = \"des\"", "energy = \"des\"\ntolerance = 1e-300");
+    std::fs::write(&file, hopeless).unwrap();
+    let r = run([OsStr::new("solve"), file.as_os_str()]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let want = format!(
+        "lath: {}: tolerance: must lie in [1e-14, 1)",
+        file.display()
+    );
+    assert!(r.stderr.starts_with(&want), "{}", r.stderr);
+    assert!(r.stderr.trim_end().ends_with("got 1e-300"), "{}", r.stderr);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -146,7 +146,7 @@ pub(crate) fn check_tolerance(v: f64) -> Result<(), Error> {
             "tolerance",
             format!(
                 "must lie in [{MIN_TOLERANCE:e}, 1) (below, rounding in double precision \
-                 dominates), got {v}"
+                 dominates), got {v:e}"
             ),
         ))
     }

@@ -44,7 +44,7 @@
 //! stiffness = 1.0         # beta, default 1, > 0
 //! energy = "des"          # "des" (default) | "elastica" | "des-alt" | "order-n"; or `order = n`
 //! samples = 101           # output samples uniform in arc length, both ends included, >= 2
-//! tolerance = 1e-10       # target position accuracy relative to length, in (0, 1)
+//! tolerance = 1e-10       # target position accuracy relative to length, in [1e-14, 1)
 //!
 //! [start]                 # and [end]; every key optional
 //! point = [0.0, 0.0]

@@ -302,7 +302,7 @@ pub(super) fn common(raw: &RawProblem) -> Result<Common, Error> {
             "tolerance",
             format!(
                 "must lie in [{:e}, 1) (below, rounding in double precision dominates), got \
-                 {tolerance}",
+                 {tolerance:e}",
                 lath::MIN_TOLERANCE
             ),
         ));

@@ -65,8 +65,8 @@ mod shoot;
 mod span;
 mod system;
 
-pub use curve::SplineCurve;
 pub use crate::spline_problem::MAX_PINS;
+pub use curve::SplineCurve;
 pub use problem::SplineProblem;
 #[cfg(feature = "bench-internals")]
 #[doc(hidden)]
