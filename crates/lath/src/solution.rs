@@ -22,6 +22,26 @@ pub struct Report {
     pub notes: Vec<String>,
 }
 
+impl Report {
+    /// The report of a converged solve (before the after-solve check, `crate::verify`).
+    pub(crate) fn converged(
+        iterations: usize,
+        residual: f64,
+        error_estimate: f64,
+        nodes: usize,
+        notes: Vec<String>,
+    ) -> Report {
+        Report {
+            converged: true,
+            iterations,
+            residual,
+            error_estimate,
+            nodes,
+            notes,
+        }
+    }
+}
+
 /// A computed plane curve with its loads and energy: the typed result of the plane solvers
 /// (`lath::plane::bvp::solve`, `lath::plane::march::march`), which [`crate::solve`] turns into
 /// a [`crate::Solution`].

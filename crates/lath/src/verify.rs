@@ -12,8 +12,8 @@
 //! limit the solver gives (from its tolerance). A tangent is compared as a vector, so a
 //! reversed tangent misses by 2.
 //!
-//! Also checked: the curve is finite at [`SAMPLES`] points uniform in arc length. Each check
-//! returns the worst miss, which a solver's error estimate is never below.
+//! Also checked: the curve is finite at [`SAMPLES`] points uniform in arc length. A curve that
+//! passes has its report's error estimate raised to its worst miss, if below.
 
 use crate::problem::N_DERIV;
 use crate::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
@@ -46,10 +46,12 @@ impl Worst {
         }
     }
 
-    /// The worst miss when it is within `limit`, else the numerical error naming it.
-    fn judge(self, limit: f64, report: &Report) -> Result<f64, Error> {
+    /// Within `limit`: `report`'s error estimate raised to the worst miss; else the numerical
+    /// error naming it.
+    fn judge(self, limit: f64, report: &mut Report) -> Result<(), Error> {
         if self.miss <= limit {
-            return Ok(self.miss);
+            report.error_estimate = report.error_estimate.max(self.miss);
+            return Ok(());
         }
         Err(Error::numerical(
             format!(
@@ -122,8 +124,8 @@ pub(crate) fn plane(
     curve: &impl PlaneCurve,
     force: [f64; 2],
     limit: f64,
-    report: &Report,
-) -> Result<f64, Error> {
+    report: &mut Report,
+) -> Result<(), Error> {
     let (l, beta) = (problem.length, problem.stiffness);
     let (fs, ms) = load_scales(problem.energy, l, beta);
     let mut worst = Worst::default();
@@ -194,8 +196,8 @@ pub(crate) fn space(
     curve: &impl SpaceCurve,
     force: DVec3,
     [limit, load_limit]: [f64; 2],
-    report: &Report,
-) -> Result<f64, Error> {
+    report: &mut Report,
+) -> Result<(), Error> {
     let (l, beta) = (problem.length, problem.stiffness);
     let (fs, ms) = load_scales(problem.energy, l, beta);
     let mut worst = Worst::default();
@@ -273,8 +275,8 @@ pub(crate) fn plane_pins(
     pin_s: &[f64],
     curve: &impl PlaneCurve,
     limit: f64,
-    report: &Report,
-) -> Result<f64, Error> {
+    report: &mut Report,
+) -> Result<(), Error> {
     let chord = mean_chord(pins, |a, b| (a[0] - b[0]).hypot(a[1] - b[1]));
     let mut worst = Worst::default();
     finite_plane(&curve.samples(SAMPLES), &mut worst);
@@ -296,8 +298,8 @@ pub(crate) fn space_pins(
     pin_s: &[f64],
     curve: &impl SpaceCurve,
     limit: f64,
-    report: &Report,
-) -> Result<f64, Error> {
+    report: &mut Report,
+) -> Result<(), Error> {
     let chord = mean_chord(pins, |a, b| a.distance(*b));
     let mut worst = Worst::default();
     finite_space(&curve.samples(SAMPLES), &mut worst);
@@ -396,7 +398,7 @@ mod tests {
         }
     }
 
-    fn refused_key(r: Result<f64, Error>) -> String {
+    fn refused_key(r: Result<(), Error>) -> String {
         match r {
             Err(Error::Numerical { reason, .. }) => reason,
             other => panic!("not refused: {other:?}"),
@@ -416,21 +418,22 @@ mod tests {
             ..PlaneProblem::default()
         };
         let line = Line { nan: false };
-        let miss = plane(&p, &line, [0.0; 2], 1e-9, &report()).unwrap();
-        assert!(miss == 0.0);
+        let mut r = report();
+        plane(&p, &line, [0.0; 2], 1e-9, &mut r).unwrap();
+        assert_eq!(r.error_estimate, 1e-15);
         p.end.point = Some([1.0, 1e-6]);
-        let why = refused_key(plane(&p, &line, [0.0; 2], 1e-9, &report()));
+        let why = refused_key(plane(&p, &line, [0.0; 2], 1e-9, &mut report()));
         assert!(why.contains("misses end.point"), "{why}");
         p.end.point = Some([1.0, 0.0]);
         p.end.curvature[1] = Some(0.5);
-        let why = refused_key(plane(&p, &line, [0.0; 2], 1e-9, &report()));
+        let why = refused_key(plane(&p, &line, [0.0; 2], 1e-9, &mut report()));
         assert!(why.contains("misses end.curvature_rate"), "{why}");
         // a free end's force is the applied one (default 0)
         p.end = End::default();
-        let why = refused_key(plane(&p, &line, [1e-3, 0.0], 1e-9, &report()));
+        let why = refused_key(plane(&p, &line, [1e-3, 0.0], 1e-9, &mut report()));
         assert!(why.contains("misses end.force"), "{why}");
         let nan = Line { nan: true };
-        let why = refused_key(plane(&p, &nan, [0.0; 2], 1e-9, &report()));
+        let why = refused_key(plane(&p, &nan, [0.0; 2], 1e-9, &mut report()));
         assert!(
             why.contains("misses the curve") && why.contains("not finite"),
             "{why}"
@@ -454,9 +457,9 @@ mod tests {
         };
         let line = Line { nan: false };
         let limits = [1e-9; 2];
-        assert_eq!(space(&p, &line, DVec3::ZERO, limits, &report()), Ok(0.0));
+        assert_eq!(space(&p, &line, DVec3::ZERO, limits, &mut report()), Ok(()));
         p.end.tangent = Some(-DVec3::X);
-        let why = refused_key(space(&p, &line, DVec3::ZERO, limits, &report()));
+        let why = refused_key(space(&p, &line, DVec3::ZERO, limits, &mut report()));
         assert!(
             why.contains("misses end.tangent") && why.contains("miss 2.0e0"),
             "{why}"
@@ -468,13 +471,19 @@ mod tests {
         let line = Line { nan: false };
         let pins = [[0.0, 0.0], [0.5, 0.0], [1.0, 0.0]];
         assert_eq!(
-            plane_pins(&pins, &[0.0, 0.5, 1.0], &line, 1e-9, &report()),
-            Ok(0.0)
+            plane_pins(&pins, &[0.0, 0.5, 1.0], &line, 1e-9, &mut report()),
+            Ok(())
         );
-        let why = refused_key(plane_pins(&pins, &[0.0, 0.4, 1.0], &line, 1e-9, &report()));
+        let why = refused_key(plane_pins(
+            &pins,
+            &[0.0, 0.4, 1.0],
+            &line,
+            1e-9,
+            &mut report(),
+        ));
         assert!(why.contains("misses pins[1]"), "{why}");
         let pins3 = [DVec3::ZERO, DVec3::new(0.5, 1e-3, 0.0)];
-        let why = refused_key(space_pins(&pins3, &[0.0, 0.5], &line, 1e-9, &report()));
+        let why = refused_key(space_pins(&pins3, &[0.0, 0.5], &line, 1e-9, &mut report()));
         assert!(why.contains("misses pins[1]"), "{why}");
     }
 }

@@ -203,22 +203,9 @@ pub fn solve(problem: &PlaneProblem, params: &Params) -> Result<PlaneSolution<Ch
     let fscale = beta / l.powi(m as i32);
     let lay = sys.layout();
     let force = [z[lay.fx()] * fscale, z[lay.fy()] * fscale];
-    let mut report = Report {
-        converged: true,
-        iterations: count.iterations,
-        residual,
-        error_estimate: est,
-        nodes: g.n,
-        notes,
-    };
-    let miss = crate::verify::plane(
-        problem,
-        &curve,
-        force,
-        crate::verify::limit(params.tolerance),
-        &report,
-    )?;
-    report.error_estimate = report.error_estimate.max(miss);
+    let mut report = Report::converged(count.iterations, residual, est, g.n, notes);
+    let limit = crate::verify::limit(params.tolerance);
+    crate::verify::plane(problem, &curve, force, limit, &mut report)?;
     Ok(PlaneSolution {
         energy_kind: energy,
         stiffness: beta,

@@ -983,22 +983,9 @@ pub fn solve_with(
             winding
         ));
     }
-    let mut report = Report {
-        converged: true,
-        iterations: driver.iterations,
-        residual,
-        error_estimate: est,
-        nodes: grid.n,
-        notes,
-    };
-    let miss = crate::verify::plane_pins(
-        &problem.pins,
-        &pin_s,
-        &curve,
-        crate::verify::limit(params.tolerance),
-        &report,
-    )?;
-    report.error_estimate = report.error_estimate.max(miss);
+    let mut report = Report::converged(driver.iterations, residual, est, grid.n, notes);
+    let limit = crate::verify::limit(params.tolerance);
+    crate::verify::plane_pins(&problem.pins, &pin_s, &curve, limit, &mut report)?;
     Ok(SplineSolution {
         curve,
         pin_s,

@@ -343,17 +343,9 @@ pub fn solve_with(
     let curve = SpaceChebCurve::new(&sys, &z, l, beta);
     let fscale = beta / l.powi(2 * order as i32 + 2);
     let force = sys.force(&z) * fscale;
-    let mut report = Report {
-        converged: true,
-        iterations: solves.count.iterations,
-        residual,
-        error_estimate: est,
-        nodes: sys.nodes(),
-        notes,
-    };
+    let mut report = Report::converged(solves.count.iterations, residual, est, sys.nodes(), notes);
     let limit = crate::verify::limit(params.tolerance);
-    let miss = crate::verify::space(problem, &curve, force, [limit; 2], &report)?;
-    report.error_estimate = report.error_estimate.max(miss);
+    crate::verify::space(problem, &curve, force, [limit; 2], &mut report)?;
     Ok(SpaceSolution {
         energy_kind: energy,
         stiffness: beta,

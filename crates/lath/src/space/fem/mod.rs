@@ -451,12 +451,13 @@ fn solve_raw(
     // direction and derivatives carry the conditioning of the B-spline's: a looser limit than
     // the spectral solvers', far below any wrong curve's miss. Applied loads are natural
     // conditions, met weakly, to the discretisation error that the error estimate measures.
+    // (on a copy of the report: the error estimate is the half-span solve's, set later)
     crate::verify::space(
         problem,
         &curve,
         force,
         [FEM_CHECK_LIMIT, f64::INFINITY],
-        &report,
+        &mut report.clone(),
     )?;
     Ok(FemSolution {
         curve,

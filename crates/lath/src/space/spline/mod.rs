@@ -643,22 +643,9 @@ pub fn solve(problem: &SpaceSplineProblem, params: &Params) -> Result<SpaceSplin
                 .to_string(),
         );
     }
-    let mut report = Report {
-        converged: true,
-        iterations,
-        residual,
-        error_estimate: est,
-        nodes: sys.steps,
-        notes,
-    };
-    let miss = crate::verify::space_pins(
-        &problem.pins,
-        &pin_s,
-        &curve,
-        crate::verify::limit(params.tolerance),
-        &report,
-    )?;
-    report.error_estimate = report.error_estimate.max(miss);
+    let mut report = Report::converged(iterations, residual, est, sys.steps, notes);
+    let limit = crate::verify::limit(params.tolerance);
+    crate::verify::space_pins(&problem.pins, &pin_s, &curve, limit, &mut report)?;
     Ok(SpaceSplineSolution {
         curve,
         pin_s,
