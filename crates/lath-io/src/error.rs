@@ -45,10 +45,23 @@ pub enum Error {
 
 impl Error {
     /// An input error for `key`.
+    ///
+    /// Control characters (a key of the file may hold any: `"st\rt"` in JSON) are written
+    /// escaped, as `\r`, so that the message is one line.
     pub fn input(key: impl Into<String>, reason: impl Into<String>) -> Self {
         Error::Input {
-            key: key.into(),
-            reason: reason.into(),
+            key: printable(key.into()),
+            reason: printable(reason.into()),
+        }
+    }
+
+    /// A syntax error at `line`, `column`: the parser's `message`, its control characters
+    /// escaped as [`Error::input`] does.
+    pub(crate) fn syntax(line: usize, column: usize, message: impl Into<String>) -> Self {
+        Error::Syntax {
+            line,
+            column,
+            message: printable(message.into()),
         }
     }
 
@@ -64,4 +77,21 @@ impl Error {
             source,
         }
     }
+}
+
+/// `s` with its control characters escaped (`\r`, `\n`, `\u{0}`): text from a file, or a
+/// parser's message quoting it, on one line.
+pub(crate) fn printable(s: String) -> String {
+    if !s.chars().any(char::is_control) {
+        return s;
+    }
+    s.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }

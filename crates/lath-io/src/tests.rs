@@ -1963,3 +1963,63 @@ fn svg_accuracy_out_of_range_is_an_input_error() {
     }
     assert!(check_accuracy(1e-10).is_ok() && check_accuracy(0.5).is_ok());
 }
+
+// ---------------------------------------------------------------------------------------------
+// Found by fuzzing (fuzz/fuzz_targets/read_solve.rs, issue #18 §4).
+
+/// Every error of reading `text` as `format`, for each kind (none may read).
+fn read_errors(text: &str, format: InputFormat) -> Vec<String> {
+    [Kind::Any, Kind::Solve, Kind::March]
+        .into_iter()
+        .map(|kind| parse_as(text, format, kind).unwrap_err().to_string())
+        .collect()
+}
+
+#[test]
+fn fuzz_a_key_with_a_control_character_is_named_on_one_line() {
+    // The fuzzer's input (crash-49b64343): an R1-like JSON problem whose `start` key holds an
+    // escaped carriage return; the message quoted the key raw, on two lines.
+    let crash = "{\"length\": 1.2, \"energy\": \"order-2\", \"samples\": 15,\n \"st\\rt\": \
+                 {\"point\": [0.0, 0.0], \"angle\": 0.2}}\n";
+    for e in read_errors(crash, InputFormat::Json) {
+        assert!(
+            e.starts_with("st\\rt: unknown field `st\\rt`, expected one of"),
+            "{e}"
+        );
+        assert!(!e.contains('\r') && !e.contains('\n'), "{e:?}");
+    }
+    // Minimised, and the same in TOML, in a table, and in a spline (pins) problem.
+    let cases = [
+        (
+            "{\"st\\rt\": 1}",
+            InputFormat::Json,
+            "st\\rt: unknown field",
+        ),
+        ("\"st\\rt\" = 1", InputFormat::Toml, "st\\rt: unknown field"),
+        (
+            "length = 1\n[start]\n\"a\\nb\" = 1",
+            InputFormat::Toml,
+            "start.a\\nb: unknown field",
+        ),
+        (
+            "{\"length\": 1, \"end\": {\"\\u0000\": 1}}",
+            InputFormat::Json,
+            "end.\\u{0}: unknown",
+        ),
+        (
+            "{\"pins\": [[0, 0], [1, 0]], \"a\\nb\": 1}",
+            InputFormat::Json,
+            "a\\nb: unknown key",
+        ),
+        (
+            "pins = [[0, 0], [1, 0]]\n\"a\\u2028\\r\" = 1",
+            InputFormat::Toml,
+            "a\u{2028}\\r: ",
+        ),
+    ];
+    for (text, format, start) in cases {
+        let e = parse(text, format).unwrap_err().to_string();
+        assert!(e.starts_with(start), "{text:?}: {e}");
+        assert!(!e.contains(['\r', '\n', '\0']), "{text:?}: {e:?}");
+    }
+}

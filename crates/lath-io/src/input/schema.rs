@@ -151,11 +151,9 @@ pub(super) fn json_error(path: &str, e: serde_json::Error) -> Error {
     let suffix = format!(" at line {} column {}", e.line(), e.column());
     let message = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
     match e.classify() {
-        Category::Syntax | Category::Eof | Category::Io => Error::Syntax {
-            line: e.line(),
-            column: e.column(),
-            message,
-        },
+        Category::Syntax | Category::Eof | Category::Io => {
+            Error::syntax(e.line(), e.column(), message)
+        }
         Category::Data => data_error(path, &message),
     }
 }
@@ -165,11 +163,7 @@ pub(super) fn toml_syntax(text: &str, e: &toml::de::Error) -> Error {
         Some(span) => line_column(text, span.start),
         None => (1, 1),
     };
-    Error::Syntax {
-        line,
-        column,
-        message: e.message().trim().to_string(),
-    }
+    Error::syntax(line, column, e.message().trim())
 }
 
 /// 1-based line and column (in characters) of byte offset `at`.

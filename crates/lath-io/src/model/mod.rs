@@ -177,11 +177,8 @@ impl Output {
     /// (`s[3]`, `point[0]`); a syntax error is [`Error::Syntax`]. Non-finite numbers (written
     /// `null`) are read as NaN: check [`Output::is_finite`] before use.
     pub fn from_json(text: &str) -> Result<Self, Error> {
-        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| Error::Syntax {
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-        })?;
+        let value: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| Error::syntax(e.line(), e.column(), e.to_string()))?;
         let space = value.as_object().is_some_and(|o| o.contains_key("torque"));
         let err = |e: serde_path_to_error::Error<serde_json::Error>| {
             let path = e.path().to_string();
