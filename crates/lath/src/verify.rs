@@ -262,12 +262,6 @@ pub(crate) fn space(
     worst.judge(limit, report)
 }
 
-/// The mean distance between consecutive points (at least the smallest positive number).
-fn mean_chord<P>(points: &[P], distance: impl Fn(&P, &P) -> f64) -> f64 {
-    let total: f64 = points.windows(2).map(|w| distance(&w[0], &w[1])).sum();
-    (total / points.len().saturating_sub(1).max(1) as f64).max(f64::MIN_POSITIVE)
-}
-
 /// Checks that a plane spline passes through each pin at its arc length `pin_s` (relative to
 /// the pins' mean chord).
 pub(crate) fn plane_pins(
@@ -277,17 +271,11 @@ pub(crate) fn plane_pins(
     limit: f64,
     report: &mut Report,
 ) -> Result<(), Error> {
-    let chord = mean_chord(pins, |a, b| (a[0] - b[0]).hypot(a[1] - b[1]));
     let mut worst = Worst::default();
     finite_plane(&curve.samples(SAMPLES), &mut worst);
-    for (i, (p, &s)) in pins.iter().zip(pin_s).enumerate() {
-        let at = curve.eval(s).point;
-        worst.see(
-            || format!("pins[{i}]"),
-            (at[0] - p[0]).hypot(at[1] - p[1]) / chord,
-            || format!("it passes {at:?} at s = {s}, not {p:?}"),
-        );
-    }
+    let distance = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+    let at = |s: f64| curve.eval(s).point;
+    pins_at(pins, pin_s, at, distance, &mut worst, |p| format!("{p:?}"));
     worst.judge(limit, report)
 }
 
@@ -300,48 +288,71 @@ pub(crate) fn space_pins(
     limit: f64,
     report: &mut Report,
 ) -> Result<(), Error> {
-    let chord = mean_chord(pins, |a, b| a.distance(*b));
     let mut worst = Worst::default();
     finite_space(&curve.samples(SAMPLES), &mut worst);
-    for (i, (&p, &s)) in pins.iter().zip(pin_s).enumerate() {
-        let at = curve.eval(s).point;
-        worst.see(
-            || format!("pins[{i}]"),
-            (at - p).length() / chord,
-            || format!("it passes {at} at s = {s}, not {p}"),
-        );
-    }
+    let at = |s: f64| curve.eval(s).point;
+    pins_at(pins, pin_s, at, DVec3::distance, &mut worst, |p| {
+        format!("{p}")
+    });
     worst.judge(limit, report)
 }
 
-fn finite_plane(samples: &[crate::PlaneState], worst: &mut Worst) {
-    if let Some(st) = samples.iter().find(|st| {
-        !(st.point.iter().all(|v| v.is_finite())
-            && st.angle.is_finite()
-            && st.moment.is_finite()
-            && st.curvature.iter().all(|v| v.is_finite()))
-    }) {
+/// The miss of each pin by the curve's point `at(s)` at its arc length, relative to the pins'
+/// mean chord (at least the smallest positive number).
+fn pins_at<P: Copy>(
+    pins: &[P],
+    pin_s: &[f64],
+    at: impl Fn(f64) -> P,
+    distance: impl Fn(P, P) -> f64,
+    worst: &mut Worst,
+    show: impl Fn(P) -> String,
+) {
+    let total: f64 = pins.windows(2).map(|w| distance(w[0], w[1])).sum();
+    let chord = (total / pins.len().saturating_sub(1).max(1) as f64).max(f64::MIN_POSITIVE);
+    for (i, (&p, &s)) in pins.iter().zip(pin_s).enumerate() {
+        let got = at(s);
         worst.see(
-            || "the curve".into(),
-            f64::NAN,
-            || format!("it is not finite at s = {}", st.s),
+            || format!("pins[{i}]"),
+            distance(got, p) / chord,
+            || format!("it passes {} at s = {s}, not {}", show(got), show(p)),
         );
     }
 }
 
-fn finite_space(samples: &[crate::space::SpaceState], worst: &mut Worst) {
-    if let Some(st) = samples.iter().find(|st| {
-        !(st.point.is_finite()
-            && st.tangent.is_finite()
-            && st.moment.is_finite()
-            && st.natural.iter().flatten().all(|v| v.is_finite()))
-    }) {
+/// Marks the curve not finite at the first sample `s` where `finite(s)` fails.
+fn finite_at<T>(
+    samples: &[T],
+    arc: impl Fn(&T) -> f64,
+    finite: impl Fn(&T) -> bool,
+    worst: &mut Worst,
+) {
+    if let Some(st) = samples.iter().find(|st| !finite(st)) {
         worst.see(
             || "the curve".into(),
             f64::NAN,
-            || format!("it is not finite at s = {}", st.s),
+            || format!("it is not finite at s = {}", arc(st)),
         );
     }
+}
+
+fn finite_plane(samples: &[crate::PlaneState], worst: &mut Worst) {
+    let finite = |st: &crate::PlaneState| {
+        st.point.iter().all(|v| v.is_finite())
+            && st.angle.is_finite()
+            && st.moment.is_finite()
+            && st.curvature.iter().all(|v| v.is_finite())
+    };
+    finite_at(samples, |st| st.s, finite, worst);
+}
+
+fn finite_space(samples: &[crate::space::SpaceState], worst: &mut Worst) {
+    let finite = |st: &crate::space::SpaceState| {
+        st.point.is_finite()
+            && st.tangent.is_finite()
+            && st.moment.is_finite()
+            && st.natural.iter().flatten().all(|v| v.is_finite())
+    };
+    finite_at(samples, |st| st.s, finite, worst);
 }
 
 #[cfg(test)]

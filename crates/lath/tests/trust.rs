@@ -3,36 +3,15 @@
 //! here, independently of the solvers' own check, against the conditions it was given.
 
 use lath::space::{DVec3, SpaceCurve, SpaceEnd, SpaceProblem};
-use lath::{End, Energy, Error, PlaneCurve, PlaneProblem, N_DERIV};
+use lath::{End, Energy, Error, PlaneCurve, PlaneProblem};
 
-/// A small seeded generator (64-bit LCG) for reproducible random problems.
-struct Rng(u64);
+mod common;
+#[path = "../examples/support/grid.rs"]
+#[allow(dead_code)]
+mod grid;
 
-impl Rng {
-    /// Uniform in `[a, b)`.
-    fn uniform(&mut self, a: f64, b: f64) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        a + (b - a) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-
-    /// A unit vector, uniform on the sphere.
-    fn direction(&mut self) -> DVec3 {
-        loop {
-            let v = DVec3::new(
-                self.uniform(-1.0, 1.0),
-                self.uniform(-1.0, 1.0),
-                self.uniform(-1.0, 1.0),
-            );
-            let n = v.length();
-            if n > 0.1 && n <= 1.0 {
-                return v / n;
-            }
-        }
-    }
-}
+use common::plane_end;
+use grid::Rng;
 
 fn clamp_end(point: DVec3, tangent: DVec3, curvature: DVec3) -> SpaceEnd {
     SpaceEnd {
@@ -124,19 +103,9 @@ fn random_clamped_space_problems_meet_their_data() {
 /// curve that meets every end condition or a numerical refusal.
 #[test]
 fn a_plane_curve_under_a_huge_force_is_right_or_refused() {
-    let end = |point: [f64; 2], angle: f64, kappa: f64| {
-        let mut curvature = [None; N_DERIV];
-        curvature[0] = Some(kappa);
-        End {
-            point: Some(point),
-            angle: Some(angle),
-            curvature,
-            ..End::default()
-        }
-    };
     let p = PlaneProblem {
-        start: end([0.0, 0.0], -2.129085630644929, 8.660598928458136),
-        end: end(
+        start: plane_end([0.0, 0.0], -2.129085630644929, 8.660598928458136),
+        end: plane_end(
             [-0.974547328321661, 0.1494803067248639],
             2.5026727240405044,
             -3.650075783161217,
